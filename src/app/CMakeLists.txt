@@ -1,0 +1,1 @@
+target_sources(libfedem PRIVATE app.cpp dem_study.cpp progress.cpp summary.cpp)

@@ -1,0 +1,65 @@
+// The program's front door: app options (-out_dir, -study), then the chosen study.
+#include <petscsys.h>
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+
+#include "app/study.hpp"
+#include "mpi/error.hpp"
+#include "mpi/options.hpp"
+
+namespace fedem {
+
+namespace {
+
+struct AppOptions {
+  std::string out_dir = "out";
+  std::string study = "dem";
+};
+
+const std::vector<std::string> &study_names() {
+  static const std::vector<std::string> names{"dem"};
+  return names;
+}
+
+PetscErrorCode read_app_options(MPI_Comm comm, AppOptions &o) {
+  PetscFunctionBeginUser;
+  PetscOptionsBegin(comm, "", "fedem program options", "");
+  PetscCall(opt_string(PetscOptionsObject, "-out_dir", "Output directory (created if missing)", &o.out_dir));
+  PetscCall(opt_choice(PetscOptionsObject, "-study", "What to run", study_names(), &o.study));
+  PetscOptionsEnd();
+  PetscFunctionReturn(0);
+}
+
+void make_out_dir(MPI_Comm comm, const std::string &dir) {
+  int rank = 0;
+  MPI_Comm_rank(comm, &rank);
+  std::string err;
+  if (rank == 0) {
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (ec || !std::filesystem::is_directory(dir))
+      err = "cannot create output directory '" + dir + "': " + (ec ? ec.message() : "not a directory") + " (-out_dir)";
+  }
+  check_collective(comm, err);
+}
+
+}  // namespace
+
+int run_fedem(MPI_Comm comm) {
+  AppOptions app;
+  FEDEM_PETSC(read_app_options(comm, app));
+  PetscBool help = PETSC_FALSE;
+  FEDEM_PETSC(PetscOptionsHasName(nullptr, nullptr, "-help", &help));
+  StudyContext ctx{comm, app.out_dir, help == PETSC_TRUE};
+  if (ctx.help) {
+    run_dem_study(ctx);
+    return 0;
+  }
+  make_out_dir(comm, app.out_dir);
+  if (app.study == "dem") run_dem_study(ctx);
+  return 0;
+}
+
+}  // namespace fedem

@@ -1,0 +1,96 @@
+// The plain DEM study: read a packing, run -dem_steps steps, write snapshots, the export file and
+// summary.json.
+#include <petscsys.h>
+
+#include <cstdio>
+
+#include "app/progress.hpp"
+#include "app/study.hpp"
+#include "app/summary.hpp"
+#include "dem/dem_options.hpp"
+#include "dem/particle_io.hpp"
+#include "dem/particle_snapshot.hpp"
+#include "mpi/error.hpp"
+#include "mpi/options.hpp"
+
+namespace fedem {
+
+void run_dem_study(const StudyContext &ctx) {
+  const DemOptions o = read_dem_options(ctx.comm);
+  if (ctx.help) return;
+  check_leftover_options(ctx.comm);
+  if (o.particles_file.empty())
+    throw Error("no particles: give -dem_particles_file FILE (text 'x y z r' per line)", true);
+
+  RunSummary summary(ctx.comm, ctx.out_dir);
+  double t0 = MPI_Wtime();
+  auto particles = read_particles_text(ctx.comm, o.particles_file, o.particles_max);
+  DemSystem dem(ctx.comm, o.params, MaterialTable(o.materials), o.wall_materials, o.walls);
+  dem.set_particles(particles);
+  particles.clear();
+  particles.shrink_to_fit();
+  summary.phase("setup", MPI_Wtime() - t0);
+  const DemCounts c0 = dem.counts();
+  if (!summary.rank())
+    std::printf("[dem] %lld particles, %lld contacts, dt = %.6e s (%s), skin = %.3e m, %d rank(s)\n",
+                static_cast<long long>(c0.particles), static_cast<long long>(c0.contacts), dem.dt(),
+                o.params.dt > 0 ? "fixed" : "P-wave", dem.skin(), dem.slabs().size());
+
+  ParticleSnapshots snapshots(ctx.out_dir);
+  Progress progress(ctx.comm, "dem", o.steps, 5.0);
+  double output_seconds = 0;
+  PetscLogStage stage;
+  FEDEM_PETSC(PetscLogStageRegister("DEM run", &stage));
+  FEDEM_PETSC(PetscLogStagePush(stage));
+  MPI_Barrier(ctx.comm);
+  const double loop_start = MPI_Wtime();
+  for (std::int64_t k = 0; k < o.steps; ++k) {
+    dem.step();
+    if (o.output_every > 0 && dem.step_count() % o.output_every == 0 && dem.step_count() < o.steps) {
+      const double s = MPI_Wtime();
+      snapshots.write(dem);
+      output_seconds += MPI_Wtime() - s;
+    }
+    progress.update(dem.step_count(), dem.time(), [&] { return dem.unbalanced_force_ratio(); });
+  }
+  MPI_Barrier(ctx.comm);
+  const double loop_seconds = MPI_Wtime() - loop_start - output_seconds;
+  FEDEM_PETSC(PetscLogStagePop());
+  const double unbalanced = dem.unbalanced_force_ratio();
+  progress.finish(dem.step_count(), dem.time(), unbalanced);
+
+  t0 = MPI_Wtime();
+  snapshots.write(dem);
+  if (!o.export_file.empty()) export_particles_text(dem, o.export_file);
+  output_seconds += MPI_Wtime() - t0;
+
+  const DemCounts c = dem.counts();
+  const double psps = o.steps > 0 ? static_cast<double>(c.particles) * o.steps / loop_seconds : 0.0;
+  summary.phase("stepping", loop_seconds);
+  summary.phase("output", output_seconds);
+  for (const PhaseTimer *t : dem.timers()) summary.phase(t->name(), t->seconds(), true);
+  summary.set("study", "dem");
+  summary.set("dt", dem.dt());
+  summary.set("steps", static_cast<std::int64_t>(o.steps));
+  summary.set("simulated_time", dem.time());
+  summary.set("particles", c.particles);
+  summary.set("contacts", c.contacts);
+  summary.set("wall_contacts", c.wall_contacts);
+  summary.set("contacts_per_particle", c.particles ? 2.0 * c.contacts / c.particles : 0.0);
+  summary.set("particle_steps_per_second", psps);
+  summary.set("unbalanced_force_ratio", unbalanced);
+  summary.set("kinetic_energy", dem.kinetic_energy());
+  summary.set("neighbor_rebuilds", dem.rebuild_count());
+  summary.set("slab_imbalance_max", dem.max_imbalance_seen());
+  summary.set("skin", dem.skin());
+  summary.set_memory(dem.memory_bytes(), c.particles);
+  std::vector<double> bounds(dem.slabs().bounds().begin() + 1, dem.slabs().bounds().end() - 1);
+  summary.set("slab_bounds", bounds);
+  summary.write();
+  if (!summary.rank())
+    std::printf("[dem] done: %.3e particle-steps/s over %lld steps, %.2f contacts per particle; %s/summary.json\n",
+                psps, static_cast<long long>(o.steps), c.particles ? 2.0 * c.contacts / c.particles : 0.0,
+                ctx.out_dir.c_str());
+}
+
+}  // namespace fedem

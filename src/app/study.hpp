@@ -1,0 +1,21 @@
+// The studies fedem runs (selected by -study). Each reads its own options (only printing their
+// help when ctx.help), runs, and writes <out_dir>/summary.json.
+#pragma once
+#include <mpi.h>
+
+#include <string>
+
+namespace fedem {
+
+struct StudyContext {
+  MPI_Comm comm;
+  std::string out_dir;
+  bool help = false;
+};
+
+void run_dem_study(const StudyContext &ctx);
+
+// Runs the program: app options, then the chosen study. Returns the exit code.
+int run_fedem(MPI_Comm comm);
+
+}  // namespace fedem

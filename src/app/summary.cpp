@@ -1,0 +1,54 @@
+#include "app/summary.hpp"
+
+#include <petscsys.h>
+#include <sys/resource.h>
+
+#include "mpi/error.hpp"
+
+namespace fedem {
+
+std::size_t peak_rss_bytes() {
+  struct rusage u;
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<std::size_t>(u.ru_maxrss) * 1024;  // Linux: kilobytes
+}
+
+RunSummary::RunSummary(MPI_Comm comm, std::string out_dir) : comm_(comm), dir_(std::move(out_dir)) {
+  MPI_Comm_rank(comm_, &rank_);
+  MPI_Comm_size(comm_, &size_);
+  start_ = MPI_Wtime();
+}
+
+void RunSummary::phase(const std::string &name, double seconds, bool engine) {
+  double mx = seconds;
+  MPI_Allreduce(&seconds, &mx, 1, MPI_DOUBLE, MPI_MAX, comm_);
+  (engine ? engine_ : phases_).set(name, mx);
+}
+
+void RunSummary::set_memory(std::size_t tracked_local, std::int64_t particles) {
+  double local[2] = {static_cast<double>(tracked_local), static_cast<double>(peak_rss_bytes())}, g[2];
+  MPI_Allreduce(local, g, 2, MPI_DOUBLE, MPI_SUM, comm_);
+  const double n = particles > 0 ? static_cast<double>(particles) : 1.0;
+  fields_.set("memory_tracked_bytes_per_particle", g[0] / n);
+  fields_.set("memory_peak_rss_bytes_per_particle", g[1] / n);
+  fields_.set("memory_peak_rss_bytes_total", g[1]);
+}
+
+void RunSummary::write() {
+  char *all = nullptr;
+  FEDEM_PETSC(PetscOptionsGetAll(nullptr, &all));
+  const std::string options = all ? all : "";
+  FEDEM_PETSC(PetscFree(all));
+  phase("total", MPI_Wtime() - start_);
+  if (rank_ != 0) return;
+  JsonObject root;
+  root.set("fedem_version", "0.1.0");
+  root.set("ranks", size_);
+  root.set("options", options);
+  root.set("wall_seconds", phases_);
+  root.set("stepping_split_seconds", engine_);
+  root.set("results", fields_);
+  write_file_atomic(dir_ + "/summary.json", root.str() + "\n");
+}
+
+}  // namespace fedem

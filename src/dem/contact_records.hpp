@@ -1,0 +1,41 @@
+// Contact history carried by particles across neighbour rebuilds and migration (LAMMPS'
+// fix_history idea): at a rebuild every owned particle gets a record of each of its contacts
+// that has a non-zero history, keyed by the partner's global id (walls: -(wall index + 1)). The
+// records travel with migrating particles and with ghost copies; the new neighbour list looks its
+// histories up by partner id, so a contact survives any rebuild, re-sort or change of owner.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "dem/contact_law.hpp"
+
+namespace fedem {
+
+struct ContactRecords {
+  std::vector<std::size_t> offset{0};  // records of particle i: [offset[i], offset[i+1])
+  std::vector<std::int64_t> partner;
+  std::vector<ContactHistory> hist;
+
+  std::size_t count(std::size_t i) const { return offset[i + 1] - offset[i]; }
+  void clear() {
+    offset.assign(1, 0);
+    partner.clear();
+    hist.clear();
+  }
+  // Appends a particle with no records / closes the record list of the last particle.
+  void close_particle() { offset.push_back(partner.size()); }
+  void add(std::int64_t p, const ContactHistory &h) {
+    partner.push_back(p);
+    hist.push_back(h);
+  }
+  // History of particle i's contact with `p`, or nullptr.
+  const ContactHistory *find(std::size_t i, std::int64_t p) const {
+    for (std::size_t k = offset[i]; k < offset[i + 1]; ++k)
+      if (partner[k] == p) return &hist[k];
+    return nullptr;
+  }
+};
+
+inline std::int64_t wall_partner_id(int wall) { return -static_cast<std::int64_t>(wall) - 1; }
+
+}  // namespace fedem

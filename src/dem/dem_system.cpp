@@ -1,0 +1,736 @@
+#include "dem/dem_system.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <sstream>
+
+#include "mpi/error.hpp"
+#include "mpi/reduce.hpp"
+
+namespace fedem {
+
+namespace {
+
+double bits_of(std::int64_t v) {
+  double d;
+  std::memcpy(&d, &v, sizeof d);
+  return d;
+}
+std::int64_t int_of(double d) {
+  std::int64_t v;
+  std::memcpy(&v, &d, sizeof v);
+  return v;
+}
+void put(std::vector<double> &out, Vec3 a) {
+  out.push_back(a.x);
+  out.push_back(a.y);
+  out.push_back(a.z);
+}
+Vec3 get3(const double *&in) {
+  Vec3 a{in[0], in[1], in[2]};
+  in += 3;
+  return a;
+}
+bool nonzero(const ContactHistory &h) {
+  return h.ft.x != 0 || h.ft.y != 0 || h.ft.z != 0 || h.roll.x != 0 || h.roll.y != 0 || h.roll.z != 0;
+}
+std::string vec_str(Vec3 a) {
+  std::ostringstream s;
+  s.precision(6);
+  s << "(" << a.x << ", " << a.y << ", " << a.z << ")";
+  return s.str();
+}
+
+}  // namespace
+
+DemSystem::DemSystem(MPI_Comm comm, const DemParams &p, MaterialTable particle_materials,
+                     std::vector<Material> wall_materials, std::vector<Wall> walls)
+    : comm_(comm), p_(p), mats_(std::move(particle_materials)),
+      wall_mats_(std::move(wall_materials)), walls_(std::move(walls)) {
+  MPI_Comm_rank(comm_, &rank_);
+  MPI_Comm_size(comm_, &nranks_);
+  const int nm = mats_.count();
+  wall_pair_.resize(walls_.size() * nm);
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    if (walls_[w].material < 0 || walls_[w].material >= static_cast<int>(wall_mats_.size()))
+      throw Error("wall " + walls_[w].name + " has no material " + std::to_string(walls_[w].material), true);
+    for (int m = 0; m < nm; ++m) {
+      // The particle is A, the wall B.
+      wall_pair_[w * nm + m] = mix(mats_[m], wall_mats_[walls_[w].material]);
+    }
+  }
+  wall_force_.assign(walls_.size(), Vec3{});
+}
+
+void DemSystem::set_mass(std::size_t i) {
+  const double m = sphere_mass(ps_.r[i], mats_[ps_.mat[i]].density);
+  ps_.inv_mass[i] = 1.0 / m;
+  ps_.inv_inertia[i] = 1.0 / (0.4 * m * ps_.r[i] * ps_.r[i]);
+}
+
+void DemSystem::pack_particle(std::size_t i, std::vector<double> &out, bool with_ref,
+                              bool with_wall_records) const {
+  out.push_back(bits_of(ps_.gid[i]));
+  out.push_back(ps_.mat[i]);
+  out.push_back(ps_.r[i]);
+  put(out, ps_.x[i]);
+  put(out, ps_.v[i]);
+  put(out, ps_.w[i]);
+  if (with_ref) {
+    put(out, ps_.x_ref[i]);
+    put(out, ps_.x_build[i]);
+  }
+  const std::size_t row = record_row_[i];
+  const std::size_t count_at = out.size();
+  out.push_back(0);
+  std::size_t n = 0;
+  for (std::size_t k = records_.offset[row]; k < records_.offset[row + 1]; ++k) {
+    if (!with_wall_records && records_.partner[k] < 0) continue;
+    out.push_back(bits_of(records_.partner[k]));
+    put(out, records_.hist[k].ft);
+    put(out, records_.hist[k].roll);
+    ++n;
+  }
+  out[count_at] = static_cast<double>(n);
+}
+
+void DemSystem::append_particle(const double *&in, bool with_ref) {
+  const std::size_t i = ps_.size();
+  ps_.resize(i + 1);
+  ps_.gid[i] = int_of(*in++);
+  ps_.mat[i] = static_cast<int>(*in++);
+  ps_.r[i] = *in++;
+  ps_.x[i] = get3(in);
+  ps_.v[i] = get3(in);
+  ps_.w[i] = get3(in);
+  if (with_ref) {
+    ps_.x_ref[i] = get3(in);
+    ps_.x_build[i] = get3(in);
+  } else {
+    ps_.x_ref[i] = ps_.x_build[i] = ps_.x[i];
+  }
+  ps_.f[i] = ps_.t[i] = Vec3{};
+  set_mass(i);
+  const auto n = static_cast<std::size_t>(*in++);
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::int64_t partner = int_of(*in++);
+    ContactHistory h;
+    h.ft = get3(in);
+    h.roll = get3(in);
+    records_.add(partner, h);
+  }
+  records_.close_particle();
+  record_row_.push_back(records_.offset.size() - 2);
+}
+
+double DemSystem::pwave_dt() const {
+  double local = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < ps_.n_owned; ++i) {
+    const Material &m = mats_[ps_.mat[i]];
+    local = std::min(local, ps_.r[i] * std::sqrt(m.density / m.young));
+  }
+  return p_.dt_safety * global_min(comm_, local);
+}
+
+void DemSystem::set_particles(const std::vector<ParticleInit> &mine) {
+  // Validate and gather the global facts the grid and the decomposition need.
+  std::string bad;
+  double rmax = 0, rsum = 0;
+  const Box &d = p_.domain;
+  for (const auto &q : mine) {
+    if (!bad.empty()) break;
+    if (!(q.r > 0) || !std::isfinite(q.r))
+      bad = "particle " + std::to_string(q.gid) + " has radius " + std::to_string(q.r) + " (must be > 0)";
+    else if (q.mat < 0 || q.mat >= mats_.count())
+      bad = "particle " + std::to_string(q.gid) + " has material " + std::to_string(q.mat) + " but only " +
+            std::to_string(mats_.count()) + " are defined (-dem_material_count)";
+    else if (!(q.x.x >= d.lo.x && q.x.x <= d.hi.x && q.x.y >= d.lo.y && q.x.y <= d.hi.y &&
+               q.x.z >= d.lo.z && q.x.z <= d.hi.z))
+      bad = "particle " + std::to_string(q.gid) + " at " + vec_str(q.x) + " is outside the box " +
+            vec_str(d.lo) + " - " + vec_str(d.hi) + " (-dem_box)";
+    rmax = std::max(rmax, q.r);
+    rsum += q.r;
+  }
+  check_collective(comm_, bad);
+  const std::int64_t n_total = global_sum(comm_, static_cast<std::int64_t>(mine.size()));
+  if (n_total == 0) throw Error("no particles to simulate (-dem_particles_file is empty?)", true);
+  rmax_ = global_max(comm_, rmax);
+  double rsum_g = 0;
+  MPI_Allreduce(&rsum, &rsum_g, 1, MPI_DOUBLE, MPI_SUM, comm_);
+  skin_ = p_.skin > 0 ? p_.skin : 0.2 * rsum_g / n_total;
+  ghost_width_ = 2.0 * rmax_ + skin_;
+  cell_ = ghost_width_;
+  nx_ = std::max(1, static_cast<int>(std::ceil((d.hi.x - d.lo.x) / cell_)));
+  ny_ = std::max(1, static_cast<int>(std::ceil((d.hi.y - d.lo.y) / cell_)));
+  nz_ = std::max(1, static_cast<int>(std::ceil((d.hi.z - d.lo.z) / cell_)));
+  slabs_ = std::make_unique<SlabDecomposition>(comm_, d.lo.x, d.hi.x, ghost_width_);
+
+  // Initial slabs: balanced by particle count.
+  const int nbins = std::max(64, 8 * nx_);
+  std::vector<std::int64_t> hist(nbins, 0);
+  const double bw = (d.hi.x - d.lo.x) / nbins;
+  for (const auto &q : mine)
+    hist[std::min(nbins - 1, std::max(0, static_cast<int>((q.x.x - d.lo.x) / bw)))] += 1;
+  slabs_->balance(hist);
+
+  // Send every particle to its owner (once, all-to-all of the initial data only).
+  std::vector<std::vector<double>> out(nranks_);
+  for (const auto &q : mine) {
+    auto &o = out[slabs_->owner(q.x.x)];
+    o.push_back(bits_of(q.gid));
+    o.push_back(q.mat);
+    o.push_back(q.r);
+    put(o, q.x);
+    put(o, q.v);
+    put(o, q.w);
+  }
+  std::vector<int> scount(nranks_), rcount(nranks_), sdisp(nranks_), rdisp(nranks_);
+  for (int k = 0; k < nranks_; ++k) scount[k] = static_cast<int>(out[k].size());
+  MPI_Alltoall(scount.data(), 1, MPI_INT, rcount.data(), 1, MPI_INT, comm_);
+  std::vector<double> sbuf, rbuf;
+  for (int k = 0; k < nranks_; ++k) {
+    sdisp[k] = static_cast<int>(sbuf.size());
+    sbuf.insert(sbuf.end(), out[k].begin(), out[k].end());
+  }
+  int rtotal = 0;
+  for (int k = 0; k < nranks_; ++k) {
+    rdisp[k] = rtotal;
+    rtotal += rcount[k];
+  }
+  rbuf.resize(rtotal);
+  MPI_Alltoallv(sbuf.data(), scount.data(), sdisp.data(), MPI_DOUBLE, rbuf.data(), rcount.data(),
+                rdisp.data(), MPI_DOUBLE, comm_);
+  ps_.resize(0);
+  records_.clear();
+  record_row_.clear();
+  constexpr int per = 12;
+  for (int k = 0; k < rtotal; k += per) {
+    const std::size_t i = ps_.size();
+    ps_.resize(i + 1);
+    const double *in = &rbuf[k];
+    ps_.gid[i] = int_of(in[0]);
+    ps_.mat[i] = static_cast<int>(in[1]);
+    ps_.r[i] = in[2];
+    in += 3;
+    ps_.x[i] = get3(in);
+    ps_.v[i] = get3(in);
+    ps_.w[i] = get3(in);
+    ps_.x_ref[i] = ps_.x_build[i] = ps_.x[i];
+    set_mass(i);
+    records_.close_particle();
+    record_row_.push_back(i);
+  }
+  ps_.n_owned = ps_.size();
+
+  dt_ = p_.dt > 0 ? p_.dt : pwave_dt();
+  nb_off_.assign(1, 0);
+  nb_j_.clear();
+  nb_hist_.clear();
+  wl_i_.clear();
+  wl_w_.clear();
+  wl_ft_.clear();
+  order_.clear();
+  rebuild();
+}
+
+void DemSystem::build_records() {
+  const std::size_t n_owned = ps_.n_owned;
+  std::vector<std::size_t> &cnt = records_.offset;
+  cnt.assign(n_owned + 1, 0);
+  const std::size_t npos = order_.size();
+  for (std::size_t p = 0; p < npos; ++p) {
+    const std::uint32_t i = order_[p];
+    for (std::uint32_t k = nb_off_[p]; k < nb_off_[p + 1]; ++k) {
+      if (!nonzero(nb_hist_[k])) continue;
+      const std::uint32_t j = nb_j_[k];
+      if (i < n_owned) ++cnt[i + 1];
+      if (j < n_owned) ++cnt[j + 1];
+    }
+  }
+  for (std::size_t m = 0; m < wl_i_.size(); ++m)
+    if (wl_ft_[m].x != 0 || wl_ft_[m].y != 0 || wl_ft_[m].z != 0) ++cnt[wl_i_[m] + 1];
+  for (std::size_t i = 0; i < n_owned; ++i) cnt[i + 1] += cnt[i];
+  records_.partner.resize(cnt[n_owned]);
+  records_.hist.resize(cnt[n_owned]);
+  std::vector<std::size_t> fill(cnt.begin(), cnt.end() - 1);
+  for (std::size_t p = 0; p < npos; ++p) {
+    const std::uint32_t i = order_[p];
+    for (std::uint32_t k = nb_off_[p]; k < nb_off_[p + 1]; ++k) {
+      if (!nonzero(nb_hist_[k])) continue;
+      const std::uint32_t j = nb_j_[k];
+      if (i < n_owned) {
+        records_.partner[fill[i]] = ps_.gid[j];
+        records_.hist[fill[i]++] = nb_hist_[k];
+      }
+      if (j < n_owned) {
+        records_.partner[fill[j]] = ps_.gid[i];
+        records_.hist[fill[j]++] = nb_hist_[k];
+      }
+    }
+  }
+  for (std::size_t m = 0; m < wl_i_.size(); ++m) {
+    if (!(wl_ft_[m].x != 0 || wl_ft_[m].y != 0 || wl_ft_[m].z != 0)) continue;
+    const std::uint32_t i = wl_i_[m];
+    records_.partner[fill[i]] = wall_partner_id(static_cast<int>(wl_w_[m]));
+    records_.hist[fill[i]++] = ContactHistory{wl_ft_[m], Vec3{}};
+  }
+  record_row_.resize(n_owned);
+  for (std::size_t i = 0; i < n_owned; ++i) record_row_[i] = i;
+}
+
+void DemSystem::check_domain() const {
+  const Box &d = p_.domain;
+  const double m = p_.domain_margin;
+  std::string bad;
+  for (std::size_t i = 0; i < ps_.n_owned && bad.empty(); ++i) {
+    const Vec3 x = ps_.x[i];
+    if (!std::isfinite(x.x) || !std::isfinite(x.y) || !std::isfinite(x.z))
+      bad = "particle " + std::to_string(ps_.gid[i]) + " has a non-finite position at step " +
+            std::to_string(step_) + ": the time step is too large for the contact stiffness (-dem_dt)";
+    else if (x.x < d.lo.x - m || x.x > d.hi.x + m || x.y < d.lo.y - m || x.y > d.hi.y + m ||
+             x.z < d.lo.z - m || x.z > d.hi.z + m)
+      bad = "particle " + std::to_string(ps_.gid[i]) + " left the domain at step " + std::to_string(step_) +
+            ": it is at " + vec_str(x) + ", the box is " + vec_str(d.lo) + " - " + vec_str(d.hi) +
+            " (add walls, enlarge -dem_box or -dem_box_margin, or reduce -dem_dt)";
+    else if (norm(x - ps_.x_build[i]) > slabs_->min_width())
+      bad = "particle " + std::to_string(ps_.gid[i]) + " moved " + std::to_string(norm(x - ps_.x_build[i])) +
+            " m since the last neighbour rebuild, more than a slab (" + std::to_string(slabs_->min_width()) +
+            " m): the time step is too large (-dem_dt)";
+  }
+  check_collective(comm_, bad);
+}
+
+void DemSystem::migrate() {
+  for (int pass = 0; pass <= nranks_; ++pass) {
+    buf_.send[0].clear();
+    buf_.send[1].clear();
+    ContactRecords kept;
+    kept.offset.reserve(ps_.n_owned + 1);
+    std::size_t k = 0;
+    std::int64_t sent = 0;
+    for (std::size_t i = 0; i < ps_.n_owned; ++i) {
+      const int o = slabs_->owner(ps_.x[i].x);
+      if (o == rank_) {
+        if (k != i) ps_.copy(i, k);
+        const std::size_t row = record_row_[i];
+        for (std::size_t q = records_.offset[row]; q < records_.offset[row + 1]; ++q)
+          kept.add(records_.partner[q], records_.hist[q]);
+        kept.close_particle();
+        ++k;
+      } else {
+        pack_particle(i, buf_.send[o < rank_ ? 0 : 1], true, true);
+        ++sent;
+      }
+    }
+    if (global_sum(comm_, sent) == 0) break;
+    if (pass == nranks_) throw Error("particle migration did not settle (internal error)", true);
+    ps_.resize(k);
+    ps_.n_owned = k;
+    records_ = std::move(kept);
+    record_row_.resize(k);
+    for (std::size_t i = 0; i < k; ++i) record_row_[i] = i;
+    exchange_with_neighbors(comm_, slabs_->left(), slabs_->right(), buf_, false);
+    for (int s = 0; s < 2; ++s) {
+      const double *in = buf_.recv[s].data(), *end = in + buf_.recv[s].size();
+      while (in < end) append_particle(in, true);
+    }
+    ps_.n_owned = ps_.size();
+  }
+}
+
+void DemSystem::balance() {
+  const Box &d = p_.domain;
+  const int nbins = std::max(64, 8 * nx_);
+  const double bw = (d.hi.x - d.lo.x) / nbins;
+  std::vector<std::int64_t> hist(nbins, 0);
+  std::vector<std::int64_t> work(ps_.size(), 1);
+  // Work of a particle: 1 + its neighbour-list entries (the force loop's cost).
+  for (std::size_t p = 0; p < order_.size(); ++p)
+    for (std::uint32_t k = nb_off_[p]; k < nb_off_[p + 1]; ++k) {
+      ++work[order_[p]];
+      ++work[nb_j_[k]];
+    }
+  for (std::size_t i = 0; i < ps_.n_owned; ++i) {
+    const int b = std::min(nbins - 1, std::max(0, static_cast<int>((ps_.x[i].x - d.lo.x) / bw)));
+    hist[b] += work[i];
+  }
+  const double imb = slabs_->imbalance(hist);
+  max_imbalance_ = std::max(max_imbalance_, imb);
+  if (imb > p_.balance_tolerance) slabs_->balance(hist);
+}
+
+void DemSystem::exchange_ghosts() {
+  const double lo = slabs_->lo(), hi = slabs_->hi();
+  for (int s = 0; s < 2; ++s) {
+    ghost_send_[s].clear();
+    buf_.send[s].clear();
+  }
+  const bool has[2] = {slabs_->left() != MPI_PROC_NULL, slabs_->right() != MPI_PROC_NULL};
+  for (std::size_t i = 0; i < ps_.n_owned; ++i) {
+    const double x = ps_.x[i].x;
+    if (has[0] && x < lo + ghost_width_) ghost_send_[0].push_back(static_cast<std::uint32_t>(i));
+    if (has[1] && x >= hi - ghost_width_) ghost_send_[1].push_back(static_cast<std::uint32_t>(i));
+  }
+  for (int s = 0; s < 2; ++s)
+    for (auto i : ghost_send_[s]) pack_particle(i, buf_.send[s], false, false);
+  exchange_with_neighbors(comm_, slabs_->left(), slabs_->right(), buf_, false);
+  for (int s = 0; s < 2; ++s) {
+    const std::size_t before = ps_.size();
+    const double *in = buf_.recv[s].data(), *end = in + buf_.recv[s].size();
+    while (in < end) append_particle(in, false);
+    ghost_recv_count_[s] = ps_.size() - before;
+  }
+}
+
+std::int64_t DemSystem::cell_key(Vec3 x, int &ix, int &iy, int &iz) const {
+  const Box &d = p_.domain;
+  // Clamping per axis keeps the stencil exact: two points closer than a cell along an axis never
+  // end up more than one cell apart after clamping.
+  ix = std::min(nx_ - 1, std::max(0, static_cast<int>(std::floor((x.x - d.lo.x) / cell_))));
+  iy = std::min(ny_ - 1, std::max(0, static_cast<int>(std::floor((x.y - d.lo.y) / cell_))));
+  iz = std::min(nz_ - 1, std::max(0, static_cast<int>(std::floor((x.z - d.lo.z) / cell_))));
+  return (static_cast<std::int64_t>(ix) * ny_ + iy) * nz_ + iz;
+}
+
+void DemSystem::sort_and_build_lists() {
+  const std::size_t n = ps_.size(), n_owned = ps_.n_owned;
+  // 1. Bin everything held here into the local part of the global grid.
+  int ixmin = nx_, ixmax = -1;
+  std::vector<int> ixs(n);
+  cell_of_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    int ix, iy, iz;
+    cell_key(ps_.x[i], ix, iy, iz);
+    ixs[i] = ix;
+    ixmin = std::min(ixmin, ix);
+    ixmax = std::max(ixmax, ix);
+    cell_of_[i] = static_cast<std::uint32_t>(iy * nz_ + iz);
+  }
+  if (n == 0) ixmin = ixmax = 0;
+  ix0_ = ixmin;
+  nxl_ = ixmax - ixmin + 1;
+  const std::size_t ncell = static_cast<std::size_t>(nxl_) * ny_ * nz_;
+  for (std::size_t i = 0; i < n; ++i)
+    cell_of_[i] += static_cast<std::uint32_t>(static_cast<std::size_t>(ixs[i] - ix0_) * ny_ * nz_);
+  cell_start_.assign(ncell + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) ++cell_start_[cell_of_[i] + 1];
+  for (std::size_t c = 0; c < ncell; ++c) cell_start_[c + 1] += cell_start_[c];
+  order_.resize(n);
+  {
+    std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+    for (std::size_t i = 0; i < n; ++i) order_[fill[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
+  }
+  // 2. Canonical order inside a cell: by global id (insertion sort: a cell holds a few particles).
+  for (std::size_t c = 0; c < ncell; ++c) {
+    for (std::uint32_t a = cell_start_[c] + 1; a < cell_start_[c + 1]; ++a) {
+      const std::uint32_t v = order_[a];
+      const std::int64_t g = ps_.gid[v];
+      std::uint32_t b = a;
+      while (b > cell_start_[c] && ps_.gid[order_[b - 1]] > g) {
+        order_[b] = order_[b - 1];
+        --b;
+      }
+      order_[b] = v;
+    }
+  }
+  // 3. Store the owned particles in canonical order (neighbours near in memory).
+  std::vector<std::size_t> perm;
+  perm.reserve(n_owned);
+  for (auto i : order_)
+    if (i < n_owned) perm.push_back(i);
+  std::vector<std::uint32_t> new_of(n);
+  for (std::size_t k = 0; k < n_owned; ++k) new_of[perm[k]] = static_cast<std::uint32_t>(k);
+  for (std::size_t i = n_owned; i < n; ++i) new_of[i] = static_cast<std::uint32_t>(i);
+  ps_.permute(perm, scratch_);
+  std::vector<std::size_t> old_row(record_row_);
+  for (std::size_t k = 0; k < n_owned; ++k) record_row_[k] = old_row[perm[k]];
+  {
+    std::vector<std::uint32_t> c2(n);
+    for (std::size_t i = 0; i < n; ++i) c2[new_of[i]] = cell_of_[i];
+    cell_of_.swap(c2);
+  }
+  for (auto &i : order_) i = new_of[i];
+  for (int s = 0; s < 2; ++s)
+    for (auto &i : ghost_send_[s]) i = new_of[i];
+
+  // 4. Half list over the forward stencil, histories looked up by partner id.
+  const double skin = skin_;
+  nb_off_.assign(n + 1, 0);
+  nb_j_.clear();
+  nb_hist_.clear();
+  const int nyz = ny_ * nz_;
+  for (std::size_t p = 0; p < n; ++p) {
+    const std::uint32_t i = order_[p];
+    const std::uint32_t c = cell_of_[i];
+    const int cx = static_cast<int>(c / nyz), cy = static_cast<int>((c / nz_) % ny_),
+              cz = static_cast<int>(c % nz_);
+    const Vec3 xi = ps_.x[i];
+    const double ri = ps_.r[i];
+    const bool i_ghost = i >= n_owned;
+    const std::int64_t gi = ps_.gid[i];
+    const std::size_t row = record_row_[i];
+    auto consider = [&](std::uint32_t q_begin, std::uint32_t q_end) {
+      for (std::uint32_t q = q_begin; q < q_end; ++q) {
+        const std::uint32_t j = order_[q];
+        if (i_ghost && j >= n_owned) continue;
+        const double cut = ri + ps_.r[j] + skin;
+        if (norm2(ps_.x[j] - xi) >= cut * cut) continue;
+        nb_j_.push_back(j);
+        const ContactHistory *h = records_.find(row, ps_.gid[j]);
+        nb_hist_.push_back(h ? *h : ContactHistory{});
+      }
+    };
+    consider(static_cast<std::uint32_t>(p + 1), cell_start_[c + 1]);
+    for (int dx = 0; dx <= 1; ++dx)
+      for (int dy = (dx ? -1 : 0); dy <= 1; ++dy)
+        for (int dz = (dx || dy ? -1 : 1); dz <= 1; ++dz) {
+          const int x2 = cx + dx, y2 = cy + dy, z2 = cz + dz;
+          if (x2 >= nxl_ || y2 < 0 || y2 >= ny_ || z2 < 0 || z2 >= nz_) continue;
+          const std::size_t c2 = (static_cast<std::size_t>(x2) * ny_ + y2) * nz_ + z2;
+          consider(cell_start_[c2], cell_start_[c2 + 1]);
+        }
+    (void)gi;
+    nb_off_[p + 1] = static_cast<std::uint32_t>(nb_j_.size());
+  }
+
+  // 5. Wall candidates of the owned particles.
+  wl_i_.clear();
+  wl_w_.clear();
+  wl_ft_.clear();
+  for (std::size_t i = 0; i < n_owned; ++i) {
+    for (std::size_t w = 0; w < walls_.size(); ++w) {
+      const double gap = dot(ps_.x[i] - walls_[w].point, walls_[w].normal);
+      if (gap >= ps_.r[i] + skin) continue;
+      wl_i_.push_back(static_cast<std::uint32_t>(i));
+      wl_w_.push_back(static_cast<std::uint32_t>(w));
+      const ContactHistory *h = records_.find(record_row_[i], wall_partner_id(static_cast<int>(w)));
+      wl_ft_.push_back(h ? h->ft : Vec3{});
+    }
+  }
+  for (std::size_t i = 0; i < n_owned; ++i) ps_.x_build[i] = ps_.x[i];
+}
+
+void DemSystem::rebuild() {
+  {
+    PhaseScope s(t_migrate_);
+    build_records();
+    if (p_.balance_every > 0 && nranks_ > 1 && rebuilds_ > 0 && rebuilds_ % p_.balance_every == 0)
+      balance();
+    ps_.resize(ps_.n_owned);  // drop the ghosts
+    check_domain();
+    migrate();
+  }
+  {
+    PhaseScope s(t_ghost_);
+    exchange_ghosts();
+  }
+  {
+    PhaseScope s(t_neigh_);
+    sort_and_build_lists();
+  }
+  ++rebuilds_;
+  need_rebuild_ = false;
+}
+
+void DemSystem::refresh_ghosts() {
+  PhaseScope s(t_ghost_);
+  for (int side = 0; side < 2; ++side) {
+    auto &out = buf_.send[side];
+    out.resize(9 * ghost_send_[side].size());
+    double *o = out.data();
+    for (auto i : ghost_send_[side]) {
+      const Vec3 &x = ps_.x[i], &v = ps_.v[i], &w = ps_.w[i];
+      o[0] = x.x, o[1] = x.y, o[2] = x.z, o[3] = v.x, o[4] = v.y, o[5] = v.z;
+      o[6] = w.x, o[7] = w.y, o[8] = w.z;
+      o += 9;
+    }
+    buf_.recv[side].resize(9 * ghost_recv_count_[side]);
+  }
+  exchange_with_neighbors(comm_, slabs_->left(), slabs_->right(), buf_, true);
+  std::size_t g = ps_.n_owned;
+  for (int side = 0; side < 2; ++side) {
+    const double *in = buf_.recv[side].data();
+    for (std::size_t k = 0; k < ghost_recv_count_[side]; ++k, ++g, in += 9) {
+      ps_.x[g] = Vec3{in[0], in[1], in[2]};
+      ps_.v[g] = Vec3{in[3], in[4], in[5]};
+      ps_.w[g] = Vec3{in[6], in[7], in[8]};
+    }
+  }
+}
+
+void DemSystem::compute_forces() {
+  PhaseScope s(t_force_);
+  const std::size_t n = ps_.size(), n_owned = ps_.n_owned;
+  std::fill(ps_.f.begin(), ps_.f.end(), Vec3{});
+  std::fill(ps_.t.begin(), ps_.t.end(), Vec3{});
+  const double dt = dt_;
+  const bool rolling = p_.rolling;
+  const std::int64_t *gid = ps_.gid.data();
+  const int *mat = ps_.mat.data();
+  const double *rad = ps_.r.data();
+  const Vec3 *x = ps_.x.data(), *v = ps_.v.data(), *w = ps_.w.data();
+  Vec3 *f = ps_.f.data(), *t = ps_.t.data();
+  double sum_fn = 0;
+  std::int64_t ncontact = 0;
+  PairForce out;
+  for (std::size_t p = 0; p < n; ++p) {
+    const std::uint32_t i = order_[p];
+    for (std::uint32_t k = nb_off_[p]; k < nb_off_[p + 1]; ++k) {
+      std::uint32_t a = i, b = nb_j_[k];
+      if (gid[a] > gid[b]) std::swap(a, b);
+      if (!sphere_sphere(mats_.pair(mat[a], mat[b]), x[a], x[b], v[a], v[b], w[a], w[b], rad[a],
+                         rad[b], dt, rolling, nb_hist_[k], out))
+        continue;
+      f[b] += out.force_on_b;
+      f[a] -= out.force_on_b;
+      t[a] += out.torque_on_a;
+      t[b] += out.torque_on_b;
+      if (a < n_owned) {
+        sum_fn += out.fn;
+        ++ncontact;
+      }
+    }
+  }
+  std::fill(wall_force_.begin(), wall_force_.end(), Vec3{});
+  std::int64_t nwall = 0;
+  const int nm = mats_.count();
+  WallForce wf;
+  for (std::size_t m = 0; m < wl_i_.size(); ++m) {
+    const std::uint32_t i = wl_i_[m], wi = wl_w_[m];
+    if (!sphere_wall(wall_pair_[wi * nm + mat[i]], walls_[wi], x[i], v[i], w[i], rad[i], dt, wl_ft_[m], wf))
+      continue;
+    f[i] += wf.force;
+    t[i] += wf.torque;
+    wall_force_[wi] -= wf.force;
+    sum_fn += wf.fn;
+    ++nwall;
+  }
+  sum_fn_ = sum_fn;
+  n_contacts_ = ncontact;
+  n_wall_contacts_ = nwall;
+}
+
+void DemSystem::integrate() {
+  PhaseScope s(t_integ_);
+  const double dt = dt_, lambda = p_.damping;
+  const Vec3 g = p_.gravity;
+  double max_d2 = 0;
+  // Cundall local damping: each component of the net force (torque) is scaled by
+  // 1 - lambda*sign(F_k v_k), v the stored mid-step velocity (spin).
+  auto damp = [lambda](double a, double v) {
+    return (a * v > 0) ? a * (1.0 - lambda) : (a * v < 0 ? a * (1.0 + lambda) : a);
+  };
+  for (std::size_t i = 0; i < ps_.n_owned; ++i) {
+    const double im = ps_.inv_mass[i], ii = ps_.inv_inertia[i];
+    Vec3 &v = ps_.v[i], &w = ps_.w[i], &x = ps_.x[i];
+    const Vec3 a = im * ps_.f[i] + g;
+    v.x += dt * damp(a.x, v.x);
+    v.y += dt * damp(a.y, v.y);
+    v.z += dt * damp(a.z, v.z);
+    x += dt * v;
+    const Vec3 al = ii * ps_.t[i];
+    w.x += dt * damp(al.x, w.x);
+    w.y += dt * damp(al.y, w.y);
+    w.z += dt * damp(al.z, w.z);
+    max_d2 = std::max(max_d2, norm2(x - ps_.x_build[i]));
+  }
+  need_rebuild_ = global_max(comm_, max_d2) > 0.25 * skin_ * skin_;
+}
+
+void DemSystem::step() {
+  if (need_rebuild_)
+    rebuild();
+  else
+    refresh_ghosts();
+  compute_forces();
+  integrate();
+  ++step_;
+  time_ += dt_;
+}
+
+DemCounts DemSystem::counts() const {
+  std::int64_t local[4] = {static_cast<std::int64_t>(ps_.n_owned), n_contacts_, n_wall_contacts_, 0};
+  for (std::size_t p = 0; p < order_.size(); ++p) {
+    const std::uint32_t i = order_[p];
+    for (std::uint32_t k = nb_off_[p]; k < nb_off_[p + 1]; ++k) {
+      const std::uint32_t j = nb_j_[k];
+      if ((ps_.gid[i] < ps_.gid[j] ? i : j) < ps_.n_owned) ++local[3];
+    }
+  }
+  std::int64_t g[4];
+  MPI_Allreduce(local, g, 4, MPI_INT64_T, MPI_SUM, comm_);
+  return {g[0], g[1], g[2], g[3]};
+}
+
+Vec3 DemSystem::total_momentum() const {
+  double local[3] = {0, 0, 0}, g[3];
+  for (std::size_t i = 0; i < ps_.n_owned; ++i) {
+    const double m = 1.0 / ps_.inv_mass[i];
+    local[0] += m * ps_.v[i].x;
+    local[1] += m * ps_.v[i].y;
+    local[2] += m * ps_.v[i].z;
+  }
+  MPI_Allreduce(local, g, 3, MPI_DOUBLE, MPI_SUM, comm_);
+  return {g[0], g[1], g[2]};
+}
+
+double DemSystem::kinetic_energy() const {
+  double local = 0, g = 0;
+  for (std::size_t i = 0; i < ps_.n_owned; ++i)
+    local += 0.5 * norm2(ps_.v[i]) / ps_.inv_mass[i] + 0.5 * norm2(ps_.w[i]) / ps_.inv_inertia[i];
+  MPI_Allreduce(&local, &g, 1, MPI_DOUBLE, MPI_SUM, comm_);
+  return g;
+}
+
+double DemSystem::unbalanced_force_ratio() const {
+  double local[3] = {0, sum_fn_, static_cast<double>(n_contacts_ + n_wall_contacts_)}, g[3];
+  for (std::size_t i = 0; i < ps_.n_owned; ++i)
+    local[0] += norm(ps_.f[i] + (1.0 / ps_.inv_mass[i]) * p_.gravity);
+  MPI_Allreduce(local, g, 3, MPI_DOUBLE, MPI_SUM, comm_);
+  const double n = static_cast<double>(global_sum(comm_, static_cast<std::int64_t>(ps_.n_owned)));
+  if (g[2] == 0 || g[1] == 0) return std::numeric_limits<double>::infinity();
+  return (g[0] / n) / (g[1] / g[2]);
+}
+
+Vec3 DemSystem::wall_force(int k) const {
+  double local[3] = {wall_force_[k].x, wall_force_[k].y, wall_force_[k].z}, g[3];
+  MPI_Allreduce(local, g, 3, MPI_DOUBLE, MPI_SUM, comm_);
+  return {g[0], g[1], g[2]};
+}
+
+std::vector<DemSystem::ContactView> DemSystem::contacts() const {
+  std::vector<ContactView> out;
+  for (std::size_t p = 0; p < order_.size(); ++p) {
+    for (std::uint32_t k = nb_off_[p]; k < nb_off_[p + 1]; ++k) {
+      std::uint32_t a = order_[p], b = nb_j_[k];
+      if (ps_.gid[a] > ps_.gid[b]) std::swap(a, b);
+      if (a >= ps_.n_owned) continue;
+      const Vec3 d = ps_.x[b] - ps_.x[a];
+      const double dist = norm(d), dn = ps_.r[a] + ps_.r[b] - dist;
+      if (dn <= 0) continue;
+      const PairMaterial &m = mats_.pair(ps_.mat[a], ps_.mat[b]);
+      const double kn = normal_stiffness(m.young_a, ps_.r[a], m.young_b, ps_.r[b]);
+      out.push_back({ps_.gid[a], ps_.gid[b], d, kn * dn, nb_hist_[k].ft});
+    }
+  }
+  return out;
+}
+
+std::size_t DemSystem::memory_bytes() const {
+  auto cap = [](const auto &v) { return v.capacity() * sizeof(v[0]); };
+  std::size_t b = cap(ps_.gid) + cap(ps_.mat) + cap(ps_.r) + cap(ps_.inv_mass) + cap(ps_.inv_inertia) +
+                  cap(ps_.x) + cap(ps_.v) + cap(ps_.w) + cap(ps_.f) + cap(ps_.t) + cap(ps_.x_ref) +
+                  cap(ps_.x_build);
+  b += cap(scratch_.gid) + cap(scratch_.mat) + cap(scratch_.r) + cap(scratch_.inv_mass) +
+       cap(scratch_.inv_inertia) + cap(scratch_.x) + cap(scratch_.v) + cap(scratch_.w) + cap(scratch_.f) +
+       cap(scratch_.t) + cap(scratch_.x_ref) + cap(scratch_.x_build);
+  b += cap(records_.offset) + cap(records_.partner) + cap(records_.hist) + cap(record_row_);
+  b += cap(cell_start_) + cap(cell_of_) + cap(order_) + cap(nb_off_) + cap(nb_j_) + cap(nb_hist_);
+  b += cap(wl_i_) + cap(wl_w_) + cap(wl_ft_) + cap(buf_.send[0]) + cap(buf_.send[1]) + cap(buf_.recv[0]) +
+       cap(buf_.recv[1]);
+  return b;
+}
+
+}  // namespace fedem

@@ -1,0 +1,184 @@
+// The distributed DEM engine: particles in x-slabs with ghost layers, a cell-grid Verlet list,
+// contact forces (Eq. 4-10), walls, gravity, Cundall local damping, leapfrog integration.
+//
+// One step (design.md "One cycle", DEM part):
+//   1. if any particle moved more than skin/2 since the last rebuild (a global decision):
+//      migrate, rebalance the slabs now and then, exchange ghosts, rebuild the neighbour lists;
+//      otherwise refresh the ghosts' positions and velocities;
+//   2. pair and wall forces; 3. integrate the owned particles.
+//
+// Rank-count independence (bitwise): every pair is evaluated with A = the lower global id, and the
+// pairs are visited in a canonical order, (global cell index, global id) of the first particle
+// and then the fixed cell stencil, which is the same on every rank. A particle's force is therefore
+// summed over the same partners in the same order at any np, and ghosts carry the owner's bits.
+#pragma once
+#include <mpi.h>
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "dem/contact_records.hpp"
+#include "dem/material.hpp"
+#include "dem/particle_store.hpp"
+#include "dem/wall.hpp"
+#include "mpi/neighbor_exchange.hpp"
+#include "mpi/phase_timer.hpp"
+#include "mpi/slab_decomposition.hpp"
+
+namespace fedem {
+
+struct Box {
+  Vec3 lo, hi;
+};
+
+struct DemParams {
+  double dt = 0.0;           // s; 0: P-wave estimate dt_safety * min r sqrt(rho/E)
+  double dt_safety = 0.3;    // of the P-wave estimate
+  double damping = 0.2;      // Cundall local damping lambda
+  Vec3 gravity{0.0, 0.0, -9.81};
+  double skin = 0.0;         // Verlet skin, m; 0: 0.2 * mean radius
+  bool rolling = true;       // rolling resistance (Eq. 8-10) between particles
+  int balance_every = 20;    // rebuilds between load-balance checks; 0: never
+  double balance_tolerance = 1.05;  // rebalance when max/mean slab work exceeds this
+  Box domain;                // particles must stay inside (walls bound it)
+  double domain_margin = 0.0;  // m a particle may leave the domain by before it is an error
+};
+
+struct ParticleInit {
+  std::int64_t gid = 0;
+  int mat = 0;
+  double r = 0;
+  Vec3 x, v, w;
+};
+
+struct DemCounts {
+  std::int64_t particles = 0;
+  std::int64_t contacts = 0;       // particle-particle contacts (each once)
+  std::int64_t wall_contacts = 0;
+  std::int64_t list_pairs = 0;     // neighbour-list pairs (each once)
+};
+
+class DemSystem {
+public:
+  DemSystem(MPI_Comm comm, const DemParams &p, MaterialTable particle_materials,
+            std::vector<Material> wall_materials, std::vector<Wall> walls);
+
+  // Collective: every rank gives any subset of the particles (for example rank 0 all of them);
+  // they are sent to their owners, the slabs are balanced and the first neighbour list built.
+  void set_particles(const std::vector<ParticleInit> &mine);
+
+  void step();
+  void run(std::int64_t nsteps) {
+    for (std::int64_t k = 0; k < nsteps; ++k) step();
+  }
+
+  double dt() const { return dt_; }
+  std::int64_t step_count() const { return step_; }
+  double time() const { return time_; }
+  const DemParams &params() const { return p_; }
+  double skin() const { return skin_; }
+  double ghost_width() const { return ghost_width_; }
+  MPI_Comm comm() const { return comm_; }
+  const ParticleStore &particles() const { return ps_; }
+  ParticleStore &particles() { return ps_; }
+  const SlabDecomposition &slabs() const { return *slabs_; }
+  const std::vector<Wall> &walls() const { return walls_; }
+  std::vector<Wall> &walls() { return walls_; }
+  const MaterialTable &materials() const { return mats_; }
+
+  // Collective measurements.
+  DemCounts counts() const;
+  Vec3 total_momentum() const;
+  double kinetic_energy() const;  // translational + rotational, J
+  // Mean |net force| over particles / mean normal contact force (YADE's unbalanced-force idea).
+  double unbalanced_force_ratio() const;
+  // Total force exerted by the particles on wall k during the last step, N.
+  Vec3 wall_force(int k) const;
+  std::int64_t rebuild_count() const { return rebuilds_; }
+  double max_imbalance_seen() const { return max_imbalance_; }
+
+  // Owned particles' contacts for output: pairs with the lower-id particle owned here (each pair
+  // once over all ranks).
+  struct ContactView {
+    std::int64_t id_a, id_b;
+    Vec3 branch;  // xB - xA, m
+    double fn;    // N
+    Vec3 ft;      // tangential force on B, N
+  };
+  std::vector<ContactView> contacts() const;
+
+  const std::vector<PhaseTimer *> &timers() const { return timer_list_; }
+  std::size_t memory_bytes() const;  // this rank's particle, list and history arrays
+
+  // The P-wave estimate of model.md for the particles held now (collective).
+  double pwave_dt() const;
+
+private:
+  void rebuild();
+  void build_records();
+  void migrate();
+  void balance();
+  void exchange_ghosts();
+  void sort_and_build_lists();
+  void refresh_ghosts();
+  void compute_forces();
+  void integrate();
+  void check_domain() const;
+  void append_particle(const double *&in, bool with_ref);
+  void pack_particle(std::size_t i, std::vector<double> &out, bool with_ref,
+                     bool with_wall_records) const;
+  void set_mass(std::size_t i);
+  std::int64_t cell_key(Vec3 x, int &ix, int &iy, int &iz) const;
+
+  MPI_Comm comm_;
+  int rank_ = 0, nranks_ = 1;
+  DemParams p_;
+  MaterialTable mats_;
+  std::vector<Material> wall_mats_;
+  std::vector<Wall> walls_;
+  std::vector<PairMaterial> wall_pair_;  // [wall * nmat + particle material]
+  ParticleStore ps_, scratch_;
+  ContactRecords records_;
+  std::vector<std::size_t> record_row_;  // storage index -> row in records_ (after re-sorting)
+  std::unique_ptr<SlabDecomposition> slabs_;
+
+  double dt_ = 0, time_ = 0, skin_ = 0, ghost_width_ = 0, rmax_ = 0;
+  std::int64_t step_ = 0, rebuilds_ = 0;
+  bool need_rebuild_ = true;
+  double max_imbalance_ = 1.0;
+
+  // Global cell grid (same origin and size on every rank; local x range only).
+  double cell_ = 0;
+  int nx_ = 1, ny_ = 1, nz_ = 1, ix0_ = 0, nxl_ = 1;
+  std::vector<std::uint32_t> cell_start_, cell_of_, order_;
+
+  // Half neighbour list in canonical order: pairs of position p are [nb_off_[p], nb_off_[p+1]).
+  std::vector<std::uint32_t> nb_off_, nb_j_;
+  std::vector<ContactHistory> nb_hist_;
+  // Wall candidates: (owned particle, wall), in particle then wall order.
+  std::vector<std::uint32_t> wl_i_, wl_w_;
+  std::vector<Vec3> wl_ft_;
+
+  // Ghost plan: owned indices sent to the left / right neighbour every step.
+  std::vector<std::uint32_t> ghost_send_[2];
+  std::size_t ghost_recv_count_[2] = {0, 0};
+  NeighborBuffers buf_;
+
+  // Per-step sums for measurements (this rank's share).
+  double sum_fn_ = 0;
+  std::int64_t n_contacts_ = 0, n_wall_contacts_ = 0;
+  std::vector<Vec3> wall_force_;
+
+  PhaseTimer t_neigh_{"DEM neighbour"}, t_force_{"DEM forces"}, t_integ_{"DEM integrate"},
+      t_migrate_{"DEM migrate"}, t_ghost_{"DEM ghosts"};
+  std::vector<PhaseTimer *> timer_list_{&t_neigh_, &t_force_, &t_integ_, &t_migrate_, &t_ghost_};
+};
+
+// Mass and moment of inertia of a sphere (0.4 m r^2).
+inline double sphere_mass(double r, double density) {
+  return density * (4.0 / 3.0) * 3.14159265358979323846 * r * r * r;
+}
+
+}  // namespace fedem

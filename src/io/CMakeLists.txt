@@ -1,0 +1,1 @@
+target_sources(libfedem PRIVATE json.cpp hdf5_file.cpp)

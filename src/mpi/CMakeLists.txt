@@ -1,0 +1,1 @@
+target_sources(libfedem PRIVATE error.cpp reduce.cpp slab_decomposition.cpp neighbor_exchange.cpp phase_timer.cpp options.cpp)

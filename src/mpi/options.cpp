@@ -1,0 +1,160 @@
+#include "mpi/options.hpp"
+
+#include <algorithm>
+#include <set>
+
+#include "mpi/error.hpp"
+
+namespace fedem {
+
+namespace {
+std::set<std::string> &registry() {
+  static std::set<std::string> names;
+  return names;
+}
+std::size_t edit_distance(const std::string &a, const std::string &b) {
+  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j)
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] != b[j - 1])});
+    prev.swap(cur);
+  }
+  return prev[b.size()];
+}
+}  // namespace
+
+void register_option(const std::string &name) { registry().insert(name); }
+
+std::string closest_option(const std::string &name) {
+  std::string best;
+  std::size_t best_d = 4;
+  for (const auto &k : registry()) {
+    const std::size_t d = edit_distance(name, k);
+    if (d < best_d) {
+      best_d = d;
+      best = k;
+    }
+  }
+  return best;
+}
+
+void OptionErrors::throw_if_any() const {
+  if (!first_.empty()) throw Error(first_, true);
+}
+
+PetscErrorCode opt_real(PetscOptionItems *PetscOptionsObject, const char *name, const char *help, double *value,
+                        PetscBool *set) {
+  PetscFunctionBeginUser;
+  register_option(name);
+  PetscReal v = *value;
+  PetscCall(PetscOptionsReal(name, help, "", v, &v, set));
+  *value = v;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode opt_int(PetscOptionItems *PetscOptionsObject, const char *name, const char *help, long long *value,
+                       PetscBool *set) {
+  PetscFunctionBeginUser;
+  register_option(name);
+  // Read as a real so that 64-bit counts and "2e6" both work; integers are checked.
+  PetscReal v = static_cast<PetscReal>(*value);
+  PetscBool s = PETSC_FALSE;
+  PetscCall(PetscOptionsReal(name, help, "", v, &v, &s));
+  if (s && v != static_cast<PetscReal>(static_cast<long long>(v)))
+    SETERRQ(PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "option %s needs a whole number, got %g", name, (double)v);
+  *value = static_cast<long long>(v);
+  if (set) *set = s;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode opt_bool(PetscOptionItems *PetscOptionsObject, const char *name, const char *help, bool *value,
+                        PetscBool *set) {
+  PetscFunctionBeginUser;
+  register_option(name);
+  PetscBool v = *value ? PETSC_TRUE : PETSC_FALSE;
+  PetscCall(PetscOptionsBool(name, help, "", v, &v, set));
+  *value = v == PETSC_TRUE;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode opt_string(PetscOptionItems *PetscOptionsObject, const char *name, const char *help,
+                          std::string *value, PetscBool *set) {
+  PetscFunctionBeginUser;
+  register_option(name);
+  char buf[PETSC_MAX_PATH_LEN];
+  PetscCall(PetscStrncpy(buf, value->c_str(), sizeof buf));
+  PetscCall(PetscOptionsString(name, help, "", buf, buf, sizeof buf, set));
+  *value = buf;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode opt_reals(PetscOptionItems *PetscOptionsObject, const char *name, const char *help,
+                         std::vector<double> *value, PetscBool *set) {
+  PetscFunctionBeginUser;
+  register_option(name);
+  PetscReal buf[64];
+  PetscInt n = 64;
+  PetscBool s = PETSC_FALSE;
+  for (std::size_t k = 0; k < value->size() && k < 64; ++k) buf[k] = (*value)[k];
+  PetscCall(PetscOptionsRealArray(name, help, "", buf, &n, &s));
+  if (s) value->assign(buf, buf + n);
+  if (set) *set = s;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode opt_strings(PetscOptionItems *PetscOptionsObject, const char *name, const char *help,
+                           std::vector<std::string> *value, PetscBool *set) {
+  PetscFunctionBeginUser;
+  register_option(name);
+  char *buf[64];
+  PetscInt n = 64;
+  PetscBool s = PETSC_FALSE;
+  PetscCall(PetscOptionsStringArray(name, help, "", buf, &n, &s));
+  if (s) {
+    value->clear();
+    for (PetscInt k = 0; k < n; ++k) {
+      value->push_back(buf[k]);
+      PetscCall(PetscFree(buf[k]));
+    }
+  }
+  if (set) *set = s;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode opt_choice(PetscOptionItems *PetscOptionsObject, const char *name, const char *help,
+                          const std::vector<std::string> &choices, std::string *value, PetscBool *set) {
+  PetscFunctionBeginUser;
+  register_option(name);
+  std::vector<const char *> list;
+  PetscInt current = 0;
+  for (std::size_t k = 0; k < choices.size(); ++k) {
+    list.push_back(choices[k].c_str());
+    if (choices[k] == *value) current = static_cast<PetscInt>(k);
+  }
+  PetscInt pick = current;
+  PetscCall(PetscOptionsEList(name, help, "", list.data(), static_cast<PetscInt>(list.size()), list[current],
+                              &pick, set));
+  *value = choices[pick];
+  PetscFunctionReturn(0);
+}
+
+void check_leftover_options(MPI_Comm comm) {
+  PetscInt n = 0;
+  char **names = nullptr, **values = nullptr;
+  FEDEM_PETSC(PetscOptionsLeftGet(nullptr, &n, &names, &values));
+  std::string msg;
+  if (n > 0) {
+    const std::string name = std::string("-") + names[0];
+    msg = "unknown option " + name + (values[0] ? std::string(" ") + values[0] : std::string());
+    const std::string near = closest_option(name);
+    msg += near.empty() ? " (see fedem -help for the options)" : " (did you mean " + near + "?)";
+    if (n > 1) msg += "; " + std::to_string(n - 1) + " more unknown";
+  }
+  FEDEM_PETSC(PetscOptionsLeftRestore(nullptr, &n, &names, &values));
+  if (!msg.empty()) throw Error(msg, true);
+  (void)comm;
+}
+
+}  // namespace fedem

@@ -1,0 +1,51 @@
+// Thin helpers over PETSc's options database (PetscOptionsBegin/End blocks, one per module, as in
+// PETSc's snes ex12 ProcessOptions). They record every name read, so that a misspelled option can
+// be answered with the closest known one, and collect range errors to throw once the block ends.
+// Every rank reads the same database, so these errors are collective.
+#pragma once
+#include <petscsys.h>
+
+#include <string>
+#include <vector>
+
+namespace fedem {
+
+void register_option(const std::string &name);
+// The registered option closest to `name` (edit distance), or "" if none is close.
+std::string closest_option(const std::string &name);
+
+class OptionErrors {
+public:
+  void require(bool ok, const std::string &message) {
+    if (!ok && first_.empty()) first_ = message;
+  }
+  void throw_if_any() const;  // collective fedem::Error with the first message
+
+private:
+  std::string first_;
+};
+
+// Within a PetscOptionsBegin/End block (the parameter must be called PetscOptionsObject).
+PetscErrorCode opt_real(PetscOptionItems *PetscOptionsObject, const char *name, const char *help,
+                        double *value, PetscBool *set = nullptr);
+PetscErrorCode opt_int(PetscOptionItems *PetscOptionsObject, const char *name, const char *help,
+                       long long *value, PetscBool *set = nullptr);
+PetscErrorCode opt_bool(PetscOptionItems *PetscOptionsObject, const char *name, const char *help,
+                        bool *value, PetscBool *set = nullptr);
+PetscErrorCode opt_string(PetscOptionItems *PetscOptionsObject, const char *name, const char *help,
+                          std::string *value, PetscBool *set = nullptr);
+// A comma-separated list of reals; `count` entries expected (0: any number up to 64).
+PetscErrorCode opt_reals(PetscOptionItems *PetscOptionsObject, const char *name, const char *help,
+                         std::vector<double> *value, PetscBool *set = nullptr);
+PetscErrorCode opt_strings(PetscOptionItems *PetscOptionsObject, const char *name, const char *help,
+                           std::vector<std::string> *value, PetscBool *set = nullptr);
+// One of `choices` (PetscOptionsEList).
+PetscErrorCode opt_choice(PetscOptionItems *PetscOptionsObject, const char *name, const char *help,
+                          const std::vector<std::string> &choices, std::string *value,
+                          PetscBool *set = nullptr);
+
+// After every module has read its options: an option nobody read is a collective error
+// naming it (and the closest known option).
+void check_leftover_options(MPI_Comm comm);
+
+}  // namespace fedem

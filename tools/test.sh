@@ -1,0 +1,10 @@
+#!/usr/bin/env bash
+# Setup (idempotent), then the whole test suite through ctest.
+set -euo pipefail
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+"$here/tools/setup.sh"
+# Open MPI refuses to run as root unless told; CI runs as root.
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+export OMPI_MCA_rmaps_base_oversubscribe=1
+cd "${FEDEM_BUILD_DIR:-$here/build}"
+ctest --output-on-failure -j 2 "$@"
