@@ -70,6 +70,9 @@ public:
   void set_particles(const std::vector<ParticleInit> &mine);
 
   void step();
+  // Collective: copies the owners' current positions and velocities into the ghosts (a step
+  // does this itself before computing forces; measurements and tests may need it after one).
+  void sync_ghosts() { refresh_ghosts(); }
   void run(std::int64_t nsteps) {
     for (std::int64_t k = 0; k < nsteps; ++k) step();
   }

@@ -1,0 +1,215 @@
+// Analytic checks of the DEM contact laws, damping and integrator (model.md section 1).
+#include <gtest/gtest.h>
+#include <petscsys.h>
+
+#include <cmath>
+
+#include "dem/contact_law.hpp"
+#include "dem/dem_system.hpp"
+#include "dem_test_util.hpp"
+
+using namespace fedem;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+DemParams quiet_params(Box box, double dt) {
+  DemParams p;
+  p.dt = dt;
+  p.damping = 0.0;
+  p.gravity = {0, 0, 0};
+  p.domain = box;
+  p.domain_margin = 0.1;
+  return p;
+}
+
+Material sand() { return Material{}; }  // Table 1 defaults
+
+}  // namespace
+
+// Two equal spheres meet head-on without damping: the contact lasts pi*sqrt(m*/KN) and they
+// leave with the impact speed.
+TEST(ContactLaw, HeadOnCollisionMatchesSpringPeriod) {
+  const Box box{{0, 0, 0}, {0.3, 0.1, 0.1}};
+  const double r = 0.005, v0 = 0.5, dt = 1e-7;
+  DemSystem dem(PETSC_COMM_WORLD, quiet_params(box, dt), MaterialTable({sand()}), {sand()}, {});
+  std::vector<ParticleInit> p(2);
+  p[0].gid = 1, p[0].r = r, p[0].x = {0.1, 0.05, 0.05}, p[0].v = {v0, 0, 0};
+  p[1].gid = 2, p[1].r = r, p[1].x = {0.1 + 2 * r + 1e-5, 0.05, 0.05}, p[1].v = {-v0, 0, 0};
+  int rank = 0;
+  MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
+  if (rank != 0) p.clear();
+  dem.set_particles(p);
+  const double m = sphere_mass(r, sand().density);
+  const double kn = normal_stiffness(sand().young, r, sand().young, r);
+  const double tc = kPi * std::sqrt(0.5 * m / kn);
+  long long in_contact = 0;
+  for (int k = 0; k < 6000; ++k) {
+    dem.step();
+    if (dem.counts().contacts > 0) ++in_contact;
+  }
+  const double measured = in_contact * dt;
+  EXPECT_NEAR(measured, tc, 3 * dt) << "contact time " << measured << " s, analytic " << tc << " s";
+  // Each sphere leaves with the impact speed (elastic, undamped).
+  const Vec3 pm = dem.total_momentum();
+  EXPECT_NEAR(pm.x, 0.0, 1e-12);
+  const double ke = dem.kinetic_energy();
+  const double v_after = std::sqrt(ke / m);
+  EXPECT_NEAR(v_after / v0, 1.0, 1e-3) << "rebound speed " << v_after;
+}
+
+// Tangential spring: |FT| = KT * accumulated slip while it sticks, then exactly FN*tan(phi).
+TEST(ContactLaw, TangentialStickThenSlipAtCoulombLimit) {
+  const Material m = sand();
+  const PairMaterial pm = mix(m, m);
+  const double ra = 0.005, rb = 0.004, dn = 1e-5, vt = 0.1, dt = 1e-6;
+  const Vec3 xa{0, 0, 0}, xb{0, 0, ra + rb - dn};
+  const double kn = normal_stiffness(m.young, ra, m.young, rb), kt = m.kt_kn * kn;
+  const double fn = kn * dn, limit = m.friction * fn;
+  ContactHistory h;
+  PairForce out;
+  bool slipped = false;
+  for (int k = 1; k <= 400; ++k) {
+    ASSERT_TRUE(sphere_sphere(pm, xa, xb, {}, {vt, 0, 0}, {}, {}, ra, rb, dt, true, h, out));
+    EXPECT_NEAR(out.fn, fn, 1e-12 * fn);
+    const double elastic = kt * vt * dt * k;
+    const double ft = norm(out.force_on_b - out.fn * Vec3{0, 0, 1});
+    if (elastic < limit) {
+      EXPECT_NEAR(ft, elastic, 1e-9 * limit) << "stick phase, step " << k;
+    } else {
+      slipped = true;
+      EXPECT_NEAR(ft, limit, 1e-12 * limit) << "slip phase, step " << k;
+    }
+    EXPECT_LT(out.force_on_b.x, 0.0);  // opposes B's sliding
+  }
+  EXPECT_TRUE(slipped);
+}
+
+// Rolling moment: elastic Kr*theta, capped at eta*FN*(rA+rB)/2, elastic unloading after the cap.
+TEST(ContactLaw, RollingMomentCapAndElasticUnloading) {
+  const Material m = sand();
+  const double ra = 0.005, rb = 0.006, dt = 1e-6, omega = 50.0;
+  const Vec3 n{0, 0, 1};
+  const double kn = normal_stiffness(m.young, ra, m.young, rb), kt = m.kt_kn * kn;
+  const double fn = kn * 2e-5;
+  const double rmean = 0.5 * (ra + rb);
+  const double kr = m.rolling_beta * rmean * rmean * kt, mlim = m.rolling_eta * fn * rmean;
+  Vec3 theta;
+  int k = 0;
+  bool capped = false;
+  for (; k < 200000 && !capped; ++k) {
+    const Vec3 mr = rolling_moment(n, {}, {0, omega, 0}, ra, rb, fn, kt, m.rolling_beta, m.rolling_eta, dt, 0.0, theta);
+    const double elastic = kr * omega * dt * (k + 1);
+    if (elastic < mlim) {
+      ASSERT_NEAR(norm(mr), elastic, 1e-9 * mlim);
+      ASSERT_LT(mr.y, 0.0);  // resists B rolling about +y
+    } else {
+      EXPECT_NEAR(norm(mr), mlim, 1e-12 * mlim);
+      capped = true;
+    }
+  }
+  ASSERT_TRUE(capped);
+  for (int j = 0; j < 10; ++j)  // keep rolling: stays at the cap
+    EXPECT_NEAR(norm(rolling_moment(n, {}, {0, omega, 0}, ra, rb, fn, kt, m.rolling_beta, m.rolling_eta, dt, 0.0, theta)), mlim,
+                1e-12 * mlim);
+  for (int j = 1; j <= 10; ++j) {  // reverse: the moment falls elastically at once
+    const Vec3 mr = rolling_moment(n, {}, {0, -omega, 0}, ra, rb, fn, kt, m.rolling_beta, m.rolling_eta, dt, 0.0, theta);
+    EXPECT_NEAR(norm(mr), mlim - kr * omega * dt * j, 1e-9 * mlim);
+  }
+  // The twist part of a relative rotation (along n) is not rolling.
+  Vec3 t2;
+  EXPECT_EQ(norm(rolling_moment(n, {}, {0, 0, omega}, ra, rb, fn, kt, m.rolling_beta, m.rolling_eta, dt, 0.0, t2)), 0.0);
+}
+
+// Cundall local damping scales the net force by (1 - lambda) when it drives the motion and by
+// (1 + lambda) when it opposes it: free fall and a throw upwards, exactly.
+TEST(Damping, LocalDampingScalesNetForceAsSpecified) {
+  const Box box{{0, 0, 0}, {0.2, 0.2, 10}};
+  const double dt = 1e-4, lambda = 0.2, g = 9.81;
+  for (double v0 : {0.0, 1.0}) {
+    DemParams p = quiet_params(box, dt);
+    p.gravity = {0, 0, -g};
+    p.damping = lambda;
+    DemSystem dem(PETSC_COMM_WORLD, p, MaterialTable({sand()}), {sand()}, {});
+    std::vector<ParticleInit> one(1);
+    one[0].gid = 7, one[0].r = 0.005, one[0].x = {0.1, 0.1, 5.0}, one[0].v = {0, 0, v0};
+    int rank = 0;
+    MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
+    if (rank != 0) one.clear();
+    dem.set_particles(one);
+    double v = v0;
+    for (int k = 0; k < 300; ++k) {
+      dem.step();
+      const double factor = v == 0 ? 1.0 : (v < 0 ? 1.0 - lambda : 1.0 + lambda);
+      v += -g * factor * dt;
+      const double m = sphere_mass(0.005, sand().density);
+      EXPECT_NEAR(dem.kinetic_energy(), 0.5 * m * v * v, 1e-12 * (1 + 0.5 * m * v * v)) << "step " << k;
+    }
+    // v0 = 0: after 300 steps -g*dt*(1 + 299*(1-lambda)).
+    if (v0 == 0.0) EXPECT_NEAR(v, -g * dt * (1 + 299 * (1 - lambda)), 1e-12);
+  }
+}
+
+// A sphere settles on the floor: overlap m*g/KN (KN = E r against a wall of the same modulus) and
+// the floor carries its weight.
+TEST(Walls, SphereRestsOnFloorWithStaticOverlap) {
+  const Box box{{0, 0, 0}, {0.1, 0.1, 0.1}};
+  const double r = 0.005;
+  DemParams p = quiet_params(box, 2e-6);
+  p.gravity = {0, 0, -9.81};
+  p.damping = 0.3;
+  auto walls = test::box_walls(box);
+  DemSystem dem(PETSC_COMM_WORLD, p, MaterialTable({sand()}), {sand()}, walls);
+  std::vector<ParticleInit> one(1);
+  one[0].gid = 1, one[0].r = r, one[0].x = {0.05, 0.05, r + 1e-4};
+  int rank = 0;
+  MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
+  if (rank != 0) one.clear();
+  dem.set_particles(one);
+  dem.run(60000);
+  const double m = sphere_mass(r, sand().density);
+  const double kn = normal_stiffness(sand().young, r, sand().young, r);
+  const Vec3 floor = dem.wall_force(4);
+  EXPECT_NEAR(-floor.z / (m * 9.81), 1.0, 1e-6) << "floor force " << floor.z;
+  if (rank == 0) {
+    const double overlap = r - dem.particles().x[0].z;
+    EXPECT_NEAR(overlap / (m * 9.81 / kn), 1.0, 1e-6);
+  }
+}
+
+// A column of spheres settles until the floor carries the total weight (to 1e-6 relative).
+TEST(Walls, ColumnSettlesUntilFloorCarriesWeight) {
+  const Box box{{0, 0, 0}, {0.05, 0.05, 0.5}};
+  DemParams p = quiet_params(box, 1e-5);
+  p.gravity = {0, 0, -9.81};
+  p.damping = 0.2;
+  DemSystem dem(PETSC_COMM_WORLD, p, MaterialTable({sand()}), {sand()}, test::box_walls(box));
+  std::vector<ParticleInit> col;
+  double z = 0, weight = 0;
+  for (int k = 0; k < 10; ++k) {
+    ParticleInit q;
+    q.gid = k + 1;
+    q.r = 0.004 + 0.0002 * ((k * 7) % 10);
+    z += q.r + 2e-4;
+    q.x = {0.025, 0.025, z};
+    z += q.r;
+    weight += sphere_mass(q.r, sand().density) * 9.81;
+    col.push_back(q);
+  }
+  int rank = 0;
+  MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
+  if (rank != 0) col.clear();
+  dem.set_particles(col);
+  // Settled: the floor force stays within 1e-7 of the weight over two consecutive checks.
+  double carried = 0;
+  int settled = 0;
+  for (int block = 0; block < 200 && settled < 2; ++block) {
+    dem.run(1000);
+    carried = -dem.wall_force(4).z;
+    settled = std::fabs(carried / weight - 1.0) < 1e-7 ? settled + 1 : 0;
+  }
+  EXPECT_GT(dem.step_count(), 500);
+  EXPECT_NEAR(carried / weight, 1.0, 1e-6) << "after " << dem.step_count() << " steps the floor carries " << carried << " N of " << weight << " N";
+  EXPECT_LT(dem.unbalanced_force_ratio(), 1e-5);
+}
