@@ -47,3 +47,11 @@ add_subdirectory(dem)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fem/CMakeLists.txt)
   add_subdirectory(fem)
 endif()
+
+add_test(NAME dem_bed_rank_invariance
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/rank_invariance.sh $<TARGET_FILE:fedem> ${FEDEM_MPIEXEC}
+                 ${CMAKE_CURRENT_BINARY_DIR}/rank_invariance 1 2 3 --
+                 -dem_particles_file ${CMAKE_CURRENT_SOURCE_DIR}/data/bed_4k.txt -dem_box 0,0.15,0,0.3,0,0.3
+                 -dem_steps 2000 -dem_dt 2e-5 -dem_balance_every 2 -dem_balance_tol 1.0)
+set_tests_properties(dem_bed_rank_invariance PROPERTIES TIMEOUT 120 PROCESSORS 2
+                     ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")

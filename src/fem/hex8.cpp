@@ -1,0 +1,201 @@
+#include "fem/hex8.hpp"
+
+#include <cmath>
+
+namespace fedem::hex8 {
+
+namespace {
+
+constexpr double kNodeSign[8][3] = {{-1, -1, -1}, {1, -1, -1}, {1, 1, -1}, {-1, 1, -1},
+                                    {-1, -1, 1},  {1, -1, 1},  {1, 1, 1},  {-1, 1, 1}};
+
+// The 2x2x2 Gauss points (weights are all 1), in the same sign pattern as the nodes.
+struct GaussTable {
+  double N[8][8];      // [gp][node]
+  double dN[8][8][3];  // [gp][node][d/dxi]
+  GaussTable() {
+    const double q = 1.0 / std::sqrt(3.0);
+    for (int g = 0; g < 8; ++g) {
+      const double xi[3] = {q * kNodeSign[g][0], q * kNodeSign[g][1], q * kNodeSign[g][2]};
+      shape(xi, N[g], dN[g]);
+    }
+  }
+};
+const GaussTable &gauss() {
+  static const GaussTable t;
+  return t;
+}
+
+// Displacement gradient H_ij = du_i/dX_j at a Gauss point.
+inline void gradient(const Geometry &g, int gp, const double u[8][3], double H[3][3]) {
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) H[i][j] = 0;
+  for (int a = 0; a < 8; ++a)
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) H[i][j] += u[a][i] * g.dNdX[gp][a][j];
+}
+
+// Stress from a symmetric strain E by Hooke's law: lambda tr(E) I + 2 mu E.
+inline void hooke(const Lame &m, const double E[3][3], double S[3][3]) {
+  const double tr = E[0][0] + E[1][1] + E[2][2];
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) S[i][j] = 2 * m.mu * E[i][j] + (i == j ? m.lambda * tr : 0.0);
+}
+
+// Strain measure and the stress that works on dN/dX: small strain gives (eps, sigma, P = sigma);
+// total-Lagrangian gives Green-Lagrange E, second Piola-Kirchhoff S and P = F S (first PK).
+inline void first_piola(const Lame &m, Kinematics k, const double H[3][3], double P[3][3], double S[3][3]) {
+  double E[3][3];
+  if (k == Kinematics::small_strain) {
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) E[i][j] = 0.5 * (H[i][j] + H[j][i]);
+    hooke(m, E, S);
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) P[i][j] = S[i][j];
+    return;
+  }
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      double hh = 0;
+      for (int l = 0; l < 3; ++l) hh += H[l][i] * H[l][j];
+      E[i][j] = 0.5 * (H[i][j] + H[j][i] + hh);
+    }
+  hooke(m, E, S);
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      double p = S[i][j];  // (I + H) S
+      for (int l = 0; l < 3; ++l) p += H[i][l] * S[l][j];
+      P[i][j] = p;
+    }
+}
+
+}  // namespace
+
+void shape(const double xi[3], double N[8], double dN[8][3]) {
+  for (int a = 0; a < 8; ++a) {
+    const double s0 = 1 + kNodeSign[a][0] * xi[0], s1 = 1 + kNodeSign[a][1] * xi[1], s2 = 1 + kNodeSign[a][2] * xi[2];
+    N[a] = 0.125 * s0 * s1 * s2;
+    dN[a][0] = 0.125 * kNodeSign[a][0] * s1 * s2;
+    dN[a][1] = 0.125 * kNodeSign[a][1] * s0 * s2;
+    dN[a][2] = 0.125 * kNodeSign[a][2] * s0 * s1;
+  }
+}
+
+bool compute_geometry(const double X[8][3], Geometry &g) {
+  const GaussTable &t = gauss();
+  bool ok = true;
+  g.volume = 0;
+  g.min_detJ = HUGE_VAL;
+  for (int gp = 0; gp < 8; ++gp) {
+    double J[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};  // J_ij = dX_i/dxi_j
+    for (int a = 0; a < 8; ++a)
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) J[i][j] += X[a][i] * t.dN[gp][a][j];
+    const double c00 = J[1][1] * J[2][2] - J[1][2] * J[2][1], c01 = J[1][2] * J[2][0] - J[1][0] * J[2][2],
+                 c02 = J[1][0] * J[2][1] - J[1][1] * J[2][0];
+    const double det = J[0][0] * c00 + J[0][1] * c01 + J[0][2] * c02;
+    g.min_detJ = std::fmin(g.min_detJ, det);
+    if (!(det > 0)) ok = false;
+    const double inv = 1.0 / det;
+    // Ji = J^-1 = adj(J)/det, so Ji[j][i] = dxi_j/dX_i = cofactor_ij / det.
+    double Ji[3][3];
+    Ji[0][0] = c00 * inv;
+    Ji[1][0] = c01 * inv;
+    Ji[2][0] = c02 * inv;
+    Ji[0][1] = (J[0][2] * J[2][1] - J[0][1] * J[2][2]) * inv;
+    Ji[1][1] = (J[0][0] * J[2][2] - J[0][2] * J[2][0]) * inv;
+    Ji[2][1] = (J[0][1] * J[2][0] - J[0][0] * J[2][1]) * inv;
+    Ji[0][2] = (J[0][1] * J[1][2] - J[0][2] * J[1][1]) * inv;
+    Ji[1][2] = (J[0][2] * J[1][0] - J[0][0] * J[1][2]) * inv;
+    Ji[2][2] = (J[0][0] * J[1][1] - J[0][1] * J[1][0]) * inv;
+    // dN/dX_i = sum_j dN/dxi_j * dxi_j/dX_i.
+    for (int a = 0; a < 8; ++a)
+      for (int i = 0; i < 3; ++i)
+        g.dNdX[gp][a][i] = t.dN[gp][a][0] * Ji[0][i] + t.dN[gp][a][1] * Ji[1][i] + t.dN[gp][a][2] * Ji[2][i];
+    g.wdetJ[gp] = det;
+    g.volume += det;
+  }
+  return ok;
+}
+
+void internal_force(const Geometry &g, const Lame &m, Kinematics k, const double u[8][3], double f[8][3]) {
+  for (int a = 0; a < 8; ++a) f[a][0] = f[a][1] = f[a][2] = 0;
+  for (int gp = 0; gp < 8; ++gp) {
+    double H[3][3], P[3][3], S[3][3];
+    gradient(g, gp, u, H);
+    first_piola(m, k, H, P, S);
+    const double w = g.wdetJ[gp];
+    for (int a = 0; a < 8; ++a) {
+      const double *d = g.dNdX[gp][a];
+      for (int i = 0; i < 3; ++i) f[a][i] += w * (P[i][0] * d[0] + P[i][1] * d[1] + P[i][2] * d[2]);
+    }
+  }
+}
+
+void stiffness(const Geometry &g, const Lame &m, double K[24][24]) {
+  for (int r = 0; r < 24; ++r)
+    for (int c = 0; c < 24; ++c) K[r][c] = 0;
+  for (int gp = 0; gp < 8; ++gp) {
+    const double w = g.wdetJ[gp];
+    for (int a = 0; a < 8; ++a) {
+      const double *da = g.dNdX[gp][a];
+      for (int b = 0; b < 8; ++b) {
+        const double *db = g.dNdX[gp][b];
+        const double dot = da[0] * db[0] + da[1] * db[1] + da[2] * db[2];
+        // K_(ai)(bj) = lambda da_i db_j + mu (da_k db_k delta_ij + da_j db_i)
+        for (int i = 0; i < 3; ++i)
+          for (int j = 0; j < 3; ++j)
+            K[3 * a + i][3 * b + j] += w * (m.lambda * da[i] * db[j] + m.mu * (da[j] * db[i] + (i == j ? dot : 0.0)));
+      }
+    }
+  }
+}
+
+void lumped_mass(const Geometry &g, double density, double mass[8]) {
+  const GaussTable &t = gauss();
+  for (int a = 0; a < 8; ++a) {
+    double s = 0;
+    for (int gp = 0; gp < 8; ++gp) s += t.N[gp][a] * g.wdetJ[gp];
+    mass[a] = density * s;
+  }
+}
+
+void gauss_stress(const Geometry &g, int gp, const Lame &m, Kinematics k, const double u[8][3], double sigma[3][3]) {
+  double H[3][3], P[3][3], S[3][3];
+  gradient(g, gp, u, H);
+  first_piola(m, k, H, P, S);
+  if (k == Kinematics::small_strain) {
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) sigma[i][j] = S[i][j];
+    return;
+  }
+  // Cauchy stress sigma = F S F^T / det F = P F^T / det F.
+  double F[3][3];
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) F[i][j] = H[i][j] + (i == j ? 1.0 : 0.0);
+  const double J = F[0][0] * (F[1][1] * F[2][2] - F[1][2] * F[2][1]) - F[0][1] * (F[1][0] * F[2][2] - F[1][2] * F[2][0]) +
+                   F[0][2] * (F[1][0] * F[2][1] - F[1][1] * F[2][0]);
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      double s = 0;
+      for (int l = 0; l < 3; ++l) s += P[i][l] * F[j][l];
+      sigma[i][j] = s / J;
+    }
+}
+
+Stress stress(const Geometry &g, const Lame &m, Kinematics k, const double u[8][3]) {
+  Stress out;
+  for (int gp = 0; gp < 8; ++gp) {
+    double s[3][3];
+    gauss_stress(g, gp, m, k, u, s);
+    const double d01 = s[0][0] - s[1][1], d12 = s[1][1] - s[2][2], d20 = s[2][2] - s[0][0];
+    const double vm = std::sqrt(0.5 * (d01 * d01 + d12 * d12 + d20 * d20) +
+                                3 * (s[0][1] * s[0][1] + s[1][2] * s[1][2] + s[2][0] * s[2][0]));
+    const double w = g.wdetJ[gp] / g.volume;
+    out.sxx += w * s[0][0];
+    out.von_mises += w * vm;
+  }
+  return out;
+}
+
+}  // namespace fedem::hex8

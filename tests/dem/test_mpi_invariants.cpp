@@ -1,0 +1,155 @@
+// MPI invariants of the distributed DEM engine, run at np = 1, 2 and 3: ownership after
+// migration, conservation, ghosts equal to owners, and bitwise-identical results at any rank count
+// (compared against a serial run of the same problem on rank 0's MPI_COMM_SELF).
+#include <gtest/gtest.h>
+#include <petscsys.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+
+#include "dem/dem_system.hpp"
+#include "dem/particle_io.hpp"
+#include "dem_test_util.hpp"
+
+using namespace fedem;
+
+namespace {
+
+int world_rank() {
+  int r = 0;
+  MPI_Comm_rank(PETSC_COMM_WORLD, &r);
+  return r;
+}
+
+// All owned (gid, x, v) of every rank, on every rank.
+std::map<std::int64_t, std::pair<Vec3, Vec3>> all_owned(const DemSystem &dem, std::int64_t *duplicates) {
+  const ParticleStore &ps = dem.particles();
+  std::vector<double> mine;
+  for (std::size_t i = 0; i < ps.n_owned; ++i) {
+    mine.push_back(static_cast<double>(ps.gid[i]));
+    for (Vec3 a : {ps.x[i], ps.v[i]}) {
+      mine.push_back(a.x);
+      mine.push_back(a.y);
+      mine.push_back(a.z);
+    }
+  }
+  int size = 1;
+  MPI_Comm_size(dem.comm(), &size);
+  int n = static_cast<int>(mine.size());
+  std::vector<int> counts(size), displs(size);
+  MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, dem.comm());
+  int total = 0;
+  for (int k = 0; k < size; ++k) displs[k] = total, total += counts[k];
+  std::vector<double> all(total);
+  MPI_Allgatherv(mine.data(), n, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE, dem.comm());
+  std::map<std::int64_t, std::pair<Vec3, Vec3>> out;
+  *duplicates = 0;
+  for (int k = 0; k < total; k += 7) {
+    const auto id = static_cast<std::int64_t>(all[k]);
+    if (out.count(id)) ++*duplicates;
+    out[id] = {{all[k + 1], all[k + 2], all[k + 3]}, {all[k + 4], all[k + 5], all[k + 6]}};
+  }
+  return out;
+}
+
+DemParams params(Box box) {
+  DemParams p;
+  p.dt = 2e-5;
+  p.domain = box;
+  p.domain_margin = 0.05;
+  return p;
+}
+
+}  // namespace
+
+// Particles flying in all directions without gravity, walls or damping: migration every few steps.
+TEST(DemMpi, MigrationKeepsEveryParticleOnceAndConservesMomentum) {
+  const Box box{{0, 0, 0}, {0.24, 0.05, 0.05}};
+  DemParams p = params(box);
+  p.gravity = {0, 0, 0};
+  p.damping = 0;
+  p.balance_every = 3;
+  p.balance_tolerance = 1.0;  // rebalance whenever possible: the boundaries move often
+  auto init = test::lattice(PETSC_COMM_WORLD, box, 0.0101, 0.0035, 0.0048, 2.0);
+  std::int64_t n0 = static_cast<std::int64_t>(init.size());
+  MPI_Bcast(&n0, 1, MPI_INT64_T, 0, PETSC_COMM_WORLD);
+  ASSERT_GT(n0, 300);
+  DemSystem dem(PETSC_COMM_WORLD, p, MaterialTable({Material{}}), {Material{}}, {});
+  dem.set_particles(init);
+  const Vec3 p0 = dem.total_momentum();
+  double scale = 0;
+  {
+    double local = 0;
+    for (std::size_t i = 0; i < dem.particles().n_owned; ++i)
+      local += norm(dem.particles().v[i]) / dem.particles().inv_mass[i];
+    MPI_Allreduce(&local, &scale, 1, MPI_DOUBLE, MPI_SUM, PETSC_COMM_WORLD);
+  }
+  for (int block = 0; block < 6; ++block) {
+    dem.run(100);
+    std::int64_t dup = 0;
+    const auto owned = all_owned(dem, &dup);
+    EXPECT_EQ(dup, 0) << "a particle is owned twice";
+    EXPECT_EQ(static_cast<std::int64_t>(owned.size()), n0);
+    EXPECT_EQ(dem.counts().particles, n0);
+    const Vec3 pm = dem.total_momentum();
+    EXPECT_LT(norm(pm - p0), 1e-12 * scale) << "momentum drift " << norm(pm - p0);
+    // Ghosts equal their owners once refreshed.
+    dem.sync_ghosts();
+    const ParticleStore &ps = dem.particles();
+    int mismatched = 0;
+    for (std::size_t g = ps.n_owned; g < ps.size(); ++g) {
+      auto it = owned.find(ps.gid[g]);
+      if (it == owned.end() || norm(it->second.first - ps.x[g]) != 0 || norm(it->second.second - ps.v[g]) != 0)
+        ++mismatched;
+    }
+    EXPECT_EQ(mismatched, 0);
+    // Every owned particle lies in its slab as of the last rebuild (they move by less than the
+    // skin between rebuilds).
+    int outside = 0;
+    for (std::size_t i = 0; i < ps.n_owned; ++i)
+      if (dem.slabs().owner(ps.x_build[i].x) != dem.slabs().rank()) ++outside;
+    EXPECT_EQ(outside, 0);
+  }
+  EXPECT_GT(dem.rebuild_count(), 5);
+}
+
+// A bed settles under gravity in a box, then runs 2,000 more steps; the positions are bitwise those
+// of the serial run.
+TEST(DemMpi, SettledPackingIsBitwiseIdenticalAtAnyRankCount) {
+  const Box box{{0, 0, 0}, {0.3, 0.05, 0.12}};
+  DemParams p = params(box);
+  p.balance_every = 2;
+  p.balance_tolerance = 1.0;
+  auto walls = test::box_walls(box);
+  const auto init_all = [&](MPI_Comm c) {
+    return test::random_packing(c, {{0, 0, 0}, {0.3, 0.05, 0.1}}, 1500, 0.0035, 0.001, 0.0015, 0.0055);
+  };
+
+  auto run = [&](MPI_Comm c) {
+    DemSystem dem(c, p, MaterialTable({Material{}}), {Material{}}, walls);
+    dem.set_particles(init_all(c));
+    dem.run(3000);  // settle
+    dem.run(2000);  // the compared run
+    return gather_particles(dem);
+  };
+  const auto par = run(PETSC_COMM_WORLD);
+  if (world_rank() == 0) {
+    const auto ser = run(MPI_COMM_SELF);
+    ASSERT_EQ(par.size(), ser.size());
+    double max_dx = 0, max_dv = 0;
+    for (std::size_t k = 0; k < ser.size(); ++k) {
+      ASSERT_EQ(par[k].id, ser[k].id);
+      max_dx = std::max({max_dx, std::fabs(par[k].x - ser[k].x), std::fabs(par[k].y - ser[k].y), std::fabs(par[k].z - ser[k].z)});
+      max_dv = std::max({max_dv, std::fabs(par[k].vx - ser[k].vx), std::fabs(par[k].vy - ser[k].vy), std::fabs(par[k].vz - ser[k].vz)});
+    }
+    EXPECT_EQ(max_dx, 0.0) << "positions differ from the serial run";
+    EXPECT_EQ(max_dv, 0.0) << "velocities differ from the serial run";
+    // The cloud fell and compacted: it is not a trivially static case.
+    double zmax = 0;
+    for (const auto &q : ser) zmax = std::max(zmax, q.z);
+    EXPECT_LT(zmax, 0.094);  // the cloud filled the box to 0.1 m
+  }
+  MPI_Barrier(PETSC_COMM_WORLD);
+}
