@@ -13,6 +13,10 @@ if(FEDEM_NATIVE)
   add_compile_options($<$<CONFIG:Release>:-march=native>)
 endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# No FMA contraction: a contact computed in a vector lane and in a scalar remainder iteration must
+# give the same bits (rank-count independence). No errno from sqrt, so that loops using it
+# vectorise (results are unchanged).
+add_compile_options(-ffp-contract=off -fno-math-errno)
 
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(PETSC QUIET IMPORTED_TARGET PETSc)

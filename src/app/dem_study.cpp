@@ -77,6 +77,7 @@ void run_dem_study(const StudyContext &ctx) {
   summary.set("contacts", c.contacts);
   summary.set("wall_contacts", c.wall_contacts);
   summary.set("contacts_per_particle", c.particles ? 2.0 * c.contacts / c.particles : 0.0);
+  summary.set("neighbor_pairs_per_particle", c.particles ? static_cast<double>(c.list_pairs) / c.particles : 0.0);
   summary.set("particle_steps_per_second", psps);
   summary.set("unbalanced_force_ratio", unbalanced);
   summary.set("kinetic_energy", dem.kinetic_energy());

@@ -33,9 +33,6 @@ Vec3 get3(const double *&in) {
   in += 3;
   return a;
 }
-bool nonzero(const ContactHistory &h) {
-  return h.ft.x != 0 || h.ft.y != 0 || h.ft.z != 0 || h.roll.x != 0 || h.roll.y != 0 || h.roll.z != 0;
-}
 std::string vec_str(Vec3 a) {
   std::ostringstream s;
   s.precision(6);
@@ -43,11 +40,39 @@ std::string vec_str(Vec3 a) {
   return s.str();
 }
 
+// -dem_rolling 0: the rolling kernel runs with beta_r = 0 (no moment), keeping the loop branch-free.
+MaterialTable without_rolling_if(bool off, MaterialTable t) {
+  if (!off) return t;
+  std::vector<Material> m = t.all();
+  for (auto &x : m) x.rolling_beta = 0.0;
+  return MaterialTable(m);
+}
+
+// The contact law over a batch of touching pairs whose inputs were copied into contiguous columns:
+// no gathers, no aliasing, a branch-free kernel, so that the loop vectorises.
+void contact_batch(ContactBatch &__restrict c, int m, double dt) {
+  for (int j = 0; j < m; ++j) {
+    PairMaterial pm;
+    pm.kt_kn = c.kt_kn[j], pm.friction = c.mu[j], pm.rolling_beta = c.beta[j], pm.rolling_eta = c.eta[j];
+    ContactHistory h{{c.h[0][j], c.h[1][j], c.h[2][j]}, {c.h[3][j], c.h[4][j], c.h[5][j]}};
+    PairForce o;
+    sphere_sphere(pm, c.kn[j], {c.xa[0][j], c.xa[1][j], c.xa[2][j]}, {c.xb[0][j], c.xb[1][j], c.xb[2][j]},
+                  {c.va[0][j], c.va[1][j], c.va[2][j]}, {c.vb[0][j], c.vb[1][j], c.vb[2][j]},
+                  {c.wa[0][j], c.wa[1][j], c.wa[2][j]}, {c.wb[0][j], c.wb[1][j], c.wb[2][j]}, c.ra[j], c.rb[j], dt, h, o);
+    c.h[0][j] = h.ft.x, c.h[1][j] = h.ft.y, c.h[2][j] = h.ft.z;
+    c.h[3][j] = h.roll.x, c.h[4][j] = h.roll.y, c.h[5][j] = h.roll.z;
+    c.f[0][j] = o.force_on_b.x, c.f[1][j] = o.force_on_b.y, c.f[2][j] = o.force_on_b.z;
+    c.ta[0][j] = o.torque_on_a.x, c.ta[1][j] = o.torque_on_a.y, c.ta[2][j] = o.torque_on_a.z;
+    c.tb[0][j] = o.torque_on_b.x, c.tb[1][j] = o.torque_on_b.y, c.tb[2][j] = o.torque_on_b.z;
+    c.fn[j] = o.fn;
+  }
+}
+
 }  // namespace
 
 DemSystem::DemSystem(MPI_Comm comm, const DemParams &p, MaterialTable particle_materials,
                      std::vector<Material> wall_materials, std::vector<Wall> walls)
-    : comm_(comm), p_(p), mats_(std::move(particle_materials)),
+    : comm_(comm), p_(p), mats_(without_rolling_if(!p.rolling, std::move(particle_materials))),
       wall_mats_(std::move(wall_materials)), walls_(std::move(walls)) {
   MPI_Comm_rank(comm_, &rank_);
   MPI_Comm_size(comm_, &nranks_);
@@ -225,9 +250,7 @@ void DemSystem::set_particles(const std::vector<ParticleInit> &mine) {
   ps_.n_owned = ps_.size();
 
   dt_ = p_.dt > 0 ? p_.dt : pwave_dt();
-  nb_off_.assign(1, 0);
-  nb_j_.clear();
-  nb_hist_.clear();
+  pairs_.clear();
   wl_i_.clear();
   wl_w_.clear();
   wl_ft_.clear();
@@ -239,15 +262,11 @@ void DemSystem::build_records() {
   const std::size_t n_owned = ps_.n_owned;
   std::vector<std::size_t> &cnt = records_.offset;
   cnt.assign(n_owned + 1, 0);
-  const std::size_t npos = order_.size();
-  for (std::size_t p = 0; p < npos; ++p) {
-    const std::uint32_t i = order_[p];
-    for (std::uint32_t k = nb_off_[p]; k < nb_off_[p + 1]; ++k) {
-      if (!nonzero(nb_hist_[k])) continue;
-      const std::uint32_t j = nb_j_[k];
-      if (i < n_owned) ++cnt[i + 1];
-      if (j < n_owned) ++cnt[j + 1];
-    }
+  const std::size_t npairs = pairs_.size();
+  for (std::size_t k = 0; k < npairs; ++k) {
+    if (!pairs_.has_history(k)) continue;
+    if (pairs_.a[k] < n_owned) ++cnt[pairs_.a[k] + 1];
+    if (pairs_.b[k] < n_owned) ++cnt[pairs_.b[k] + 1];
   }
   for (std::size_t m = 0; m < wl_i_.size(); ++m)
     if (wl_ft_[m].x != 0 || wl_ft_[m].y != 0 || wl_ft_[m].z != 0) ++cnt[wl_i_[m] + 1];
@@ -255,19 +274,17 @@ void DemSystem::build_records() {
   records_.partner.resize(cnt[n_owned]);
   records_.hist.resize(cnt[n_owned]);
   std::vector<std::size_t> fill(cnt.begin(), cnt.end() - 1);
-  for (std::size_t p = 0; p < npos; ++p) {
-    const std::uint32_t i = order_[p];
-    for (std::uint32_t k = nb_off_[p]; k < nb_off_[p + 1]; ++k) {
-      if (!nonzero(nb_hist_[k])) continue;
-      const std::uint32_t j = nb_j_[k];
-      if (i < n_owned) {
-        records_.partner[fill[i]] = ps_.gid[j];
-        records_.hist[fill[i]++] = nb_hist_[k];
-      }
-      if (j < n_owned) {
-        records_.partner[fill[j]] = ps_.gid[i];
-        records_.hist[fill[j]++] = nb_hist_[k];
-      }
+  for (std::size_t k = 0; k < npairs; ++k) {
+    if (!pairs_.has_history(k)) continue;
+    const std::uint32_t a = pairs_.a[k], b = pairs_.b[k];
+    const ContactHistory h = pairs_.history(k);
+    if (a < n_owned) {
+      records_.partner[fill[a]] = ps_.gid[b];
+      records_.hist[fill[a]++] = h;
+    }
+    if (b < n_owned) {
+      records_.partner[fill[b]] = ps_.gid[a];
+      records_.hist[fill[b]++] = h;
     }
   }
   for (std::size_t m = 0; m < wl_i_.size(); ++m) {
@@ -346,12 +363,11 @@ void DemSystem::balance() {
   const double bw = (d.hi.x - d.lo.x) / nbins;
   std::vector<std::int64_t> hist(nbins, 0);
   std::vector<std::int64_t> work(ps_.size(), 1);
-  // Work of a particle: 1 + its neighbour-list entries (the force loop's cost).
-  for (std::size_t p = 0; p < order_.size(); ++p)
-    for (std::uint32_t k = nb_off_[p]; k < nb_off_[p + 1]; ++k) {
-      ++work[order_[p]];
-      ++work[nb_j_[k]];
-    }
+  // Work of a particle: 1 + its neighbour-list pairs (the force loop's cost).
+  for (std::size_t k = 0; k < pairs_.size(); ++k) {
+    ++work[pairs_.a[k]];
+    ++work[pairs_.b[k]];
+  }
   for (std::size_t i = 0; i < ps_.n_owned; ++i) {
     const int b = std::min(nbins - 1, std::max(0, static_cast<int>((ps_.x[i].x - d.lo.x) / bw)));
     hist[b] += work[i];
@@ -443,7 +459,7 @@ void DemSystem::sort_and_build_lists() {
   std::vector<std::uint32_t> new_of(n);
   for (std::size_t k = 0; k < n_owned; ++k) new_of[perm[k]] = static_cast<std::uint32_t>(k);
   for (std::size_t i = n_owned; i < n; ++i) new_of[i] = static_cast<std::uint32_t>(i);
-  ps_.permute(perm, scratch_);
+  ps_.permute(perm, permute_buffer_);
   std::vector<std::size_t> old_row(record_row_);
   for (std::size_t k = 0; k < n_owned; ++k) record_row_[k] = old_row[perm[k]];
   {
@@ -457,10 +473,12 @@ void DemSystem::sort_and_build_lists() {
 
   // 4. Half list over the forward stencil, histories looked up by partner id.
   const double skin = skin_;
-  nb_off_.assign(n + 1, 0);
-  nb_j_.clear();
-  nb_hist_.clear();
-  const int nyz = ny_ * nz_;
+  // The records hold every history now: the old list is freed (peak memory) and the new one sized
+  // from the old one's length (no 2x growth slack).
+  const std::size_t expect = pairs_.size() + pairs_.size() / 16 + 64;
+  pairs_.release();
+  pairs_.reserve(expect);
+  const int nyz = ny_ * nz_, nm = mats_.count();
   for (std::size_t p = 0; p < n; ++p) {
     const std::uint32_t i = order_[p];
     const std::uint32_t c = cell_of_[i];
@@ -477,9 +495,13 @@ void DemSystem::sort_and_build_lists() {
         if (i_ghost && j >= n_owned) continue;
         const double cut = ri + ps_.r[j] + skin;
         if (norm2(ps_.x[j] - xi) >= cut * cut) continue;
-        nb_j_.push_back(j);
+        const bool i_is_a = gi < ps_.gid[j];
+        const std::uint32_t a = i_is_a ? i : j, b = i_is_a ? j : i;
+        const int ma = ps_.mat[a], mb = ps_.mat[b];
+        const PairMaterial &pm = mats_.pair(ma, mb);
         const ContactHistory *h = records_.find(row, ps_.gid[j]);
-        nb_hist_.push_back(h ? *h : ContactHistory{});
+        pairs_.push(a, b, normal_stiffness(pm.young_a, ps_.r[a], pm.young_b, ps_.r[b]),
+                    static_cast<std::uint16_t>(ma * nm + mb), h ? *h : ContactHistory{});
       }
     };
     consider(static_cast<std::uint32_t>(p + 1), cell_start_[c + 1]);
@@ -491,8 +513,6 @@ void DemSystem::sort_and_build_lists() {
           const std::size_t c2 = (static_cast<std::size_t>(x2) * ny_ + y2) * nz_ + z2;
           consider(cell_start_[c2], cell_start_[c2 + 1]);
         }
-    (void)gi;
-    nb_off_[p + 1] = static_cast<std::uint32_t>(nb_j_.size());
   }
 
   // 5. Wall candidates of the owned particles.
@@ -562,33 +582,68 @@ void DemSystem::refresh_ghosts() {
 
 void DemSystem::compute_forces() {
   PhaseScope s(t_force_);
-  const std::size_t n = ps_.size(), n_owned = ps_.n_owned;
+  const std::size_t n_owned = ps_.n_owned;
   std::fill(ps_.f.begin(), ps_.f.end(), Vec3{});
   std::fill(ps_.t.begin(), ps_.t.end(), Vec3{});
   const double dt = dt_;
-  const bool rolling = p_.rolling;
-  const std::int64_t *gid = ps_.gid.data();
   const int *mat = ps_.mat.data();
-  const double *rad = ps_.r.data();
-  const Vec3 *x = ps_.x.data(), *v = ps_.v.data(), *w = ps_.w.data();
+  const double *__restrict rad = ps_.r.data();
+  const Vec3 *__restrict x = ps_.x.data(), *__restrict v = ps_.v.data(), *__restrict w = ps_.w.data();
   Vec3 *f = ps_.f.data(), *t = ps_.t.data();
+  const std::uint32_t *__restrict pa = pairs_.a.data(), *__restrict pb = pairs_.b.data();
+  const double *__restrict kn = pairs_.kn.data();
+  const std::uint16_t *__restrict pm = pairs_.pm.data();
+  double *__restrict hfx = pairs_.ftx.data(), *__restrict hfy = pairs_.fty.data(), *__restrict hfz = pairs_.ftz.data();
+  double *__restrict hrx = pairs_.rx.data(), *__restrict hry = pairs_.ry.data(), *__restrict hrz = pairs_.rz.data();
+  const PairMaterial *__restrict pmat = &mats_.pair(0, 0);
   double sum_fn = 0;
   std::int64_t ncontact = 0;
-  PairForce out;
-  for (std::size_t p = 0; p < n; ++p) {
-    const std::uint32_t i = order_[p];
-    for (std::uint32_t k = nb_off_[p]; k < nb_off_[p + 1]; ++k) {
-      std::uint32_t a = i, b = nb_j_[k];
-      if (gid[a] > gid[b]) std::swap(a, b);
-      if (!sphere_sphere(mats_.pair(mat[a], mat[b]), x[a], x[b], v[a], v[b], w[a], w[b], rad[a],
-                         rad[b], dt, rolling, nb_hist_[k], out))
+  const std::size_t npairs = pairs_.size();
+  // Pairs in batches: (1) the overlap test, and the inputs of the touching pairs copied into
+  // contiguous columns (a pair that no longer touches loses its history); (2) the contact law,
+  // vectorised over the batch; (3) histories written back and forces summed into the particles in
+  // canonical pair order, so that every particle's force is summed in the same order at any np.
+  ContactBatch &c = batch_;
+  std::size_t k = 0;
+  while (k < npairs) {
+    int m = 0;
+    for (; k < npairs && m < ContactBatch::kSize; ++k) {
+      const std::uint32_t a = pa[k], b = pb[k];
+      const Vec3 xa = x[a], xb = x[b];
+      const double rsum = rad[a] + rad[b];
+      if (norm2(xb - xa) >= rsum * rsum) {
+        if (hfx[k] != 0 || hfy[k] != 0 || hfz[k] != 0 || hrx[k] != 0 || hry[k] != 0 || hrz[k] != 0)
+          hfx[k] = hfy[k] = hfz[k] = hrx[k] = hry[k] = hrz[k] = 0.0;
         continue;
-      f[b] += out.force_on_b;
-      f[a] -= out.force_on_b;
-      t[a] += out.torque_on_a;
-      t[b] += out.torque_on_b;
+      }
+      const Vec3 va = v[a], vb = v[b], wa = w[a], wb = w[b];
+      const PairMaterial &mp = pmat[pm[k]];
+      c.pair[m] = k;
+      c.xa[0][m] = xa.x, c.xa[1][m] = xa.y, c.xa[2][m] = xa.z;
+      c.xb[0][m] = xb.x, c.xb[1][m] = xb.y, c.xb[2][m] = xb.z;
+      c.va[0][m] = va.x, c.va[1][m] = va.y, c.va[2][m] = va.z;
+      c.vb[0][m] = vb.x, c.vb[1][m] = vb.y, c.vb[2][m] = vb.z;
+      c.wa[0][m] = wa.x, c.wa[1][m] = wa.y, c.wa[2][m] = wa.z;
+      c.wb[0][m] = wb.x, c.wb[1][m] = wb.y, c.wb[2][m] = wb.z;
+      c.ra[m] = rad[a], c.rb[m] = rad[b], c.kn[m] = kn[k];
+      c.kt_kn[m] = mp.kt_kn, c.mu[m] = mp.friction, c.beta[m] = mp.rolling_beta, c.eta[m] = mp.rolling_eta;
+      c.h[0][m] = hfx[k], c.h[1][m] = hfy[k], c.h[2][m] = hfz[k];
+      c.h[3][m] = hrx[k], c.h[4][m] = hry[k], c.h[5][m] = hrz[k];
+      ++m;
+    }
+    contact_batch(c, m, dt);
+    for (int j = 0; j < m; ++j) {
+      const std::size_t q = c.pair[j];
+      hfx[q] = c.h[0][j], hfy[q] = c.h[1][j], hfz[q] = c.h[2][j];
+      hrx[q] = c.h[3][j], hry[q] = c.h[4][j], hrz[q] = c.h[5][j];
+      const std::uint32_t a = pa[q], b = pb[q];
+      const Vec3 fb{c.f[0][j], c.f[1][j], c.f[2][j]};
+      f[b] += fb;
+      f[a] -= fb;
+      t[a] += Vec3{c.ta[0][j], c.ta[1][j], c.ta[2][j]};
+      t[b] += Vec3{c.tb[0][j], c.tb[1][j], c.tb[2][j]};
       if (a < n_owned) {
-        sum_fn += out.fn;
+        sum_fn += c.fn[j];
         ++ncontact;
       }
     }
@@ -613,29 +668,37 @@ void DemSystem::compute_forces() {
 }
 
 void DemSystem::integrate() {
-  PhaseScope s(t_integ_);
-  const double dt = dt_, lambda = p_.damping;
-  const Vec3 g = p_.gravity;
   double max_d2 = 0;
-  // Cundall local damping: each component of the net force (torque) is scaled by
-  // 1 - lambda*sign(F_k v_k), v the stored mid-step velocity (spin).
-  auto damp = [lambda](double a, double v) {
-    return (a * v > 0) ? a * (1.0 - lambda) : (a * v < 0 ? a * (1.0 + lambda) : a);
-  };
-  for (std::size_t i = 0; i < ps_.n_owned; ++i) {
-    const double im = ps_.inv_mass[i], ii = ps_.inv_inertia[i];
-    Vec3 &v = ps_.v[i], &w = ps_.w[i], &x = ps_.x[i];
-    const Vec3 a = im * ps_.f[i] + g;
-    v.x += dt * damp(a.x, v.x);
-    v.y += dt * damp(a.y, v.y);
-    v.z += dt * damp(a.z, v.z);
-    x += dt * v;
-    const Vec3 al = ii * ps_.t[i];
-    w.x += dt * damp(al.x, w.x);
-    w.y += dt * damp(al.y, w.y);
-    w.z += dt * damp(al.z, w.z);
-    max_d2 = std::max(max_d2, norm2(x - ps_.x_build[i]));
+  {
+    PhaseScope s(t_integ_);
+    const double dt = dt_, lambda = p_.damping;
+    const Vec3 g = p_.gravity;
+    // Cundall local damping: each component of the net force (torque) is scaled by
+    // 1 - lambda*sign(F_k v_k), v the stored mid-step velocity (spin); branch-free.
+    auto damp = [lambda](double a, double v) {
+      const double p = a * v;
+      return a * (1.0 - lambda * static_cast<double>((p > 0) - (p < 0)));
+    };
+    const std::size_t n_owned = ps_.n_owned;
+    Vec3 *xs = ps_.x.data(), *vs = ps_.v.data(), *ws = ps_.w.data(), *fs = ps_.f.data(), *ts = ps_.t.data();
+    const Vec3 *xb = ps_.x_build.data();
+    const double *im = ps_.inv_mass.data(), *ii = ps_.inv_inertia.data();
+    for (std::size_t i = 0; i < n_owned; ++i) {
+      Vec3 &v = vs[i], &w = ws[i], &x = xs[i];
+      const Vec3 a = im[i] * fs[i] + g;
+      v.x += dt * damp(a.x, v.x);
+      v.y += dt * damp(a.y, v.y);
+      v.z += dt * damp(a.z, v.z);
+      x += dt * v;
+      const Vec3 al = ii[i] * ts[i];
+      w.x += dt * damp(al.x, w.x);
+      w.y += dt * damp(al.y, w.y);
+      w.z += dt * damp(al.z, w.z);
+      const double d2 = norm2(x - xb[i]);
+      max_d2 = d2 > max_d2 ? d2 : max_d2;
+    }
   }
+  PhaseScope s(t_sync_);
   need_rebuild_ = global_max(comm_, max_d2) > 0.25 * skin_ * skin_;
 }
 
@@ -652,13 +715,8 @@ void DemSystem::step() {
 
 DemCounts DemSystem::counts() const {
   std::int64_t local[4] = {static_cast<std::int64_t>(ps_.n_owned), n_contacts_, n_wall_contacts_, 0};
-  for (std::size_t p = 0; p < order_.size(); ++p) {
-    const std::uint32_t i = order_[p];
-    for (std::uint32_t k = nb_off_[p]; k < nb_off_[p + 1]; ++k) {
-      const std::uint32_t j = nb_j_[k];
-      if ((ps_.gid[i] < ps_.gid[j] ? i : j) < ps_.n_owned) ++local[3];
-    }
-  }
+  for (std::size_t k = 0; k < pairs_.size(); ++k)
+    if (pairs_.a[k] < ps_.n_owned) ++local[3];
   std::int64_t g[4];
   MPI_Allreduce(local, g, 4, MPI_INT64_T, MPI_SUM, comm_);
   return {g[0], g[1], g[2], g[3]};
@@ -702,18 +760,13 @@ Vec3 DemSystem::wall_force(int k) const {
 
 std::vector<DemSystem::ContactView> DemSystem::contacts() const {
   std::vector<ContactView> out;
-  for (std::size_t p = 0; p < order_.size(); ++p) {
-    for (std::uint32_t k = nb_off_[p]; k < nb_off_[p + 1]; ++k) {
-      std::uint32_t a = order_[p], b = nb_j_[k];
-      if (ps_.gid[a] > ps_.gid[b]) std::swap(a, b);
-      if (a >= ps_.n_owned) continue;
-      const Vec3 d = ps_.x[b] - ps_.x[a];
-      const double dist = norm(d), dn = ps_.r[a] + ps_.r[b] - dist;
-      if (dn <= 0) continue;
-      const PairMaterial &m = mats_.pair(ps_.mat[a], ps_.mat[b]);
-      const double kn = normal_stiffness(m.young_a, ps_.r[a], m.young_b, ps_.r[b]);
-      out.push_back({ps_.gid[a], ps_.gid[b], d, kn * dn, nb_hist_[k].ft});
-    }
+  for (std::size_t k = 0; k < pairs_.size(); ++k) {
+    const std::uint32_t a = pairs_.a[k], b = pairs_.b[k];
+    if (a >= ps_.n_owned) continue;  // the rank owning A reports the pair
+    const Vec3 d = ps_.x[b] - ps_.x[a];
+    const double dn = ps_.r[a] + ps_.r[b] - norm(d);
+    if (dn <= 0) continue;
+    out.push_back({ps_.gid[a], ps_.gid[b], d, pairs_.kn[k] * dn, pairs_.history(k).ft});
   }
   return out;
 }
@@ -722,12 +775,9 @@ std::size_t DemSystem::memory_bytes() const {
   auto cap = [](const auto &v) { return v.capacity() * sizeof(v[0]); };
   std::size_t b = cap(ps_.gid) + cap(ps_.mat) + cap(ps_.r) + cap(ps_.inv_mass) + cap(ps_.inv_inertia) +
                   cap(ps_.x) + cap(ps_.v) + cap(ps_.w) + cap(ps_.f) + cap(ps_.t) + cap(ps_.x_ref) +
-                  cap(ps_.x_build);
-  b += cap(scratch_.gid) + cap(scratch_.mat) + cap(scratch_.r) + cap(scratch_.inv_mass) +
-       cap(scratch_.inv_inertia) + cap(scratch_.x) + cap(scratch_.v) + cap(scratch_.w) + cap(scratch_.f) +
-       cap(scratch_.t) + cap(scratch_.x_ref) + cap(scratch_.x_build);
+                  cap(ps_.x_build) + cap(permute_buffer_);
   b += cap(records_.offset) + cap(records_.partner) + cap(records_.hist) + cap(record_row_);
-  b += cap(cell_start_) + cap(cell_of_) + cap(order_) + cap(nb_off_) + cap(nb_j_) + cap(nb_hist_);
+  b += cap(cell_start_) + cap(cell_of_) + cap(order_) + pairs_.bytes() + sizeof(batch_);
   b += cap(wl_i_) + cap(wl_w_) + cap(wl_ft_) + cap(buf_.send[0]) + cap(buf_.send[1]) + cap(buf_.recv[0]) +
        cap(buf_.recv[1]);
   return b;

@@ -21,6 +21,7 @@
 
 #include "dem/contact_records.hpp"
 #include "dem/material.hpp"
+#include "dem/pair_list.hpp"
 #include "dem/particle_store.hpp"
 #include "dem/wall.hpp"
 #include "mpi/neighbor_exchange.hpp"
@@ -44,6 +45,17 @@ struct DemParams {
   double balance_tolerance = 1.05;  // rebalance when max/mean slab work exceeds this
   Box domain;                // particles must stay inside (walls bound it)
   double domain_margin = 0.0;  // m a particle may leave the domain by before it is an error
+};
+
+// Inputs and results of a batch of touching pairs, as contiguous columns (cache resident), so
+// that the contact law vectorises without gathers.
+struct ContactBatch {
+  static constexpr int kSize = 64;
+  std::size_t pair[kSize];
+  double xa[3][kSize], xb[3][kSize], va[3][kSize], vb[3][kSize], wa[3][kSize], wb[3][kSize];
+  double ra[kSize], rb[kSize], kn[kSize], kt_kn[kSize], mu[kSize], beta[kSize], eta[kSize];
+  double h[6][kSize];  // history in and out: tangential force, rolling angle
+  double f[3][kSize], ta[3][kSize], tb[3][kSize], fn[kSize];
 };
 
 struct ParticleInit {
@@ -142,7 +154,8 @@ private:
   std::vector<Material> wall_mats_;
   std::vector<Wall> walls_;
   std::vector<PairMaterial> wall_pair_;  // [wall * nmat + particle material]
-  ParticleStore ps_, scratch_;
+  ParticleStore ps_;
+  std::vector<char> permute_buffer_;
   ContactRecords records_;
   std::vector<std::size_t> record_row_;  // storage index -> row in records_ (after re-sorting)
   std::unique_ptr<SlabDecomposition> slabs_;
@@ -157,9 +170,8 @@ private:
   int nx_ = 1, ny_ = 1, nz_ = 1, ix0_ = 0, nxl_ = 1;
   std::vector<std::uint32_t> cell_start_, cell_of_, order_;
 
-  // Half neighbour list in canonical order: pairs of position p are [nb_off_[p], nb_off_[p+1]).
-  std::vector<std::uint32_t> nb_off_, nb_j_;
-  std::vector<ContactHistory> nb_hist_;
+  // Half neighbour list in canonical order, each pair oriented A = lower global id.
+  PairList pairs_;
   // Wall candidates: (owned particle, wall), in particle then wall order.
   std::vector<std::uint32_t> wl_i_, wl_w_;
   std::vector<Vec3> wl_ft_;
@@ -169,14 +181,17 @@ private:
   std::size_t ghost_recv_count_[2] = {0, 0};
   NeighborBuffers buf_;
 
+  // Scratch of the batched force loop (see compute_forces).
+  ContactBatch batch_;
+
   // Per-step sums for measurements (this rank's share).
   double sum_fn_ = 0;
   std::int64_t n_contacts_ = 0, n_wall_contacts_ = 0;
   std::vector<Vec3> wall_force_;
 
   PhaseTimer t_neigh_{"DEM neighbour"}, t_force_{"DEM forces"}, t_integ_{"DEM integrate"},
-      t_migrate_{"DEM migrate"}, t_ghost_{"DEM ghosts"};
-  std::vector<PhaseTimer *> timer_list_{&t_neigh_, &t_force_, &t_integ_, &t_migrate_, &t_ghost_};
+      t_migrate_{"DEM migrate"}, t_ghost_{"DEM ghosts"}, t_sync_{"DEM sync"};
+  std::vector<PhaseTimer *> timer_list_{&t_neigh_, &t_force_, &t_integ_, &t_migrate_, &t_ghost_, &t_sync_};
 };
 
 // Mass and moment of inertia of a sphere (0.4 m r^2).

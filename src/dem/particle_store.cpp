@@ -1,29 +1,31 @@
 #include "dem/particle_store.hpp"
 
+#include <cstring>
+
 namespace fedem {
 
 template <class T>
-static void permute_array(std::vector<T> &a, std::vector<T> &tmp, const std::vector<std::size_t> &perm) {
-  tmp.resize(a.size());
+static void permute_array(std::vector<T> &a, std::vector<char> &buffer, const std::vector<std::size_t> &perm) {
   const std::size_t n = perm.size();
+  buffer.resize(n * sizeof(T));
+  T *tmp = reinterpret_cast<T *>(buffer.data());
   for (std::size_t k = 0; k < n; ++k) tmp[k] = a[perm[k]];
-  for (std::size_t k = n; k < a.size(); ++k) tmp[k] = a[k];
-  a.swap(tmp);
+  std::memcpy(static_cast<void *>(a.data()), tmp, n * sizeof(T));
 }
 
-void ParticleStore::permute(const std::vector<std::size_t> &perm, ParticleStore &s) {
-  permute_array(gid, s.gid, perm);
-  permute_array(mat, s.mat, perm);
-  permute_array(r, s.r, perm);
-  permute_array(inv_mass, s.inv_mass, perm);
-  permute_array(inv_inertia, s.inv_inertia, perm);
-  permute_array(x, s.x, perm);
-  permute_array(v, s.v, perm);
-  permute_array(w, s.w, perm);
-  permute_array(f, s.f, perm);
-  permute_array(t, s.t, perm);
-  permute_array(x_ref, s.x_ref, perm);
-  permute_array(x_build, s.x_build, perm);
+void ParticleStore::permute(const std::vector<std::size_t> &perm, std::vector<char> &b) {
+  permute_array(gid, b, perm);
+  permute_array(mat, b, perm);
+  permute_array(r, b, perm);
+  permute_array(inv_mass, b, perm);
+  permute_array(inv_inertia, b, perm);
+  permute_array(x, b, perm);
+  permute_array(v, b, perm);
+  permute_array(w, b, perm);
+  permute_array(f, b, perm);
+  permute_array(t, b, perm);
+  permute_array(x_ref, b, perm);
+  permute_array(x_build, b, perm);
 }
 
 }  // namespace fedem

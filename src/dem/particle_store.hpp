@@ -3,8 +3,8 @@
 // Layout: owned particles first, [0, n_owned), then ghosts, [n_owned, size()) (copies of the
 // neighbouring slabs' particles, refreshed every step). Every array has size() entries; the
 // per-step force arrays of ghosts are scratch and never read back.
-// Memory: 8 (gid) + 4 (mat) + 3*8 (r, 1/m, 1/I) + 8*24 (x, v, w, f, t, x_ref, x_build, spare) bytes
-// per particle, about 230 B; neighbour list and contact history add about 50 B per list entry.
+// Memory: 8 (gid) + 4 (mat) + 3*8 (r, 1/m, 1/I) + 7*24 (x, v, w, f, t, x_ref, x_build) = 204 B per
+// particle; the neighbour list adds 66 B per pair (ids, stiffness, material pair, history).
 #pragma once
 #include <cstdint>
 #include <vector>
@@ -57,9 +57,9 @@ struct ParticleStore {
     x_build[to] = x_build[from];
   }
 
-  // Reorders entries [0, perm.size()) so that new entry k is old entry perm[k]; `scratch` is a
-  // store reused between calls so that no allocation happens once sizes have settled.
-  void permute(const std::vector<std::size_t> &perm, ParticleStore &scratch);
+  // Reorders entries [0, perm.size()) so that new entry k is old entry perm[k], one array at a
+  // time through `buffer` (reused between calls: no allocation once sizes have settled).
+  void permute(const std::vector<std::size_t> &perm, std::vector<char> &buffer);
 };
 
 }  // namespace fedem

@@ -27,7 +27,7 @@ inline bool sphere_wall(const PairMaterial &m, const Wall &wall, Vec3 x, Vec3 v,
                         double dt, Vec3 &ft_history, WallForce &out) {
   const double gap = dot(x - wall.point, wall.normal);
   const double dn = r - gap;
-  if (dn <= 0.0) {
+  if (dn <= 0.0) {  // few wall candidates: a plain branch
     ft_history = Vec3{};
     return false;
   }

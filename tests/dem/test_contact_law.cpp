@@ -71,7 +71,7 @@ TEST(ContactLaw, TangentialStickThenSlipAtCoulombLimit) {
   PairForce out;
   bool slipped = false;
   for (int k = 1; k <= 400; ++k) {
-    ASSERT_TRUE(sphere_sphere(pm, xa, xb, {}, {vt, 0, 0}, {}, {}, ra, rb, dt, true, h, out));
+    ASSERT_TRUE(sphere_sphere(pm, kn, xa, xb, {}, {vt, 0, 0}, {}, {}, ra, rb, dt, h, out));
     EXPECT_NEAR(out.fn, fn, 1e-12 * fn);
     const double elastic = kt * vt * dt * k;
     const double ft = norm(out.force_on_b - out.fn * Vec3{0, 0, 1});
@@ -99,7 +99,7 @@ TEST(ContactLaw, RollingMomentCapAndElasticUnloading) {
   int k = 0;
   bool capped = false;
   for (; k < 200000 && !capped; ++k) {
-    const Vec3 mr = rolling_moment(n, {}, {0, omega, 0}, ra, rb, fn, kt, m.rolling_beta, m.rolling_eta, dt, 0.0, theta);
+    const Vec3 mr = rolling_moment(n, {}, {0, omega, 0}, ra, rb, fn, kt, m.rolling_beta, m.rolling_eta, dt, theta);
     const double elastic = kr * omega * dt * (k + 1);
     if (elastic < mlim) {
       ASSERT_NEAR(norm(mr), elastic, 1e-9 * mlim);
@@ -111,15 +111,15 @@ TEST(ContactLaw, RollingMomentCapAndElasticUnloading) {
   }
   ASSERT_TRUE(capped);
   for (int j = 0; j < 10; ++j)  // keep rolling: stays at the cap
-    EXPECT_NEAR(norm(rolling_moment(n, {}, {0, omega, 0}, ra, rb, fn, kt, m.rolling_beta, m.rolling_eta, dt, 0.0, theta)), mlim,
+    EXPECT_NEAR(norm(rolling_moment(n, {}, {0, omega, 0}, ra, rb, fn, kt, m.rolling_beta, m.rolling_eta, dt, theta)), mlim,
                 1e-12 * mlim);
   for (int j = 1; j <= 10; ++j) {  // reverse: the moment falls elastically at once
-    const Vec3 mr = rolling_moment(n, {}, {0, -omega, 0}, ra, rb, fn, kt, m.rolling_beta, m.rolling_eta, dt, 0.0, theta);
+    const Vec3 mr = rolling_moment(n, {}, {0, -omega, 0}, ra, rb, fn, kt, m.rolling_beta, m.rolling_eta, dt, theta);
     EXPECT_NEAR(norm(mr), mlim - kr * omega * dt * j, 1e-9 * mlim);
   }
   // The twist part of a relative rotation (along n) is not rolling.
   Vec3 t2;
-  EXPECT_EQ(norm(rolling_moment(n, {}, {0, 0, omega}, ra, rb, fn, kt, m.rolling_beta, m.rolling_eta, dt, 0.0, t2)), 0.0);
+  EXPECT_EQ(norm(rolling_moment(n, {}, {0, 0, omega}, ra, rb, fn, kt, m.rolling_beta, m.rolling_eta, dt, t2)), 0.0);
 }
 
 // Cundall local damping scales the net force by (1 - lambda) when it drives the motion and by
@@ -147,7 +147,9 @@ TEST(Damping, LocalDampingScalesNetForceAsSpecified) {
       EXPECT_NEAR(dem.kinetic_energy(), 0.5 * m * v * v, 1e-12 * (1 + 0.5 * m * v * v)) << "step " << k;
     }
     // v0 = 0: after 300 steps -g*dt*(1 + 299*(1-lambda)).
-    if (v0 == 0.0) EXPECT_NEAR(v, -g * dt * (1 + 299 * (1 - lambda)), 1e-12);
+    if (v0 == 0.0) {
+      EXPECT_NEAR(v, -g * dt * (1 + 299 * (1 - lambda)), 1e-12);
+    }
   }
 }
 

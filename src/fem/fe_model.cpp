@@ -1,0 +1,271 @@
+#include "fem/fe_model.hpp"
+
+#include <string>
+
+#include "mpi/error.hpp"
+
+namespace fedem {
+
+FeModel::FeModel(FeMesh &mesh, const std::vector<hex8::Material> &group_materials, hex8::Kinematics kinematics)
+    : mesh_(mesh), kinematics_(kinematics), materials_(group_materials) {
+  std::string bad;
+  if (materials_.size() != mesh_.group_names().size())
+    bad = "FE model: " + std::to_string(materials_.size()) + " materials for " +
+          std::to_string(mesh_.group_names().size()) + " element groups";
+  check_collective(comm(), bad);
+  for (const auto &m : materials_) lame_.push_back(hex8::Lame::of(m));
+  group_active_.assign(materials_.size(), 1);
+
+  geometry_.resize(static_cast<std::size_t>(mesh_.num_cells()));
+  for (PetscInt c = 0; c < mesh_.num_cells() && bad.empty(); ++c) {
+    double x[8][3];
+    const PetscInt *n = mesh_.cell_nodes(c);
+    for (int a = 0; a < 8; ++a)
+      for (int i = 0; i < 3; ++i) x[a][i] = mesh_.reference_position(n[a])[i];
+    if (!hex8::compute_geometry(x, geometry_[c]))
+      bad = "FE mesh: element " + std::to_string(mesh_.cell_id(c)) +
+            " is inverted or degenerate (non-positive Jacobian; check the node order)";
+  }
+  check_collective(comm(), bad);
+
+  DM dm = mesh_.dm();
+  FEDEM_PETSC(DMCreateGlobalVector(dm, &u_));
+  for (Vec *w : {&v_, &m_, &m_phys_, &f_ext_, &f_int_}) FEDEM_PETSC(VecDuplicate(u_, w));
+  FEDEM_PETSC(DMCreateLocalVector(dm, &u_local_));
+  FEDEM_PETSC(VecDuplicate(u_local_, &f_local_));
+  for (Vec w : {u_, v_, f_ext_, f_int_, u_local_, f_local_}) FEDEM_PETSC(VecZeroEntries(w));
+  const std::size_t nd = static_cast<std::size_t>(owned_dofs());
+  fixed_.assign(nd, 0);
+  frozen_.assign(nd, 0);
+  fixed_value_.assign(nd, 0.0);
+  prescribed_.assign(nd, 0.0);
+  compute_mass();
+  rebuild_surface();
+  rebuild_constrained();
+}
+
+FeModel::~FeModel() {
+  for (Vec *w : {&u_, &v_, &m_, &m_phys_, &f_ext_, &f_int_, &u_local_, &f_local_}) VecDestroy(w);
+}
+
+Vec FeModel::create_local_vec() const {
+  Vec w;
+  FEDEM_PETSC(DMCreateLocalVector(mesh_.dm(), &w));
+  FEDEM_PETSC(VecZeroEntries(w));
+  return w;
+}
+
+Vec FeModel::create_global_vec() const {
+  Vec w;
+  FEDEM_PETSC(DMCreateGlobalVector(mesh_.dm(), &w));
+  FEDEM_PETSC(VecZeroEntries(w));
+  return w;
+}
+
+void FeModel::refresh_local() {
+  FEDEM_PETSC(DMGlobalToLocalBegin(mesh_.dm(), u_, INSERT_VALUES, u_local_));
+  FEDEM_PETSC(DMGlobalToLocalEnd(mesh_.dm(), u_, INSERT_VALUES, u_local_));
+}
+
+void FeModel::compute_internal_force() {
+  PhaseScope scope(force_timer_);
+  FEDEM_PETSC(VecZeroEntries(f_local_));
+  const PetscScalar *u;
+  PetscScalar *f;
+  FEDEM_PETSC(VecGetArrayRead(u_local_, &u));
+  FEDEM_PETSC(VecGetArray(f_local_, &f));
+  const PetscInt nc = mesh_.num_cells();
+  for (PetscInt c = 0; c < nc; ++c) {
+    if (!group_active_[mesh_.cell_group(c)]) continue;
+    const PetscInt *n = mesh_.cell_nodes(c);
+    double ue[8][3], fe[8][3];
+    for (int a = 0; a < 8; ++a)
+      for (int i = 0; i < 3; ++i) ue[a][i] = PetscRealPart(u[3 * n[a] + i]);
+    hex8::internal_force(geometry_[c], lame_[mesh_.cell_group(c)], kinematics_, ue, fe);
+    for (int a = 0; a < 8; ++a)
+      for (int i = 0; i < 3; ++i) f[3 * n[a] + i] += fe[a][i];
+  }
+  FEDEM_PETSC(VecRestoreArray(f_local_, &f));
+  FEDEM_PETSC(VecRestoreArrayRead(u_local_, &u));
+  FEDEM_PETSC(VecZeroEntries(f_int_));
+  FEDEM_PETSC(DMLocalToGlobalBegin(mesh_.dm(), f_local_, ADD_VALUES, f_int_));
+  FEDEM_PETSC(DMLocalToGlobalEnd(mesh_.dm(), f_local_, ADD_VALUES, f_int_));
+}
+
+void FeModel::add_external_force_local(Vec f_local) {
+  FEDEM_PETSC(DMLocalToGlobalBegin(mesh_.dm(), f_local, ADD_VALUES, f_ext_));
+  FEDEM_PETSC(DMLocalToGlobalEnd(mesh_.dm(), f_local, ADD_VALUES, f_ext_));
+}
+
+void FeModel::constrain_local_nodes(const std::vector<PetscInt> &local_nodes, std::array<bool, 3> components,
+                                    std::array<double, 3> value) {
+  // Each rank marks the nodes it names; the owner sums the marks (count and value) so that a node
+  // named by several ranks is fixed once, at the value they agree on.
+  Vec count_l = create_local_vec(), value_l = create_local_vec();
+  Vec count_g = create_global_vec(), value_g = create_global_vec();
+  PetscScalar *cl, *vl;
+  FEDEM_PETSC(VecGetArray(count_l, &cl));
+  FEDEM_PETSC(VecGetArray(value_l, &vl));
+  for (PetscInt n : local_nodes)
+    for (int i = 0; i < 3; ++i)
+      if (components[i]) {
+        cl[3 * n + i] = 1;
+        vl[3 * n + i] = value[i];
+      }
+  FEDEM_PETSC(VecRestoreArray(value_l, &vl));
+  FEDEM_PETSC(VecRestoreArray(count_l, &cl));
+  for (auto [l, g] : {std::pair<Vec, Vec>{count_l, count_g}, std::pair<Vec, Vec>{value_l, value_g}}) {
+    FEDEM_PETSC(DMLocalToGlobalBegin(mesh_.dm(), l, ADD_VALUES, g));
+    FEDEM_PETSC(DMLocalToGlobalEnd(mesh_.dm(), l, ADD_VALUES, g));
+  }
+  const PetscScalar *cg, *vg;
+  FEDEM_PETSC(VecGetArrayRead(count_g, &cg));
+  FEDEM_PETSC(VecGetArrayRead(value_g, &vg));
+  for (std::size_t d = 0; d < fixed_.size(); ++d)
+    if (PetscRealPart(cg[d]) > 0) {
+      fixed_[d] = 1;
+      fixed_value_[d] = PetscRealPart(vg[d]) / PetscRealPart(cg[d]);
+    }
+  FEDEM_PETSC(VecRestoreArrayRead(value_g, &vg));
+  FEDEM_PETSC(VecRestoreArrayRead(count_g, &cg));
+  for (Vec *w : {&count_l, &value_l, &count_g, &value_g}) FEDEM_PETSC(VecDestroy(w));
+  rebuild_constrained();
+}
+
+void FeModel::clear_constraints() {
+  fixed_.assign(fixed_.size(), 0);
+  rebuild_constrained();
+}
+
+void FeModel::rebuild_constrained() {
+  const PetscScalar *u;
+  FEDEM_PETSC(VecGetArrayRead(u_, &u));
+  constrained_.assign(fixed_.size(), 0);
+  // A frozen node stays where it was when its last element was switched off.
+  for (std::size_t d = 0; d < fixed_.size(); ++d) {
+    constrained_[d] = fixed_[d] || frozen_[d];
+    prescribed_[d] = fixed_[d] ? fixed_value_[d] : (frozen_[d] ? PetscRealPart(u[d]) : 0.0);
+  }
+  FEDEM_PETSC(VecRestoreArrayRead(u_, &u));
+}
+
+void FeModel::apply_constraints() {
+  PetscScalar *u, *v;
+  FEDEM_PETSC(VecGetArray(u_, &u));
+  FEDEM_PETSC(VecGetArray(v_, &v));
+  for (std::size_t d = 0; d < constrained_.size(); ++d)
+    if (constrained_[d]) {
+      u[d] = prescribed_[d];
+      v[d] = 0;
+    }
+  FEDEM_PETSC(VecRestoreArray(v_, &v));
+  FEDEM_PETSC(VecRestoreArray(u_, &u));
+  refresh_local();
+}
+
+void FeModel::compute_mass() {
+  Vec ml = create_local_vec();
+  PetscScalar *m;
+  FEDEM_PETSC(VecGetArray(ml, &m));
+  for (PetscInt c = 0; c < mesh_.num_cells(); ++c) {
+    const int g = mesh_.cell_group(c);
+    if (!group_active_[g]) continue;
+    double me[8];
+    hex8::lumped_mass(geometry_[c], materials_[g].density, me);
+    const PetscInt *n = mesh_.cell_nodes(c);
+    for (int a = 0; a < 8; ++a)
+      for (int i = 0; i < 3; ++i) m[3 * n[a] + i] += me[a];
+  }
+  FEDEM_PETSC(VecRestoreArray(ml, &m));
+  FEDEM_PETSC(VecZeroEntries(m_phys_));
+  FEDEM_PETSC(DMLocalToGlobalBegin(mesh_.dm(), ml, ADD_VALUES, m_phys_));
+  FEDEM_PETSC(DMLocalToGlobalEnd(mesh_.dm(), ml, ADD_VALUES, m_phys_));
+  FEDEM_PETSC(VecDestroy(&ml));
+  const PetscScalar *mp;
+  FEDEM_PETSC(VecGetArrayRead(m_phys_, &mp));
+  for (std::size_t d = 0; d < frozen_.size(); ++d) frozen_[d] = frozen_[d] || !(PetscRealPart(mp[d]) > 0);
+  FEDEM_PETSC(VecRestoreArrayRead(m_phys_, &mp));
+  set_mass_scale(mass_scale_);
+}
+
+void FeModel::set_mass_scale(double s) {
+  mass_scale_ = s;
+  FEDEM_PETSC(VecCopy(m_phys_, m_));
+  FEDEM_PETSC(VecScale(m_, s));
+  // A frozen node never moves; a unit mass keeps M^-1 finite in the eigenvalue estimates.
+  PetscScalar *m;
+  FEDEM_PETSC(VecGetArray(m_, &m));
+  for (std::size_t d = 0; d < frozen_.size(); ++d)
+    if (frozen_[d]) m[d] = 1;
+  FEDEM_PETSC(VecRestoreArray(m_, &m));
+}
+
+double FeModel::total_physical_mass() const {
+  PetscScalar s;
+  FEDEM_PETSC(VecSum(m_phys_, &s));
+  return PetscRealPart(s) / 3;  // each node's mass sits on its 3 dofs
+}
+
+void FeModel::deactivate_group(int g) {
+  std::string bad;
+  if (g < 0 || g >= static_cast<int>(group_active_.size())) bad = "FE model: no element group " + std::to_string(g);
+  check_collective(comm(), bad);
+  group_active_[g] = 0;
+  compute_mass();
+  rebuild_constrained();
+  apply_constraints();
+  rebuild_surface();
+}
+
+void FeModel::rebuild_surface() {
+  surface_.clear();
+  for (PetscInt c = 0; c < mesh_.num_cells(); ++c) {
+    if (!cell_active(c)) continue;
+    const PetscInt *n = mesh_.cell_nodes(c);
+    for (int f = 0; f < 6; ++f) {
+      const int ng = mesh_.face_neighbour_group(c, f);
+      if (ng >= 0 && group_active_[ng]) continue;
+      SurfaceFace s{c, f, {n[kHexFaceNodes[f][0]], n[kHexFaceNodes[f][1]], n[kHexFaceNodes[f][2]], n[kHexFaceNodes[f][3]]}};
+      surface_.push_back(s);
+    }
+  }
+}
+
+void FeModel::current_positions(std::vector<double> &x) const {
+  const PetscInt nn = mesh_.num_nodes();
+  x.resize(3 * static_cast<std::size_t>(nn));
+  const PetscScalar *u;
+  FEDEM_PETSC(VecGetArrayRead(u_local_, &u));
+  for (PetscInt v = 0; v < nn; ++v)
+    for (int i = 0; i < 3; ++i) x[3 * v + i] = mesh_.reference_position(v)[i] + PetscRealPart(u[3 * v + i]);
+  FEDEM_PETSC(VecRestoreArrayRead(u_local_, &u));
+}
+
+std::vector<hex8::Stress> FeModel::element_stress() const {
+  std::vector<hex8::Stress> s(static_cast<std::size_t>(mesh_.num_cells()));
+  const PetscScalar *u;
+  FEDEM_PETSC(VecGetArrayRead(u_local_, &u));
+  for (PetscInt c = 0; c < mesh_.num_cells(); ++c) {
+    if (!cell_active(c)) continue;
+    const PetscInt *n = mesh_.cell_nodes(c);
+    double ue[8][3];
+    for (int a = 0; a < 8; ++a)
+      for (int i = 0; i < 3; ++i) ue[a][i] = PetscRealPart(u[3 * n[a] + i]);
+    s[c] = hex8::stress(geometry_[c], lame(c), kinematics_, ue);
+  }
+  FEDEM_PETSC(VecRestoreArrayRead(u_local_, &u));
+  return s;
+}
+
+void FeModel::add_body_force(const std::array<double, 3> &g) {
+  // Row-sum lumping is exact for a uniform body force: integral of rho N_a g = m_a g.
+  const PetscScalar *m;
+  PetscScalar *f;
+  FEDEM_PETSC(VecGetArrayRead(m_phys_, &m));
+  FEDEM_PETSC(VecGetArray(f_ext_, &f));
+  for (PetscInt d = 0; d < owned_dofs(); ++d) f[d] += m[d] * g[d % 3];
+  FEDEM_PETSC(VecRestoreArray(f_ext_, &f));
+  FEDEM_PETSC(VecRestoreArrayRead(m_phys_, &m));
+}
+
+}  // namespace fedem

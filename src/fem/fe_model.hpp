@@ -1,0 +1,129 @@
+// The FE state on a distributed FeMesh: nodal Vecs (displacement, velocity, lumped mass, external
+// and internal force), per-group materials, constrained dofs, active element groups, and the
+// element operators (internal force, stress, lumped mass). Time stepping is DynamicRelaxation's.
+//
+// What the coupling (interface facets, force transfer, multiple time stepping) uses:
+//   - surface_faces(): the exposed quadrilateral faces of this rank's active cells, each with its
+//     4 local node indices (counter-clockwise seen from outside), recomputed on deactivation;
+//   - node ids / PETSc global vertex numbers and reference positions from mesh(); current
+//     positions of the local nodes (owned and shared) from current_positions();
+//   - external_force(): the global force Vec the solver balances; add_external_force_local() sums
+//     contributions given at local nodes (any rank that has the node) into the owners.
+// Node positions and internal forces are consistent after every step (the local displacement is
+// refreshed from the owners at the end of a step).
+#pragma once
+#include <petscvec.h>
+
+#include <array>
+#include <vector>
+
+#include "fem/fe_mesh.hpp"
+#include "fem/hex8.hpp"
+#include "mpi/phase_timer.hpp"
+
+namespace fedem {
+
+struct SurfaceFace {
+  PetscInt cell;      // local cell
+  int face;           // kHexFaceNodes index
+  PetscInt nodes[4];  // local nodes, counter-clockwise seen from outside
+};
+
+class FeModel {
+public:
+  // Collective. One material per mesh group (mesh.group_names() order).
+  FeModel(FeMesh &mesh, const std::vector<hex8::Material> &group_materials, hex8::Kinematics kinematics);
+  ~FeModel();
+  FeModel(const FeModel &) = delete;
+  FeModel &operator=(const FeModel &) = delete;
+
+  FeMesh &mesh() { return mesh_; }
+  const FeMesh &mesh() const { return mesh_; }
+  MPI_Comm comm() const { return mesh_.comm(); }
+  hex8::Kinematics kinematics() const { return kinematics_; }
+  PetscInt owned_dofs() const { return 3 * mesh_.num_owned_nodes(); }
+
+  // Global Vecs (this rank's owned dofs). Mass holds each node's lumped mass on its 3 dofs,
+  // times the mass scale.
+  Vec displacement() const { return u_; }
+  Vec velocity() const { return v_; }
+  Vec mass() const { return m_; }
+  Vec physical_mass() const { return m_phys_; }
+  Vec external_force() const { return f_ext_; }
+  Vec internal_force() const { return f_int_; }
+  // Local displacement (owned and shared nodes); valid after refresh_local().
+  Vec local_displacement() const { return u_local_; }
+
+  // Collective: copies the owners' displacements to every rank that has the node.
+  void refresh_local();
+  // Collective: internal_force() = assembled element forces of the active cells for the local
+  // displacement.
+  void compute_internal_force();
+  // Collective: adds forces given at local nodes (a local Vec, 3 per node) into external_force().
+  void add_external_force_local(Vec f_local);
+  // Collective: a local work Vec / global work Vec of the right layout (caller destroys).
+  Vec create_local_vec() const;
+  Vec create_global_vec() const;
+
+  // --- constraints (collective) ---
+  // Fixes the chosen components of the given local nodes at the given displacement (m). A node
+  // named by any rank that has it is fixed on its owner.
+  void constrain_local_nodes(const std::vector<PetscInt> &local_nodes, std::array<bool, 3> components,
+                             std::array<double, 3> value);
+  void clear_constraints();
+  // Owned-dof flags and values (global Vec array order): constrained = fixed by a boundary
+  // condition or frozen because no active element holds the node.
+  const std::vector<char> &constrained() const { return constrained_; }
+  const std::vector<double> &prescribed() const { return prescribed_; }
+  // Sets u = prescribed, v = 0 on the constrained dofs and refreshes the local displacement.
+  void apply_constraints();
+
+  // --- element groups ---
+  bool group_active(int g) const { return group_active_[g] != 0; }
+  bool cell_active(PetscInt c) const { return group_active_[mesh_.cell_group(c)] != 0; }
+  // Collective: switches a group's elements off: they contribute no force, mass or stiffness;
+  // nodes left without an active element are frozen where they are; the surface is rebuilt.
+  void deactivate_group(int g);
+  const hex8::Material &material(int g) const { return materials_[g]; }
+  const hex8::Lame &lame(PetscInt c) const { return lame_[mesh_.cell_group(c)]; }
+  const hex8::Geometry &geometry(PetscInt c) const { return geometry_[c]; }
+
+  // --- mass ---
+  // Collective: mass() = s * physical lumped mass (fictitious dynamic-relaxation masses).
+  void set_mass_scale(double s);
+  double mass_scale() const { return mass_scale_; }
+  double total_physical_mass() const;  // kg, sum over active elements (collective)
+
+  // --- geometry and results ---
+  const std::vector<SurfaceFace> &surface_faces() const { return surface_; }
+  // X + u for the local nodes, 3 per node (m). Not collective (uses the local displacement).
+  void current_positions(std::vector<double> &x) const;
+  // Gauss-averaged Sxx and von Mises per local cell (zero for inactive cells). Not collective.
+  std::vector<hex8::Stress> element_stress() const;
+  // Collective: consistent nodal forces of a body acceleration g (m/s^2) on the physical mass
+  // (gravity), added to external_force().
+  void add_body_force(const std::array<double, 3> &g);
+
+  PhaseTimer &force_timer() { return force_timer_; }
+
+private:
+  void compute_mass();
+  void rebuild_surface();
+  void rebuild_constrained();
+
+  FeMesh &mesh_;
+  hex8::Kinematics kinematics_;
+  std::vector<hex8::Material> materials_;
+  std::vector<hex8::Lame> lame_;
+  std::vector<hex8::Geometry> geometry_;
+  std::vector<char> group_active_;
+  Vec u_ = nullptr, v_ = nullptr, m_ = nullptr, m_phys_ = nullptr, f_ext_ = nullptr, f_int_ = nullptr;
+  Vec u_local_ = nullptr, f_local_ = nullptr;
+  std::vector<char> fixed_, frozen_, constrained_;
+  std::vector<double> fixed_value_, prescribed_;
+  std::vector<SurfaceFace> surface_;
+  double mass_scale_ = 1;
+  PhaseTimer force_timer_{"FE internal force"};
+};
+
+}  // namespace fedem

@@ -1,0 +1,41 @@
+// The FE module's options (-fe_*), read in one place with help text and units: geogrid sheets,
+// the formation block, materials, kinematics, and the dynamic-relaxation solver. Range errors are
+// collective (every rank reads the same database).
+#pragma once
+#include <mpi.h>
+
+#include <vector>
+
+#include "fem/dynamic_relaxation.hpp"
+#include "fem/formation_mesh.hpp"
+#include "fem/geogrid_mesh.hpp"
+#include "fem/hex8.hpp"
+
+namespace fedem {
+
+struct FeOptions {
+  GeogridParams grid;
+  int grid_layers = 1;
+  double grid_top_z = 0.875;     // mid-plane of the top sheet (m)
+  double grid_spacing = 0.025;   // between sheets, downwards (m)
+  hex8::Material grid_material{1.4e9, 0.3, 910};
+  bool formation = false;
+  FormationParams formation_params;
+  hex8::Material formation_material{30e9, 0.2, 2400};
+  hex8::Kinematics kinematics = hex8::Kinematics::small_strain;
+  DrParams dr;
+  int substeps = 1;              // DE steps per FE step (multiple time stepping)
+  bool output = true;            // write the FE mesh and fields (HDF5 + XDMF)
+
+  std::vector<double> layer_heights() const;
+};
+
+// Reads every -fe_ option (printing its help under -help).
+FeOptions read_fe_options(MPI_Comm comm);
+
+// The FE mesh the options describe (sheets "geogrid<k>", then the formation's groups) and one
+// material per group, in the mesh's group order.
+HexMesh build_fe_mesh(const FeOptions &o);
+std::vector<hex8::Material> group_materials(const FeOptions &o, const HexMesh &mesh);
+
+}  // namespace fedem

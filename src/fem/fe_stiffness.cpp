@@ -1,0 +1,43 @@
+#include "fem/fe_stiffness.hpp"
+
+#include <vector>
+
+#include "mpi/error.hpp"
+
+namespace fedem {
+
+Mat assemble_stiffness(const FeModel &model) {
+  const FeMesh &mesh = model.mesh();
+  Mat K;
+  FEDEM_PETSC(DMCreateMatrix(mesh.dm(), &K));
+  FEDEM_PETSC(MatZeroEntries(K));
+  PetscInt rows[24];
+  PetscScalar values[24 * 24];
+  double Ke[24][24];
+  for (PetscInt c = 0; c < mesh.num_cells(); ++c) {
+    if (!model.cell_active(c)) continue;
+    hex8::stiffness(model.geometry(c), model.lame(c), Ke);
+    const PetscInt *n = mesh.cell_nodes(c);
+    for (int a = 0; a < 8; ++a)
+      for (int i = 0; i < 3; ++i) rows[3 * a + i] = mesh.global_dof(n[a]) + i;
+    for (int r = 0; r < 24; ++r)
+      for (int q = 0; q < 24; ++q) values[24 * r + q] = Ke[r][q];
+    FEDEM_PETSC(MatSetValues(K, 24, rows, 24, rows, values, ADD_VALUES));
+  }
+  FEDEM_PETSC(MatAssemblyBegin(K, MAT_FINAL_ASSEMBLY));
+  FEDEM_PETSC(MatAssemblyEnd(K, MAT_FINAL_ASSEMBLY));
+  FEDEM_PETSC(MatSetOption(K, MAT_SYMMETRIC, PETSC_TRUE));
+  return K;
+}
+
+void eliminate_constrained(const FeModel &model, Mat K, double diag, Vec x, Vec b) {
+  PetscInt rstart;
+  FEDEM_PETSC(MatGetOwnershipRange(K, &rstart, nullptr));
+  std::vector<PetscInt> rows;
+  const auto &con = model.constrained();
+  for (std::size_t d = 0; d < con.size(); ++d)
+    if (con[d]) rows.push_back(rstart + static_cast<PetscInt>(d));
+  FEDEM_PETSC(MatZeroRowsColumns(K, static_cast<PetscInt>(rows.size()), rows.data(), diag, x, b));
+}
+
+}  // namespace fedem
