@@ -19,7 +19,7 @@ struct AppOptions {
 };
 
 const std::vector<std::string> &study_names() {
-  static const std::vector<std::string> names{"dem"};
+  static const std::vector<std::string> names{"dem", "geogrid_tension"};
   return names;
 }
 
@@ -53,12 +53,14 @@ int run_fedem(MPI_Comm comm) {
   PetscBool help = PETSC_FALSE;
   FEDEM_PETSC(PetscOptionsHasName(nullptr, nullptr, "-help", &help));
   StudyContext ctx{comm, app.out_dir, help == PETSC_TRUE};
-  if (ctx.help) {
+  if (ctx.help) {  // every study lists its options
     run_dem_study(ctx);
+    run_geogrid_tension_study(ctx);
     return 0;
   }
   make_out_dir(comm, app.out_dir);
   if (app.study == "dem") run_dem_study(ctx);
+  if (app.study == "geogrid_tension") run_geogrid_tension_study(ctx);
   return 0;
 }
 

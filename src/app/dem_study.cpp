@@ -2,6 +2,8 @@
 // summary.json.
 #include <petscsys.h>
 
+#include <malloc.h>
+
 #include <cstdio>
 
 #include "app/progress.hpp"
@@ -23,12 +25,14 @@ void run_dem_study(const StudyContext &ctx) {
     throw Error("no particles: give -dem_particles_file FILE (text 'x y z r' per line)", true);
 
   RunSummary summary(ctx.comm, ctx.out_dir);
+  const std::size_t rss_before = current_rss_bytes();
   double t0 = MPI_Wtime();
   auto particles = read_particles_text(ctx.comm, o.particles_file, o.particles_max);
   DemSystem dem(ctx.comm, o.params, MaterialTable(o.materials), o.wall_materials, o.walls);
   dem.set_particles(particles);
   particles.clear();
   particles.shrink_to_fit();
+  malloc_trim(0);  // give the reading's transient buffers back to the system
   summary.phase("setup", MPI_Wtime() - t0);
   const DemCounts c0 = dem.counts();
   if (!summary.rank())
@@ -55,6 +59,7 @@ void run_dem_study(const StudyContext &ctx) {
   }
   MPI_Barrier(ctx.comm);
   const double loop_seconds = MPI_Wtime() - loop_start - output_seconds;
+  const std::size_t rss_stepping = current_rss_bytes();
   FEDEM_PETSC(PetscLogStagePop());
   const double unbalanced = dem.unbalanced_force_ratio();
   progress.finish(dem.step_count(), dem.time(), unbalanced);
@@ -84,7 +89,7 @@ void run_dem_study(const StudyContext &ctx) {
   summary.set("neighbor_rebuilds", dem.rebuild_count());
   summary.set("slab_imbalance_max", dem.max_imbalance_seen());
   summary.set("skin", dem.skin());
-  summary.set_memory(dem.memory_bytes(), c.particles);
+  summary.set_memory(dem.memory_bytes(), rss_stepping - rss_before, c.particles);
   std::vector<double> bounds(dem.slabs().bounds().begin() + 1, dem.slabs().bounds().end() - 1);
   summary.set("slab_bounds", bounds);
   summary.write();

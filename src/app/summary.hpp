@@ -22,8 +22,11 @@ public:
   void set(const std::string &key, const T &v) {
     fields_.set(key, v);
   }
-  // Tracked bytes of the particle arrays and the peak resident set, per particle (collective).
-  void set_memory(std::size_t tracked_bytes_local, std::int64_t particles);
+  // Memory per particle (collective): the engine's tracked arrays, `rss_growth` (this rank's
+  // resident-set growth from before the particles were read to the end of the stepping loop, so
+  // that the program's baseline of libraries and MPI buffers is excluded), and the peak resident
+  // set of the whole run.
+  void set_memory(std::size_t tracked_bytes_local, std::size_t rss_growth, std::int64_t particles);
   void write();  // collective
 
 private:
@@ -34,7 +37,8 @@ private:
   JsonObject fields_, phases_, engine_;
 };
 
-// Peak resident set size of this process, bytes.
+// Peak and current resident set size of this process, bytes.
 std::size_t peak_rss_bytes();
+std::size_t current_rss_bytes();
 
 }  // namespace fedem

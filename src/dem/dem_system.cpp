@@ -231,6 +231,8 @@ void DemSystem::set_particles(const std::vector<ParticleInit> &mine) {
   records_.clear();
   record_row_.clear();
   constexpr int per = 12;
+  // Room for the owned particles and a ghost layer of about a tenth: no growth slack later.
+  ps_.reserve(static_cast<std::size_t>(rtotal / per) * 11 / 10 + 64);
   for (int k = 0; k < rtotal; k += per) {
     const std::size_t i = ps_.size();
     ps_.resize(i + 1);
@@ -263,11 +265,10 @@ void DemSystem::build_records() {
   std::vector<std::size_t> &cnt = records_.offset;
   cnt.assign(n_owned + 1, 0);
   const std::size_t npairs = pairs_.size();
-  for (std::size_t k = 0; k < npairs; ++k) {
-    if (!pairs_.has_history(k)) continue;
-    if (pairs_.a[k] < n_owned) ++cnt[pairs_.a[k] + 1];
-    if (pairs_.b[k] < n_owned) ++cnt[pairs_.b[k] + 1];
-  }
+  // A pair's history goes with its lower-id particle A: A's owner computes every pair of A, and
+  // A's ghost copies carry A's records to every rank that can see the pair.
+  for (std::size_t k = 0; k < npairs; ++k)
+    if (pairs_.a[k] < n_owned && pairs_.has_history(k)) ++cnt[pairs_.a[k] + 1];
   for (std::size_t m = 0; m < wl_i_.size(); ++m)
     if (wl_ft_[m].x != 0 || wl_ft_[m].y != 0 || wl_ft_[m].z != 0) ++cnt[wl_i_[m] + 1];
   for (std::size_t i = 0; i < n_owned; ++i) cnt[i + 1] += cnt[i];
@@ -275,17 +276,10 @@ void DemSystem::build_records() {
   records_.hist.resize(cnt[n_owned]);
   std::vector<std::size_t> fill(cnt.begin(), cnt.end() - 1);
   for (std::size_t k = 0; k < npairs; ++k) {
-    if (!pairs_.has_history(k)) continue;
-    const std::uint32_t a = pairs_.a[k], b = pairs_.b[k];
-    const ContactHistory h = pairs_.history(k);
-    if (a < n_owned) {
-      records_.partner[fill[a]] = ps_.gid[b];
-      records_.hist[fill[a]++] = h;
-    }
-    if (b < n_owned) {
-      records_.partner[fill[b]] = ps_.gid[a];
-      records_.hist[fill[b]++] = h;
-    }
+    const std::uint32_t a = pairs_.a[k];
+    if (a >= n_owned || !pairs_.has_history(k)) continue;
+    records_.partner[fill[a]] = ps_.gid[pairs_.b[k]];
+    records_.hist[fill[a]++] = pairs_.history(k);
   }
   for (std::size_t m = 0; m < wl_i_.size(); ++m) {
     if (!(wl_ft_[m].x != 0 || wl_ft_[m].y != 0 || wl_ft_[m].z != 0)) continue;
@@ -473,10 +467,10 @@ void DemSystem::sort_and_build_lists() {
 
   // 4. Half list over the forward stencil, histories looked up by partner id.
   const double skin = skin_;
-  // The records hold every history now: the old list is freed (peak memory) and the new one sized
-  // from the old one's length (no 2x growth slack).
+  // Capacities persist between rebuilds (no allocation once sizes settle, no heap fragmentation);
+  // the reserve avoids the 2x slack of push_back growth.
   const std::size_t expect = pairs_.size() + pairs_.size() / 16 + 64;
-  pairs_.release();
+  pairs_.clear();
   pairs_.reserve(expect);
   const int nyz = ny_ * nz_, nm = mats_.count();
   for (std::size_t p = 0; p < n; ++p) {
@@ -488,7 +482,6 @@ void DemSystem::sort_and_build_lists() {
     const double ri = ps_.r[i];
     const bool i_ghost = i >= n_owned;
     const std::int64_t gi = ps_.gid[i];
-    const std::size_t row = record_row_[i];
     auto consider = [&](std::uint32_t q_begin, std::uint32_t q_end) {
       for (std::uint32_t q = q_begin; q < q_end; ++q) {
         const std::uint32_t j = order_[q];
@@ -499,7 +492,7 @@ void DemSystem::sort_and_build_lists() {
         const std::uint32_t a = i_is_a ? i : j, b = i_is_a ? j : i;
         const int ma = ps_.mat[a], mb = ps_.mat[b];
         const PairMaterial &pm = mats_.pair(ma, mb);
-        const ContactHistory *h = records_.find(row, ps_.gid[j]);
+        const ContactHistory *h = records_.find(record_row_[a], ps_.gid[b]);
         pairs_.push(a, b, normal_stiffness(pm.young_a, ps_.r[a], pm.young_b, ps_.r[b]),
                     static_cast<std::uint16_t>(ma * nm + mb), h ? *h : ContactHistory{});
       }

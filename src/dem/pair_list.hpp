@@ -24,10 +24,6 @@ struct PairList {
   void reserve(std::size_t n) {
     for_each_column([n](auto &c) { c.reserve(n); });
   }
-  // Frees the storage (between rebuilds the list is rebuilt from the contact records).
-  void release() {
-    for_each_column([](auto &c) { std::vector<std::decay_t<decltype(c[0])>>().swap(c); });
-  }
   void push(std::uint32_t ia, std::uint32_t ib, double k, std::uint16_t m, const ContactHistory &h) {
     a.push_back(ia);
     b.push_back(ib);

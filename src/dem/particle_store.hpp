@@ -41,6 +41,13 @@ struct ParticleStore {
     x_build.resize(n);
   }
 
+  void reserve(std::size_t n) {
+    for (auto *a : {&r, &inv_mass, &inv_inertia}) a->reserve(n);
+    for (auto *a : {&x, &v, &w, &f, &t, &x_ref, &x_build}) a->reserve(n);
+    gid.reserve(n);
+    mat.reserve(n);
+  }
+
   // Copies entry `from` into entry `to` (both must exist).
   void copy(std::size_t from, std::size_t to) {
     gid[to] = gid[from];
