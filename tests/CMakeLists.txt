@@ -55,3 +55,67 @@ add_test(NAME dem_bed_rank_invariance
                  -dem_steps 2000 -dem_dt 2e-5 -dem_balance_every 2 -dem_balance_tol 1.0)
 set_tests_properties(dem_bed_rank_invariance PROPERTIES TIMEOUT 120 PROCESSORS 2
                      ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+
+# Bad input: a clear one-line message, non-zero exit on every rank (never a hang: the TIMEOUT
+# catches one), and no output written.
+#   fedem_add_error_test(NAME n NP k REGEX r ARGS ...)
+function(fedem_add_error_test)
+  cmake_parse_arguments(T "" "NAME;NP;REGEX" "ARGS" ${ARGN})
+  set(out ${CMAKE_CURRENT_BINARY_DIR}/bad_input/${T_NAME})
+  # An options file stays the first argument; the test's own -out_dir comes before the test's
+  # options so that a test may override it.
+  set(deck "")
+  list(GET T_ARGS 0 first)
+  if(NOT first MATCHES "^-")
+    set(deck ${first})
+    list(REMOVE_AT T_ARGS 0)
+  endif()
+  add_test(NAME bad_input_${T_NAME}
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect_error.sh "${T_REGEX}" ${out}
+                   ${FEDEM_MPIEXEC} --oversubscribe -np ${T_NP} $<TARGET_FILE:fedem> ${deck} -out_dir ${out} ${T_ARGS}
+           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  set_tests_properties(bad_input_${T_NAME} PROPERTIES TIMEOUT 30 PROCESSORS ${T_NP}
+                       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+endfunction()
+
+set(bad ${CMAKE_CURRENT_SOURCE_DIR}/data/bad)
+set(bed -dem_particles_file ${CMAKE_CURRENT_SOURCE_DIR}/data/bed_4k.txt -dem_box 0,0.15,0,0.3,0,0.3 -dem_steps 10)
+fedem_add_error_test(NAME missing_options_file NP 2 REGEX "cannot read options file 'no/such.opts'"
+                     ARGS no/such.opts)
+fedem_add_error_test(NAME bad_options_file_value NP 2 REGEX "option -dem_damping: 'lots' is not a real number"
+                     ARGS ${CMAKE_CURRENT_SOURCE_DIR}/data/bad/bad_value.opts)
+fedem_add_error_test(NAME missing_particle_file NP 2 REGEX "cannot open particle file '.*nothere.txt'"
+                     ARGS -dem_particles_file ${bad}/nothere.txt)
+fedem_add_error_test(NAME no_particle_file_given NP 1 REGEX "give -dem_particles_file" ARGS -dem_steps 1)
+fedem_add_error_test(NAME not_a_number NP 2 REGEX "not_a_number.txt:3: 'abc 0.005' is not a number"
+                     ARGS -dem_particles_file ${bad}/not_a_number.txt)
+fedem_add_error_test(NAME wrong_columns NP 1 REGEX "three_columns.txt:1: 3 numbers, expected 4"
+                     ARGS -dem_particles_file ${bad}/three_columns.txt)
+fedem_add_error_test(NAME negative_radius NP 2 REGEX "negative_radius.txt:2: radius .* must be positive"
+                     ARGS -dem_particles_file ${bad}/negative_radius.txt)
+fedem_add_error_test(NAME duplicate_id NP 2 REGEX "duplicate_id.txt:3: particle id 7 appears twice"
+                     ARGS -dem_particles_file ${bad}/duplicate_id.txt)
+fedem_add_error_test(NAME empty_file NP 1 REGEX "holds no particles" ARGS -dem_particles_file ${bad}/empty.txt)
+fedem_add_error_test(NAME particle_outside_box NP 2 REGEX "particle 2 at \\(2, 0.1, 0.1\\) is outside the box"
+                     ARGS -dem_particles_file ${bad}/outside_box.txt)
+fedem_add_error_test(NAME misspelled_option NP 2 REGEX "unknown option -dem_yung 3e7 \\(did you mean -dem_young\\?\\)"
+                     ARGS ${bed} -dem_yung 3e7)
+fedem_add_error_test(NAME unknown_option NP 1 REGEX "unknown option -nonsense_flag"
+                     ARGS ${bed} -nonsense_flag)
+fedem_add_error_test(NAME value_out_of_range NP 2 REGEX "-dem_damping must be in .0, 1.$"
+                     ARGS ${bed} -dem_damping 1.5)
+fedem_add_error_test(NAME not_a_whole_number NP 2 REGEX "option -dem_steps needs a whole number"
+                     ARGS ${bed} -dem_steps 2.5)
+fedem_add_error_test(NAME unknown_study NP 1 REGEX "option -study: 'footing2' is not one of dem"
+                     ARGS ${bed} -study footing2)
+fedem_add_error_test(NAME bad_box NP 1 REGEX "-dem_box: each upper bound must exceed its lower bound"
+                     ARGS ${bed} -dem_box 0,0.15,0.3,0,0,0.3)
+fedem_add_error_test(NAME too_many_ranks NP 3 REGEX "too many ranks: 3 slabs .* run with at most 2 ranks"
+                     ARGS -dem_particles_file ${bad}/tiny.txt -dem_box 0,0.02,0,0.03,0,0.03)
+fedem_add_error_test(NAME unwritable_out_dir NP 2 REGEX "cannot create output directory '.*empty.txt/out'"
+                     ARGS ${bed} -out_dir ${bad}/empty.txt/out)
+
+# The front door works: -help lists the options with their units, the demo deck runs.
+add_test(NAME fedem_help COMMAND $<TARGET_FILE:fedem> -help)
+set_tests_properties(fedem_help PROPERTIES TIMEOUT 30
+                     PASS_REGULAR_EXPRESSION "-dem_young <3\\.8e\\+07 : 3\\.8e\\+07>: Particle contact modulus E of Eq\\. 5 \\(Pa\\).*-fe_grid_young <1\\.4e\\+09")

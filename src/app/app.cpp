@@ -49,7 +49,8 @@ void make_out_dir(MPI_Comm comm, const std::string &dir) {
 
 int run_fedem(MPI_Comm comm) {
   AppOptions app;
-  FEDEM_PETSC(read_app_options(comm, app));
+  FEDEM_PETSC_ALL(read_app_options(comm, app));
+  OptionErrors().throw_if_any();
   PetscBool help = PETSC_FALSE;
   FEDEM_PETSC(PetscOptionsHasName(nullptr, nullptr, "-help", &help));
   StudyContext ctx{comm, app.out_dir, help == PETSC_TRUE};

@@ -36,7 +36,7 @@ void run_geogrid_tension_study(const StudyContext &ctx) {
   const FeOptions fe = read_fe_options(ctx.comm);
   double strain = 0.02;
   bool allow_unconverged = false;
-  FEDEM_PETSC(read_tension_options(ctx.comm, strain, allow_unconverged));
+  FEDEM_PETSC_ALL(read_tension_options(ctx.comm, strain, allow_unconverged));
   if (ctx.help) return;
   check_leftover_options(ctx.comm);
   OptionErrors e;

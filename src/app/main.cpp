@@ -46,6 +46,7 @@ int main(int argc, char **argv) {
     MPI_Finalize();
     return 1;
   }
+  fedem::install_petsc_error_handler();
   int rc = 0;
   try {
     rc = fedem::run_fedem(PETSC_COMM_WORLD);

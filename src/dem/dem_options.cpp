@@ -83,7 +83,7 @@ DemOptions read_dem_options(MPI_Comm comm) {
   o.params.domain_margin = -1;
   bool young_default = true, kt_default = true;
   const double young0 = wall.young, kt0 = wall.kt_kn;
-  FEDEM_PETSC(read_all(comm, o, nmat, box, wall_names, wall, gravity, steps, pmax, out_every, balance_every));
+  FEDEM_PETSC_ALL(read_all(comm, o, nmat, box, wall_names, wall, gravity, steps, pmax, out_every, balance_every));
   // Wall stiffness follows the particles' unless it was given.
   young_default = wall.young == young0;
   kt_default = wall.kt_kn == kt0;

@@ -97,7 +97,7 @@ FeOptions read_fe_options(MPI_Comm comm) {
   r.center = {o.grid.center_x, o.grid.center_y};
   r.fbox.assign(o.formation_params.box.begin(), o.formation_params.box.end());
   r.fcavity.assign(o.formation_params.cavity.begin(), o.formation_params.cavity.end());
-  FEDEM_PETSC(read_all(comm, o, r));
+  FEDEM_PETSC_ALL(read_all(comm, o, r));
 
   OptionErrors e;
   const GeogridParams &g = o.grid;

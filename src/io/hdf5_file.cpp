@@ -48,6 +48,11 @@ std::int64_t Hdf5Writer::write_any(const std::string &name, const T *data, std::
   const std::string what = "dataset '" + name + "' of '" + path_ + "'";
   hid_t fspace = checked(H5Screate_simple(rank_dims, gdims, nullptr), what);
   hid_t dset = checked(H5Dcreate2(file_, name.c_str(), type, fspace, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), what);
+  if (total == 0) {  // an empty dataset (e.g. no contacts yet): nothing to write
+    H5Dclose(dset);
+    H5Sclose(fspace);
+    return 0;
+  }
   hid_t mspace = checked(H5Screate_simple(rank_dims, ldims, nullptr), what);
   check(H5Sselect_hyperslab(fspace, H5S_SELECT_SET, start, nullptr, ldims, nullptr), what);
   if (mine == 0) {

@@ -4,11 +4,31 @@
 
 namespace fedem {
 
-void throw_petsc_error(PetscErrorCode code, const char *call, const char *file, int line) {
-  const char *text = nullptr;
-  PetscErrorMessage(code, &text, nullptr);
-  throw Error(std::string("PETSc error ") + std::to_string(code) + " (" + (text ? text : "?") +
-              ") in " + call + " at " + file + ":" + std::to_string(line));
+namespace {
+std::string &last_petsc_message() {
+  static std::string m;
+  return m;
+}
+PetscErrorCode record_error(MPI_Comm, int, const char *, const char *, PetscErrorCode n, PetscErrorType p,
+                            const char *mess, void *) {
+  if (p == PETSC_ERROR_INITIAL) last_petsc_message() = mess ? mess : "";
+  return n;
+}
+}  // namespace
+
+void install_petsc_error_handler() { PetscPushErrorHandler(record_error, nullptr); }
+
+void throw_petsc_error(PetscErrorCode code, const char *call, const char *file, int line, bool collective) {
+  std::string msg = last_petsc_message();
+  last_petsc_message().clear();
+  if (msg.empty()) {
+    const char *text = nullptr;
+    PetscErrorMessage(code, &text, nullptr);
+    msg = text ? text : "unknown PETSc error";
+  }
+  // Option errors name the option already; internal ones also say where.
+  if (collective) throw Error(msg, true);
+  throw Error("PETSc: " + msg + " (in " + call + " at " + file + ":" + std::to_string(line) + ")");
 }
 
 void check_collective(MPI_Comm comm, const std::string &local_message) {

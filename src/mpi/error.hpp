@@ -22,7 +22,12 @@ private:
   bool collective_;
 };
 
-[[noreturn]] void throw_petsc_error(PetscErrorCode code, const char *call, const char *file, int line);
+[[noreturn]] void throw_petsc_error(PetscErrorCode code, const char *call, const char *file, int line,
+                                    bool collective = false);
+
+// Installs a PETSc error handler that records PETSc's own message (instead of printing a
+// traceback), so that the Error thrown by FEDEM_PETSC carries it in one line.
+void install_petsc_error_handler();
 
 // Every rank calls this with its own verdict; if any rank has a message, every rank throws the
 // same collective Error (the message of the lowest failing rank). Never hangs: it is one
@@ -35,4 +40,11 @@ void check_collective(MPI_Comm comm, const std::string &local_message);
   do {                                                                          \
     PetscErrorCode fedem_ierr_ = (call);                                        \
     if (fedem_ierr_) ::fedem::throw_petsc_error(fedem_ierr_, #call, __FILE__, __LINE__); \
+  } while (0)
+
+// For calls that fail on every rank alike (reading the options database, which all ranks share).
+#define FEDEM_PETSC_ALL(call)                                                   \
+  do {                                                                          \
+    PetscErrorCode fedem_ierr_ = (call);                                        \
+    if (fedem_ierr_) ::fedem::throw_petsc_error(fedem_ierr_, #call, __FILE__, __LINE__, true); \
   } while (0)

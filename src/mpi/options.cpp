@@ -12,6 +12,10 @@ std::set<std::string> &registry() {
   static std::set<std::string> names;
   return names;
 }
+std::string &pending_error() {
+  static std::string e;
+  return e;
+}
 std::size_t edit_distance(const std::string &a, const std::string &b) {
   std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
   for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
@@ -22,6 +26,17 @@ std::size_t edit_distance(const std::string &a, const std::string &b) {
     prev.swap(cur);
   }
   return prev[b.size()];
+}
+// A value PETSc cannot parse: remember it (with the option's name and raw value) and go on, so
+// that the block ends normally and OptionErrors reports it.
+PetscErrorCode bad_value(PetscErrorCode ierr, const char *name, const char *what) {
+  if (ierr && pending_error().empty()) {
+    char raw[256] = "";
+    PetscBool has = PETSC_FALSE;
+    PetscOptionsGetString(nullptr, nullptr, name, raw, sizeof raw, &has);
+    pending_error() = std::string("option ") + name + ": '" + raw + "' is not " + what;
+  }
+  return 0;
 }
 }  // namespace
 
@@ -41,6 +56,9 @@ std::string closest_option(const std::string &name) {
 }
 
 void OptionErrors::throw_if_any() const {
+  std::string pending;
+  pending.swap(pending_error());
+  if (!pending.empty()) throw Error(pending, true);
   if (!first_.empty()) throw Error(first_, true);
 }
 
@@ -49,7 +67,7 @@ PetscErrorCode opt_real(PetscOptionItems *PetscOptionsObject, const char *name, 
   PetscFunctionBeginUser;
   register_option(name);
   PetscReal v = *value;
-  PetscCall(PetscOptionsReal(name, help, "", v, &v, set));
+  PetscCall(bad_value(PetscOptionsReal(name, help, "", v, &v, set), name, "a real number"));
   *value = v;
   PetscFunctionReturn(0);
 }
@@ -61,9 +79,9 @@ PetscErrorCode opt_int(PetscOptionItems *PetscOptionsObject, const char *name, c
   // Read as a real so that 64-bit counts and "2e6" both work; integers are checked.
   PetscReal v = static_cast<PetscReal>(*value);
   PetscBool s = PETSC_FALSE;
-  PetscCall(PetscOptionsReal(name, help, "", v, &v, &s));
-  if (s && v != static_cast<PetscReal>(static_cast<long long>(v)))
-    SETERRQ(PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "option %s needs a whole number, got %g", name, (double)v);
+  PetscCall(bad_value(PetscOptionsReal(name, help, "", v, &v, &s), name, "a whole number"));
+  if (s && v != static_cast<PetscReal>(static_cast<long long>(v)) && pending_error().empty())
+    pending_error() = std::string("option ") + name + " needs a whole number, got " + std::to_string(v);
   *value = static_cast<long long>(v);
   if (set) *set = s;
   PetscFunctionReturn(0);
@@ -74,7 +92,7 @@ PetscErrorCode opt_bool(PetscOptionItems *PetscOptionsObject, const char *name, 
   PetscFunctionBeginUser;
   register_option(name);
   PetscBool v = *value ? PETSC_TRUE : PETSC_FALSE;
-  PetscCall(PetscOptionsBool(name, help, "", v, &v, set));
+  PetscCall(bad_value(PetscOptionsBool(name, help, "", v, &v, set), name, "true/false (or 1/0)"));
   *value = v == PETSC_TRUE;
   PetscFunctionReturn(0);
 }
@@ -98,7 +116,7 @@ PetscErrorCode opt_reals(PetscOptionItems *PetscOptionsObject, const char *name,
   PetscInt n = 64;
   PetscBool s = PETSC_FALSE;
   for (std::size_t k = 0; k < value->size() && k < 64; ++k) buf[k] = (*value)[k];
-  PetscCall(PetscOptionsRealArray(name, help, "", buf, &n, &s));
+  PetscCall(bad_value(PetscOptionsRealArray(name, help, "", buf, &n, &s), name, "a comma-separated list of reals"));
   if (s) value->assign(buf, buf + n);
   if (set) *set = s;
   PetscFunctionReturn(0);
@@ -134,8 +152,12 @@ PetscErrorCode opt_choice(PetscOptionItems *PetscOptionsObject, const char *name
     if (choices[k] == *value) current = static_cast<PetscInt>(k);
   }
   PetscInt pick = current;
-  PetscCall(PetscOptionsEList(name, help, "", list.data(), static_cast<PetscInt>(list.size()), list[current],
-                              &pick, set));
+  std::string allowed;
+  for (const auto &c : choices) allowed += (allowed.empty() ? "" : ", ") + c;
+  const std::string what = "one of " + allowed;
+  PetscCall(bad_value(PetscOptionsEList(name, help, "", list.data(), static_cast<PetscInt>(list.size()),
+                                        list[current], &pick, set),
+                      name, what.c_str()));
   *value = choices[pick];
   PetscFunctionReturn(0);
 }
