@@ -36,8 +36,8 @@ void run_dem_study(const StudyContext &ctx) {
   summary.phase("setup", MPI_Wtime() - t0);
   const DemCounts c0 = dem.counts();
   if (!summary.rank())
-    std::printf("[dem] %lld particles, %lld contacts, dt = %.6e s (%s), skin = %.3e m, %d rank(s)\n",
-                static_cast<long long>(c0.particles), static_cast<long long>(c0.contacts), dem.dt(),
+    std::printf("[dem] %lld particles, %lld neighbour pairs, dt = %.6e s (%s), skin = %.3e m, %d rank(s)\n",
+                static_cast<long long>(c0.particles), static_cast<long long>(c0.list_pairs), dem.dt(),
                 o.params.dt > 0 ? "fixed" : "P-wave", dem.skin(), dem.slabs().size());
 
   ParticleSnapshots snapshots(ctx.out_dir);

@@ -133,12 +133,12 @@ inline bool share_vertex(const FacetVertexIds &p, const FacetVertexIds &q) {
   return false;
 }
 
-// The one-contact rule of the header: marks keep[k] for the touching contacts of ONE particle.
+// The one-contact rule of the header: sets keep[k] to 1 or 0 for the touching contacts of ONE particle.
 // ids[k] are the vertex ids of touch[k]'s facet and gid[k] its global facet id (the tie-break, so
 // that every rank holding the same facets keeps the same one). cos_smooth = cos(smoothing angle).
 // O(n^2) in the handful of facets one particle touches.
 inline void select_facet_contacts(const FacetTouch *touch, const FacetVertexIds *ids, const std::int64_t *gid,
-                                  int n, double cos_smooth, bool *keep) {
+                                  int n, double cos_smooth, char *keep) {
   auto precedes = [&](int i, int j) {
     if (touch[i].dist != touch[j].dist) return touch[i].dist < touch[j].dist;
     const int di = feature_dimension(touch[i].cp.feature), dj = feature_dimension(touch[j].cp.feature);
@@ -146,13 +146,13 @@ inline void select_facet_contacts(const FacetTouch *touch, const FacetVertexIds 
     return gid[i] < gid[j];
   };
   for (int j = 0; j < n; ++j) {
-    keep[j] = true;
-    for (int i = 0; i < n && keep[j]; ++i) {
+    keep[j] = 1;
+    for (int i = 0; i < n && keep[j] != 0; ++i) {
       if (i == j || !precedes(i, j)) continue;
       const bool on_shared_feature = facet_has_feature(ids[i], ids[j], touch[j].cp.feature);
       const bool smooth_neighbours =
           share_vertex(ids[i], ids[j]) && dot(touch[i].facet_normal, touch[j].facet_normal) >= cos_smooth;
-      if (on_shared_feature || smooth_neighbours) keep[j] = false;
+      if (on_shared_feature || smooth_neighbours) keep[j] = 0;
     }
   }
 }

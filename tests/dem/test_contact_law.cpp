@@ -3,6 +3,7 @@
 #include <petscsys.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "dem/contact_law.hpp"
 #include "dem/dem_system.hpp"
@@ -50,12 +51,15 @@ TEST(ContactLaw, HeadOnCollisionMatchesSpringPeriod) {
     if (dem.counts().contacts > 0) ++in_contact;
   }
   const double measured = in_contact * dt;
+  std::printf("head-on: contact time %.6e s, analytic pi*sqrt(m*/KN) = %.6e s (%.2e relative, dt = %.0e s)\n",
+              measured, tc, std::fabs(measured / tc - 1), dt);
   EXPECT_NEAR(measured, tc, 3 * dt) << "contact time " << measured << " s, analytic " << tc << " s";
   // Each sphere leaves with the impact speed (elastic, undamped).
   const Vec3 pm = dem.total_momentum();
   EXPECT_NEAR(pm.x, 0.0, 1e-12);
   const double ke = dem.kinetic_energy();
   const double v_after = std::sqrt(ke / m);
+  std::printf("head-on: rebound speed / impact speed = %.8f\n", v_after / v0);
   EXPECT_NEAR(v_after / v0, 1.0, 1e-3) << "rebound speed " << v_after;
 }
 
@@ -173,6 +177,7 @@ TEST(Walls, SphereRestsOnFloorWithStaticOverlap) {
   const double m = sphere_mass(r, sand().density);
   const double kn = normal_stiffness(sand().young, r, sand().young, r);
   const Vec3 floor = dem.wall_force(4);
+  std::printf("sphere on floor: floor force / weight - 1 = %.2e\n", -floor.z / (m * 9.81) - 1);
   EXPECT_NEAR(-floor.z / (m * 9.81), 1.0, 1e-6) << "floor force " << floor.z;
   if (rank == 0) {
     const double overlap = r - dem.particles().x[0].z;
@@ -211,6 +216,8 @@ TEST(Walls, ColumnSettlesUntilFloorCarriesWeight) {
     carried = -dem.wall_force(4).z;
     settled = std::fabs(carried / weight - 1.0) < 1e-7 ? settled + 1 : 0;
   }
+  std::printf("column of 10: after %lld steps floor force / total weight - 1 = %.2e\n",
+              static_cast<long long>(dem.step_count()), carried / weight - 1);
   EXPECT_GT(dem.step_count(), 500);
   EXPECT_NEAR(carried / weight, 1.0, 1e-6) << "after " << dem.step_count() << " steps the floor carries " << carried << " N of " << weight << " N";
   EXPECT_LT(dem.unbalanced_force_ratio(), 1e-5);
