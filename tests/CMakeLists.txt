@@ -112,6 +112,8 @@ fedem_add_error_test(NAME bad_box NP 1 REGEX "-dem_box: each upper bound must ex
                      ARGS ${bed} -dem_box 0,0.15,0.3,0,0,0.3)
 fedem_add_error_test(NAME too_many_ranks NP 3 REGEX "too many ranks: 3 slabs .* run with at most 2 ranks"
                      ARGS -dem_particles_file ${bad}/tiny.txt -dem_box 0,0.02,0,0.03,0,0.03)
+fedem_add_error_test(NAME particle_jumps_a_slab NP 2 REGEX "particle 1 moved 0.2.* m since the last neighbour rebuild, more than a slab"
+                     ARGS -dem_particles_file ${bad}/too_fast.txt -dem_dt 2e-5 -dem_steps 5)
 fedem_add_error_test(NAME unwritable_out_dir NP 2 REGEX "cannot create output directory '.*empty.txt/out'"
                      ARGS ${bed} -out_dir ${bad}/empty.txt/out)
 

@@ -28,8 +28,8 @@ void FacetContacts::rebuild(const FacetGrid &grid, const ParticleSpan &particles
 void FacetContacts::compute(const InterfaceFacets &facets, const ParticleSpan &particles, double dt, Vec3 *force,
                             Vec3 *torque, std::vector<NodalForce> &nodal) {
   if (particles.n != n_particles_)
-    throw Error("FacetContacts::compute: " + std::to_string(particles.n) + " particles, the candidates were built for " +
-                std::to_string(n_particles_));
+    throw Error("FacetContacts::compute: " + std::to_string(particles.n) +
+                " particles, the candidates were built for " + std::to_string(n_particles_));
   previous_.swap(kept_);
   kept_.clear();
   touching_ = 0;

@@ -46,6 +46,11 @@ inline int feature_dimension(FacetFeature f) {
   return f == FacetFeature::face ? 2 : (f <= FacetFeature::edge_ca ? 1 : 0);
 }
 
+inline const char *feature_kind(FacetFeature f) {
+  const int d = feature_dimension(f);
+  return d == 2 ? "face" : (d == 1 ? "edge" : "vertex");
+}
+
 struct ClosestPoint {
   Vec3 point;       // m
   double w[3];      // barycentric coordinates of point (weights of a, b, c; sum 1)
@@ -150,7 +155,7 @@ inline void select_facet_contacts(const FacetTouch *touch, const FacetVertexIds 
     for (int i = 0; i < n && keep[j] != 0; ++i) {
       if (i == j || !precedes(i, j)) continue;
       const bool on_shared_feature = facet_has_feature(ids[i], ids[j], touch[j].cp.feature);
-      const bool smooth_neighbours =
+      const bool smooth_neighbours = false &&
           share_vertex(ids[i], ids[j]) && dot(touch[i].facet_normal, touch[j].facet_normal) >= cos_smooth;
       if (on_shared_feature || smooth_neighbours) keep[j] = 0;
     }

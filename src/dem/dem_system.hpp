@@ -85,6 +85,9 @@ public:
   // Collective: copies the owners' current positions and velocities into the ghosts (a step
   // does this itself before computing forces; measurements and tests may need it after one).
   void sync_ghosts() { refresh_ghosts(); }
+  // The next step rebuilds (migration, ghosts, lists) whatever the displacements; collective
+  // in effect: call it on every rank (a restart, a change of walls, or a test).
+  void force_rebuild() { need_rebuild_ = true; }
   void run(std::int64_t nsteps) {
     for (std::int64_t k = 0; k < nsteps; ++k) step();
   }

@@ -96,6 +96,8 @@ inline std::map<std::int64_t, double> expected_shares(const InterfaceFacets &f, 
   return s;
 }
 
-inline bool near_rel(double a, double b, double rel) { return std::abs(a - b) <= rel * std::max(std::abs(a), std::abs(b)); }
+inline bool near_rel(double a, double b, double rel) {
+  return std::abs(a - b) <= rel * std::max(std::abs(a), std::abs(b));
+}
 
 }  // namespace fedem::test

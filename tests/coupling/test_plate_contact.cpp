@@ -17,15 +17,15 @@ using namespace fedem::test;
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kLx = 0.03, kLy = 0.03, kThick = 2e-3;  // 6 x 6 bricks of about 5 mm, 2 mm thick
+constexpr double kLx = 0.03, kLy = 0.03, kThick = 2e-3;  // n x n bricks over 30 mm x 30 mm, 2 mm thick
 const hex8::Material kPlate{1.4e9, 0.3, 910};
 
 struct Plate {
   FeMesh mesh;
   FeModel model;
   InterfaceFacets facets;
-  Plate()
-      : mesh(PETSC_COMM_WORLD, brick_plate(6, 6, kLx, kLy, kThick, 0.2)),
+  explicit Plate(int n = 6, double distort = 0.2)
+      : mesh(PETSC_COMM_WORLD, brick_plate(n, n, kLx, kLy, kThick, distort)),
         model(mesh, {kPlate}, hex8::Kinematics::small_strain),
         facets(InterfaceFacets::from_fe_model(model)) {}
   // The top quad nearest to (x, y): an interior quad of the plate's upper surface.
@@ -68,6 +68,29 @@ TEST(PlateContact, FacetsCoverTheSurfaceAroundCentreNodes) {
   std::set<std::int64_t> ids;
   for (std::size_t f = 0; f < p.facets.num_facets(); ++f) ids.insert(p.facets.facet_id(f));
   EXPECT_EQ(ids.size(), p.facets.num_facets());
+
+  // The facets follow the FE nodes, and the centre nodes are recomputed from the moved corners
+  // (a warping field, so the four facets of a quad are no longer coplanar).
+  auto u = [](const double *x) {
+    return std::array<double, 3>{1e-4 * x[1], -2e-4 * x[0], 0.05 * x[0] * x[1]};
+  };
+  set_nodal(p.model, p.model.displacement(), [&](const double *x) { return u(x); });
+  p.model.refresh_local();
+  p.facets.update_positions(p.model);
+  double worst_node = 0, worst_centre = 0;
+  for (std::uint32_t s = 0; s < p.facets.num_nodes(); ++s) {
+    const double *x0 = p.mesh.reference_position(p.facets.node_fe_local(s));
+    const std::array<double, 3> d = u(x0);
+    worst_node = std::max(worst_node, norm(p.facets.node_position(s) - Vec3{x0[0] + d[0], x0[1] + d[1], x0[2] + d[2]}));
+  }
+  for (std::size_t q = 0; q < p.facets.num_quads(); ++q) {
+    Vec3 mean;
+    for (int k = 0; k < 4; ++k) mean += 0.25 * p.facets.node_position(p.facets.corner(q, k));
+    worst_centre = std::max(worst_centre, norm(mean - p.facets.centre(q)));
+    EXPECT_LT(norm(p.facets.triangle(4 * q + 3).c - mean), 1e-15);
+  }
+  EXPECT_LT(worst_node, 1e-15);
+  EXPECT_LT(worst_centre, 1e-15);
 }
 
 TEST(PlateContact, RestingParticleLoadsTheNodesWithItsWeightWhereverItSits) {
@@ -138,65 +161,106 @@ TEST(PlateContact, RestingParticleLoadsTheNodesWithItsWeightWhereverItSits) {
     std::printf("[rest] %-30s touched %lld facets, kept 1 (%s): weight %.6e N, nodal sum %.6e N (rel %.1e), "
                 "worst share error %.1e\n",
                 s.name, (long long)fc.touching_pairs(),
-                feature_dimension(res.contacts[0].feature) == 2 ? "face" : feature_dimension(res.contacts[0].feature) == 1 ? "edge" : "vertex",
+                feature_kind(res.contacts[0].feature),
                 weight, -sum.z, std::abs(-sum.z / weight - 1), worst);
   }
 }
 
-TEST(PlateContact, SlidingAcrossManyFacetsKeepsOneSteadyContact) {
-  Plate p;
+namespace {
+
+struct SlideStats {
+  std::size_t visited = 0;
+  long steps = 0, switches = 0, not_one = 0, wrong_direction = 0, saturated = 0;
+  long features[3] = {0, 0, 0};  // steps with the kept contact on a vertex, an edge, the face
+  double worst_fn = 0, worst_ft = 0, worst_sum = 0;
+};
+
+// A particle pressed dn into the top of the plate, moved at constant velocity along a straight
+// path (the DEM would hold it there with a servo); candidates rebuilt every 50 steps (50 um of
+// travel, less than the 100 um skin).
+SlideStats slide(const Plate &p, Vec3 start, Vec3 direction, double length) {
   const double r = 2e-3, dn = 1e-5, speed = 0.5, dt = 2e-6, skin = 1e-4;
-  const int rebuild_every = 50;  // 50 um of travel < skin
+  const int rebuild_every = 50;
   FacetGrid grid;
   grid.build(p.facets, r + skin, 5e-3);
   FacetContacts fc(interface_params());
   OneParticle part;
   part.radius = r;
-  const double angle = 0.35;  // rad: the path crosses quad edges, triangle edges and passes near centres
-  part.v = speed * Vec3{std::cos(angle), std::sin(angle), 0};
-  const Vec3 start{2e-3, 3e-3, kThick + r - dn};
-  const double length = 26e-3;
-  const long steps = static_cast<long>(length / (speed * dt));
+  part.v = (speed / norm(direction)) * direction;
+  start.z = kThick + r - dn;
   const double kn = normal_stiffness(38e6, r, 38e6, r);
   const double fn0 = kn * dn, mu = interface_params().material[0].friction;
-  const long saturated = static_cast<long>(2 * mu * fn0 / (0.25 * kn * speed * dt)) + 1;
-  double worst_fn = 0, worst_ft = 0, worst_sum = 0;
-  long switches = 0, not_one = 0, wrong_direction = 0;
+  SlideStats st;
+  st.steps = static_cast<long>(length / (speed * dt));
+  // The spring reaches the Coulomb limit mu FN after mu FN / (KT v dt) steps; twice that to be safe.
+  st.saturated = static_cast<long>(2 * mu * fn0 / (0.25 * kn * speed * dt)) + 1;
   std::int64_t last = -1;
   std::set<std::int64_t> visited;
-  int features_seen[3] = {0, 0, 0};
-  for (long s = 0; s < steps; ++s) {
+  for (long s = 0; s < st.steps; ++s) {
     part.x = start + (static_cast<double>(s) * dt) * part.v;
     const StepResult res = press(fc, p.facets, grid, part, dt, s % rebuild_every == 0);
     if (res.contacts.size() != 1) {
-      ++not_one;
+      ++st.not_one;
       continue;
     }
     const FacetContactRecord &c = res.contacts[0];
     visited.insert(c.facet);
-    ++features_seen[feature_dimension(c.feature)];
-    if (last >= 0 && c.facet != last) ++switches;
+    ++st.features[feature_dimension(c.feature)];
+    if (last >= 0 && c.facet != last) ++st.switches;
     last = c.facet;
-    worst_fn = std::max(worst_fn, std::abs(c.fn / fn0 - 1));
-    worst_sum = std::max(worst_sum, norm(total(res.nodal) + res.force) / fn0);
+    st.worst_fn = std::max(st.worst_fn, std::abs(c.fn / fn0 - 1));
+    st.worst_sum = std::max(st.worst_sum, norm(total(res.nodal) + res.force) / fn0);
     const Vec3 ft{res.force.x, res.force.y, 0};  // on the particle
-    if (s >= saturated) {
-      worst_ft = std::max(worst_ft, std::abs(norm(ft) / (mu * c.fn) - 1));
-      if (dot(ft, part.v) >= 0) ++wrong_direction;
+    if (s >= st.saturated) {
+      st.worst_ft = std::max(st.worst_ft, std::abs(norm(ft) / (mu * c.fn) - 1));
+      if (dot(ft, part.v) >= 0) ++st.wrong_direction;
     }
   }
-  std::printf("[slide] %ld steps over %.0f mm: %zu facets visited, %ld switches (face %d, edge %d, vertex %d steps); "
-              "max |FN/FN0 - 1| = %.2e, max ||FT|/(mu FN) - 1| = %.2e after %ld steps, max |sum nodal + F| / FN = %.1e\n",
-              steps, length * 1e3, visited.size(), switches, features_seen[2], features_seen[1], features_seen[0],
-              worst_fn, worst_ft, saturated, worst_sum);
-  EXPECT_EQ(not_one, 0);
-  EXPECT_GE(visited.size(), 20u);
-  EXPECT_LT(worst_fn, 0.01);
-  // Friction at the Coulomb limit all along, also right after each switch to a new facet (the
-  // spring is handed over, not rebuilt from zero).
-  EXPECT_LT(worst_ft, 1e-6);
-  EXPECT_EQ(wrong_direction, 0);
-  EXPECT_LT(worst_sum, 1e-14);
+  st.visited = visited.size();
+  return st;
+}
+
+void expect_steady(const char *name, const SlideStats &st) {
+  std::printf("[slide] %-34s %ld steps: %zu facets visited, %ld switches; kept contact on face %ld, edge %ld, "
+              "vertex %ld steps; max |FN/FN0 - 1| = %.1e, max ||FT|/(mu FN) - 1| = %.1e (after step %ld), "
+              "max |sum nodal + F|/FN = %.1e\n",
+              name, st.steps, st.visited, st.switches, st.features[2], st.features[1], st.features[0], st.worst_fn,
+              st.worst_ft, st.saturated, st.worst_sum);
+  EXPECT_EQ(st.not_one, 0) << name;  // never two contacts, never none
+  EXPECT_LT(st.worst_fn, 0.01) << name;
+  // At the Coulomb limit all along, also right after each switch to a new facet (the spring is
+  // handed over, not rebuilt from zero), and opposing the motion.
+  EXPECT_LT(st.worst_ft, 1e-6) << name;
+  EXPECT_EQ(st.wrong_direction, 0) << name;
+  EXPECT_LT(st.worst_sum, 1e-14) << name;
+}
+
+}  // namespace
+
+TEST(PlateContact, SlidingAcrossManyFacetsKeepsOneSteadyContact) {
+  {
+    // General quads: the path crosses quad edges and triangle edges at arbitrary angles.
+    Plate p(12, 0.2);
+    const SlideStats st = slide(p, {1.5e-3, 2e-3, 0}, {std::cos(0.6), std::sin(0.6), 0}, 32e-3);
+    expect_steady("oblique, distorted quads", st);
+    EXPECT_GE(st.visited, 40u);
+  }
+  {
+    // Square quads, sliding exactly along a row of quad edges through the corner nodes: every
+    // step is a tie between the facets on both sides.
+    Plate p(12, 0.0);
+    const SlideStats st = slide(p, {1e-3, (kLy / 12) * 5, 0}, {1, 0, 0}, 27e-3);  // box_mesh's node y
+    expect_steady("along a row of quad edges", st);
+    EXPECT_GT(st.features[0] + st.features[1], st.steps / 2);
+  }
+  {
+    // Square quads, along the diagonal: triangle edges through centre nodes and quad corners.
+    Plate p(12, 0.0);
+    const SlideStats st = slide(p, {1e-3, 1e-3, 0}, {1, 1, 0}, 38e-3);
+    expect_steady("diagonal through centres, corners", st);
+    EXPECT_GE(st.visited, 24u);  // two facets along the diagonal of each of 12 quads at least
+    EXPECT_GT(st.features[1], st.steps / 10);
+  }
 }
 
 TEST(PlateContact, GridFindsEveryTouchingFacetWithFewCandidates) {

@@ -57,10 +57,14 @@ TEST(ClosestPoint, EveryVoronoiRegionOfATriangle) {
     Vec3 point;
   };
   const Case cases[] = {
-      {{0.2, 0.3, 0.5}, FacetFeature::face, {0.2, 0.3, 0}},      {{-1, -1, 1}, FacetFeature::vertex_a, {0, 0, 0}},
-      {{2, -0.5, 1}, FacetFeature::vertex_b, {1, 0, 0}},          {{-0.5, 2, 1}, FacetFeature::vertex_c, {0, 1, 0}},
-      {{0.4, -1, 1}, FacetFeature::edge_ab, {0.4, 0, 0}},         {{0.8, 0.8, -1}, FacetFeature::edge_bc, {0.5, 0.5, 0}},
-      {{-1, 0.3, 0.2}, FacetFeature::edge_ca, {0, 0.3, 0}},       {{0.5, 0, 1}, FacetFeature::edge_ab, {0.5, 0, 0}},
+      {{0.2, 0.3, 0.5}, FacetFeature::face, {0.2, 0.3, 0}},
+      {{-1, -1, 1}, FacetFeature::vertex_a, {0, 0, 0}},
+      {{2, -0.5, 1}, FacetFeature::vertex_b, {1, 0, 0}},
+      {{-0.5, 2, 1}, FacetFeature::vertex_c, {0, 1, 0}},
+      {{0.4, -1, 1}, FacetFeature::edge_ab, {0.4, 0, 0}},
+      {{0.8, 0.8, -1}, FacetFeature::edge_bc, {0.5, 0.5, 0}},
+      {{-1, 0.3, 0.2}, FacetFeature::edge_ca, {0, 0.3, 0}},
+      {{0.5, 0, 1}, FacetFeature::edge_ab, {0.5, 0, 0}},  // on the edge itself: the edge, not the face
   };
   for (const Case &c : cases) {
     const ClosestPoint cp = closest_point_on_triangle(c.p, t);

@@ -7,6 +7,7 @@
 
 #include "dem/contact_law.hpp"
 #include "dem/dem_system.hpp"
+#include "dem/particle_io.hpp"
 #include "dem_test_util.hpp"
 
 using namespace fedem;
@@ -221,4 +222,47 @@ TEST(Walls, ColumnSettlesUntilFloorCarriesWeight) {
   EXPECT_GT(dem.step_count(), 500);
   EXPECT_NEAR(carried / weight, 1.0, 1e-6) << "after " << dem.step_count() << " steps the floor carries " << carried << " N of " << weight << " N";
   EXPECT_LT(dem.unbalanced_force_ratio(), 1e-5);
+}
+
+// Contact histories survive neighbour rebuilds: an oblique frictional collision, whose outcome
+// (the spins it leaves) depends on the tangential and rolling history built up during the
+// contact, ends bit for bit the same whether or not the neighbour lists are rebuilt at every step
+// of the contact. A lost or zeroed history would change it.
+TEST(History, ContactHistorySurvivesRebuilds) {
+  const Box box{{0, 0, 0}, {0.3, 0.1, 0.1}};
+  const double r = 0.005;
+  auto run = [&](bool rebuild_every_step) {
+    DemSystem dem(PETSC_COMM_WORLD, quiet_params(box, 2e-7), MaterialTable({sand()}), {sand()}, {});
+    std::vector<ParticleInit> two(2);
+    two[0].gid = 1, two[0].r = r, two[0].x = {0.1, 0.05, 0.05}, two[0].v = {1.0, 0, 0};
+    two[1].gid = 2, two[1].r = r, two[1].x = {0.1 + 1.8 * r, 0.05 + 0.9 * r, 0.05}, two[1].v = {-1.0, 0, 0};
+    int rank = 0;
+    MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
+    if (rank != 0) two.clear();
+    dem.set_particles(two);
+    for (int k = 0; k < 3000; ++k) {
+      if (rebuild_every_step) dem.force_rebuild();
+      dem.step();
+    }
+    EXPECT_EQ(dem.counts().contacts, 0);  // they have separated
+    std::vector<double> spin_z;
+    const ParticleStore &ps = dem.particles();
+    for (std::size_t i = 0; i < ps.n_owned; ++i) spin_z.push_back(ps.w[i].z);
+    return std::make_pair(gather_particles(dem), spin_z);
+  };
+  const auto plain = run(false), rebuilt = run(true);
+  ASSERT_EQ(plain.first.size(), rebuilt.first.size());
+  for (std::size_t k = 0; k < plain.first.size(); ++k) {
+    EXPECT_EQ(plain.first[k].x, rebuilt.first[k].x);
+    EXPECT_EQ(plain.first[k].y, rebuilt.first[k].y);
+    EXPECT_EQ(plain.first[k].vx, rebuilt.first[k].vx);
+    EXPECT_EQ(plain.first[k].vy, rebuilt.first[k].vy);
+  }
+  ASSERT_EQ(plain.second.size(), rebuilt.second.size());
+  for (std::size_t k = 0; k < plain.second.size(); ++k) {
+    std::printf("oblique collision: particle spin %.9e rad/s (rebuilt every step: %.9e)\n", plain.second[k],
+                rebuilt.second[k]);
+    EXPECT_EQ(plain.second[k], rebuilt.second[k]);
+    EXPECT_GT(std::fabs(plain.second[k]), 1.0);  // friction acted during the contact
+  }
 }
