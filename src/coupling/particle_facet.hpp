@@ -155,7 +155,7 @@ inline void select_facet_contacts(const FacetTouch *touch, const FacetVertexIds 
     for (int i = 0; i < n && keep[j] != 0; ++i) {
       if (i == j || !precedes(i, j)) continue;
       const bool on_shared_feature = facet_has_feature(ids[i], ids[j], touch[j].cp.feature);
-      const bool smooth_neighbours = false &&
+      const bool smooth_neighbours =
           share_vertex(ids[i], ids[j]) && dot(touch[i].facet_normal, touch[j].facet_normal) >= cos_smooth;
       if (on_shared_feature || smooth_neighbours) keep[j] = 0;
     }

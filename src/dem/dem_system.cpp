@@ -545,10 +545,12 @@ void DemSystem::rebuild() {
   }
   ++rebuilds_;
   need_rebuild_ = false;
+  ghosts_current_ = true;
 }
 
 void DemSystem::refresh_ghosts() {
   PhaseScope s(t_ghost_);
+  ghosts_current_ = true;
   for (int side = 0; side < 2; ++side) {
     auto &out = buf_.send[side];
     out.resize(9 * ghost_send_[side].size());
@@ -589,7 +591,6 @@ void DemSystem::compute_forces() {
   double *__restrict hfx = pairs_.ftx.data(), *__restrict hfy = pairs_.fty.data(), *__restrict hfz = pairs_.ftz.data();
   double *__restrict hrx = pairs_.rx.data(), *__restrict hry = pairs_.ry.data(), *__restrict hrz = pairs_.rz.data();
   const PairMaterial *__restrict pmat = &mats_.pair(0, 0);
-  double sum_fn = 0;
   std::int64_t ncontact = 0;
   const std::size_t npairs = pairs_.size();
   // Pairs in batches: (1) the overlap test, and the inputs of the touching pairs copied into
@@ -635,10 +636,7 @@ void DemSystem::compute_forces() {
       f[a] -= fb;
       t[a] += Vec3{c.ta[0][j], c.ta[1][j], c.ta[2][j]};
       t[b] += Vec3{c.tb[0][j], c.tb[1][j], c.tb[2][j]};
-      if (a < n_owned) {
-        sum_fn += c.fn[j];
-        ++ncontact;
-      }
+      ncontact += a < n_owned;
     }
   }
   std::fill(wall_force_.begin(), wall_force_.end(), Vec3{});
@@ -652,10 +650,8 @@ void DemSystem::compute_forces() {
     f[i] += wf.force;
     t[i] += wf.torque;
     wall_force_[wi] -= wf.force;
-    sum_fn += wf.fn;
     ++nwall;
   }
-  sum_fn_ = sum_fn;
   n_contacts_ = ncontact;
   n_wall_contacts_ = nwall;
 }
@@ -691,6 +687,7 @@ void DemSystem::integrate() {
       max_d2 = d2 > max_d2 ? d2 : max_d2;
     }
   }
+  ghosts_current_ = false;
   PhaseScope s(t_sync_);
   need_rebuild_ = global_max(comm_, max_d2) > 0.25 * skin_ * skin_;
 }
@@ -735,14 +732,38 @@ double DemSystem::kinetic_energy() const {
   return g;
 }
 
-double DemSystem::unbalanced_force_ratio() const {
-  double local[3] = {0, sum_fn_, static_cast<double>(n_contacts_ + n_wall_contacts_)}, g[3];
-  for (std::size_t i = 0; i < ps_.n_owned; ++i)
-    local[0] += norm(ps_.f[i] + (1.0 / ps_.inv_mass[i]) * p_.gravity);
-  MPI_Allreduce(local, g, 3, MPI_DOUBLE, MPI_SUM, comm_);
-  const double n = static_cast<double>(global_sum(comm_, static_cast<std::int64_t>(ps_.n_owned)));
-  if (g[2] == 0 || g[1] == 0) return std::numeric_limits<double>::infinity();
-  return (g[0] / n) / (g[1] / g[2]);
+double DemSystem::unbalanced_force_ratio() {
+  ensure_ghosts_current();
+  // Reproducible at any rank count (it decides when a stage is in equilibrium): every term goes
+  // into a fixed-point sum against a bound agreed by all ranks.
+  std::vector<double> net(ps_.n_owned), fn;
+  for (std::size_t i = 0; i < ps_.n_owned; ++i) net[i] = norm(ps_.f[i] + (1.0 / ps_.inv_mass[i]) * p_.gravity);
+  for (std::size_t k = 0; k < pairs_.size(); ++k) {
+    const std::uint32_t a = pairs_.a[k], b = pairs_.b[k];
+    if (a >= ps_.n_owned) continue;  // each pair once: on the rank owning A
+    const double dn = ps_.r[a] + ps_.r[b] - norm(ps_.x[b] - ps_.x[a]);
+    if (dn > 0) fn.push_back(pairs_.kn[k] * dn);
+  }
+  for (std::size_t m = 0; m < wl_i_.size(); ++m) {
+    const std::uint32_t i = wl_i_[m];
+    const Wall &wall = walls_[wl_w_[m]];
+    const double dn = ps_.r[i] - dot(ps_.x[i] - wall.point, wall.normal);
+    const PairMaterial &pm = wall_pair_[wl_w_[m] * mats_.count() + ps_.mat[i]];
+    if (dn > 0) fn.push_back(normal_stiffness(pm.young_a, ps_.r[i], pm.young_b, ps_.r[i]) * dn);
+  }
+  double mx_local = 0;
+  for (double v : net) mx_local = std::max(mx_local, v);
+  for (double v : fn) mx_local = std::max(mx_local, v);
+  const double mx = global_max(comm_, mx_local);
+  const std::int64_t n = global_sum(comm_, static_cast<std::int64_t>(net.size()));
+  const std::int64_t nc = global_sum(comm_, static_cast<std::int64_t>(fn.size()));
+  if (nc == 0 || mx == 0) return std::numeric_limits<double>::infinity();
+  FixedPointSum s_net(mx * static_cast<double>(n)), s_fn(mx * static_cast<double>(nc));
+  for (double v : net) s_net.add(v);
+  for (double v : fn) s_fn.add(v);
+  const double sum_net = s_net.finish(comm_), sum_fn = s_fn.finish(comm_);
+  if (sum_fn == 0) return std::numeric_limits<double>::infinity();
+  return (sum_net / static_cast<double>(n)) / (sum_fn / static_cast<double>(nc));
 }
 
 Vec3 DemSystem::wall_force(int k) const {
@@ -751,7 +772,8 @@ Vec3 DemSystem::wall_force(int k) const {
   return {g[0], g[1], g[2]};
 }
 
-std::vector<DemSystem::ContactView> DemSystem::contacts() const {
+std::vector<DemSystem::ContactView> DemSystem::contacts() {
+  ensure_ghosts_current();
   std::vector<ContactView> out;
   for (std::size_t k = 0; k < pairs_.size(); ++k) {
     const std::uint32_t a = pairs_.a[k], b = pairs_.b[k];

@@ -85,6 +85,11 @@ public:
   // Collective: copies the owners' current positions and velocities into the ghosts (a step
   // does this itself before computing forces; measurements and tests may need it after one).
   void sync_ghosts() { refresh_ghosts(); }
+  // Measurements that read ghosts call this first: after a step's integration the ghosts hold
+  // the positions of the step before (collective; every rank has the same flag).
+  void ensure_ghosts_current() {
+    if (!ghosts_current_) refresh_ghosts();
+  }
   // The next step rebuilds (migration, ghosts, lists) whatever the displacements; collective
   // in effect: call it on every rank (a restart, a change of walls, or a test).
   void force_rebuild() { need_rebuild_ = true; }
@@ -110,8 +115,9 @@ public:
   DemCounts counts() const;
   Vec3 total_momentum() const;
   double kinetic_energy() const;  // translational + rotational, J
-  // Mean |net force| over particles / mean normal contact force (YADE's unbalanced-force idea).
-  double unbalanced_force_ratio() const;
+  // Mean |net force| over particles / mean normal contact force (particle and wall contacts;
+  // YADE's unbalanced-force idea). Bitwise the same at any rank count.
+  double unbalanced_force_ratio();
   // Total force exerted by the particles on wall k during the last step, N.
   Vec3 wall_force(int k) const;
   std::int64_t rebuild_count() const { return rebuilds_; }
@@ -125,7 +131,7 @@ public:
     double fn;    // N
     Vec3 ft;      // tangential force on B, N
   };
-  std::vector<ContactView> contacts() const;
+  std::vector<ContactView> contacts();
 
   const std::vector<PhaseTimer *> &timers() const { return timer_list_; }
   std::size_t memory_bytes() const;  // this rank's particle, list and history arrays
@@ -166,6 +172,7 @@ private:
   double dt_ = 0, time_ = 0, skin_ = 0, ghost_width_ = 0, rmax_ = 0;
   std::int64_t step_ = 0, rebuilds_ = 0;
   bool need_rebuild_ = true;
+  bool ghosts_current_ = false;
   double max_imbalance_ = 1.0;
 
   // Global cell grid (same origin and size on every rank; local x range only).
@@ -188,7 +195,6 @@ private:
   ContactBatch batch_;
 
   // Per-step sums for measurements (this rank's share).
-  double sum_fn_ = 0;
   std::int64_t n_contacts_ = 0, n_wall_contacts_ = 0;
   std::vector<Vec3> wall_force_;
 

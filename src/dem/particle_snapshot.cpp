@@ -7,7 +7,7 @@
 
 namespace fedem {
 
-void ParticleSnapshots::write(const DemSystem &dem) {
+void ParticleSnapshots::write(DemSystem &dem) {
   const ParticleStore &ps = dem.particles();
   const std::size_t n = ps.n_owned;
   int rank = 0;

@@ -12,7 +12,7 @@ class ParticleSnapshots {
 public:
   explicit ParticleSnapshots(std::string out_dir) : dir_(std::move(out_dir)) {}
   // Collective: writes <dir>/particles_<step>.h5 and rewrites <dir>/particles.xdmf.
-  void write(const DemSystem &dem);
+  void write(DemSystem &dem);
 
 private:
   struct Entry {

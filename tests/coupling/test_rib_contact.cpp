@@ -172,3 +172,35 @@ TEST(RibContact, ConcaveCornerPushesFromBothWalls) {
   EXPECT_LT(norm(res.force - want), 1e-9 * norm(want));
   EXPECT_LT(norm(total(res.nodal) + res.force), 1e-14 * norm(want));
 }
+
+TEST(RibContact, GentleConcaveKinkKeepsOneContactOfConstantSize) {
+  // A strip bent up by 10 deg at x = 10 mm (a sagging geogrid's kink): the top is concave there.
+  // Walking along the points at distance r - dn from the surface, the particle keeps one contact
+  // of constant size (the smoothing rule); its direction turns by the kink angle where the two
+  // faces are equally near.
+  const double phi = 10.0 * 3.14159265358979323846 / 180, xk = 10e-3;
+  HexMesh m = box_mesh(8, 1, 1, {0, 0, 0}, {20e-3, kW, kT});
+  for (std::size_t n = 0; n < m.coords.size() / 3; ++n)
+    if (m.coords[3 * n] > xk) m.coords[3 * n + 2] += (m.coords[3 * n] - xk) * std::tan(phi);
+  Rib strip(m);
+  const double h = kR - kDn;
+  const Vec3 e{xk, 0.5 * kW, kT}, u{std::cos(phi), 0, std::sin(phi)}, n{-std::sin(phi), 0, std::cos(phi)};
+  const double s_switch = h * std::tan(0.5 * phi);
+  std::vector<Vec3> path;
+  for (int i = 0; i <= 300; ++i) path.push_back({5e-3 + (xk - s_switch - 5e-3) * i / 300.0, 0.5 * kW, kT + h});
+  for (int i = 0; i <= 300; ++i) path.push_back(e + (s_switch + 5e-3 * i / 300.0) * u + h * n);
+  double worst = 0;
+  int not_one = 0;
+  for (const Vec3 &c : path) {
+    const StepResult res = touch_at(strip, c);
+    if (res.contacts.size() != 1) {
+      ++not_one;
+      continue;
+    }
+    worst = std::max(worst, std::abs(norm(res.force) / (kn() * kDn) - 1));
+  }
+  std::printf("[kink] 10 deg concave kink, %zu positions: max ||F|/(kn dn) - 1| = %.2e, %d not one contact\n",
+              path.size(), worst, not_one);
+  EXPECT_EQ(not_one, 0);
+  EXPECT_LT(worst, 1e-9);
+}

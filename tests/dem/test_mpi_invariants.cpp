@@ -132,11 +132,14 @@ TEST(DemMpi, SettledPackingIsBitwiseIdenticalAtAnyRankCount) {
     dem.set_particles(init_all(c));
     dem.run(3000);  // settle
     dem.run(2000);  // the compared run
-    return gather_particles(dem);
+    return std::make_pair(gather_particles(dem), dem.unbalanced_force_ratio());
   };
-  const auto par = run(PETSC_COMM_WORLD);
+  const auto par_run = run(PETSC_COMM_WORLD);
   if (world_rank() == 0) {
-    const auto ser = run(MPI_COMM_SELF);
+    const auto ser_run = run(MPI_COMM_SELF);
+    const auto &par = par_run.first, &ser = ser_run.first;
+    // The global measure that decides equilibrium is reproducible too.
+    EXPECT_EQ(par_run.second, ser_run.second) << "unbalanced force ratio";
     ASSERT_EQ(par.size(), ser.size());
     double max_dx = 0, max_dv = 0;
     for (std::size_t k = 0; k < ser.size(); ++k) {
