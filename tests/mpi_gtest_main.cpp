@@ -11,15 +11,15 @@
 namespace {
 
 class RankFailureForwarder : public ::testing::EmptyTestEventListener {
-public:
+ public:
   explicit RankFailureForwarder(int rank) : rank_(rank) {}
   void OnTestPartResult(const ::testing::TestPartResult &r) override {
     if (rank_ != 0 && r.failed())
-      std::fprintf(stderr, "[rank %d] %s:%d: %s\n", rank_, r.file_name() ? r.file_name() : "?", r.line_number(),
-                   r.summary());
+      std::fprintf(stderr, "[rank %d] %s:%d: %s\n", rank_, r.file_name() ? r.file_name() : "?",
+                   r.line_number(), r.summary());
   }
 
-private:
+ private:
   int rank_;
 };
 

@@ -40,7 +40,8 @@ void make_out_dir(MPI_Comm comm, const std::string &dir) {
     std::error_code ec;
     std::filesystem::create_directories(dir, ec);
     if (ec || !std::filesystem::is_directory(dir))
-      err = "cannot create output directory '" + dir + "': " + (ec ? ec.message() : "not a directory") + " (-out_dir)";
+      err = "cannot create output directory '" + dir + "': " + (ec ? ec.message() : "not a directory") +
+            " (-out_dir)";
   }
   check_collective(comm, err);
 }

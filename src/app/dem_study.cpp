@@ -1,8 +1,7 @@
 // The plain DEM study: read a packing, run -dem_steps steps, write snapshots, the export file and
 // summary.json.
-#include <petscsys.h>
-
 #include <malloc.h>
+#include <petscsys.h>
 
 #include <cstdio>
 
@@ -82,7 +81,8 @@ void run_dem_study(const StudyContext &ctx) {
   summary.set("contacts", c.contacts);
   summary.set("wall_contacts", c.wall_contacts);
   summary.set("contacts_per_particle", c.particles ? 2.0 * c.contacts / c.particles : 0.0);
-  summary.set("neighbor_pairs_per_particle", c.particles ? static_cast<double>(c.list_pairs) / c.particles : 0.0);
+  summary.set("neighbor_pairs_per_particle",
+              c.particles ? static_cast<double>(c.list_pairs) / c.particles : 0.0);
   summary.set("particle_steps_per_second", psps);
   summary.set("unbalanced_force_ratio", unbalanced);
   summary.set("kinetic_energy", dem.kinetic_energy());
@@ -94,9 +94,10 @@ void run_dem_study(const StudyContext &ctx) {
   summary.set("slab_bounds", bounds);
   summary.write();
   if (!summary.rank())
-    std::printf("[dem] done: %.3e particle-steps/s over %lld steps, %.2f contacts per particle; %s/summary.json\n",
-                psps, static_cast<long long>(o.steps), c.particles ? 2.0 * c.contacts / c.particles : 0.0,
-                ctx.out_dir.c_str());
+    std::printf(
+        "[dem] done: %.3e particle-steps/s over %lld steps, %.2f contacts per particle; %s/summary.json\n",
+        psps, static_cast<long long>(o.steps), c.particles ? 2.0 * c.contacts / c.particles : 0.0,
+        ctx.out_dir.c_str());
 }
 
 }  // namespace fedem

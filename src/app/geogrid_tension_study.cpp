@@ -22,9 +22,11 @@ namespace {
 PetscErrorCode read_tension_options(MPI_Comm comm, double &strain, bool &allow_unconverged) {
   PetscFunctionBeginUser;
   PetscOptionsBegin(comm, "", "fedem geogrid tension study", "");
-  PetscCall(opt_real(PetscOptionsObject, "-tension_strain", "Imposed grip-to-grip strain of the sheet (-)", &strain));
+  PetscCall(opt_real(PetscOptionsObject, "-tension_strain", "Imposed grip-to-grip strain of the sheet (-)",
+                     &strain));
   PetscCall(opt_bool(PetscOptionsObject, "-tension_allow_unconverged",
-                     "Report instead of failing when -fe_max_steps is reached (for timing runs)", &allow_unconverged));
+                     "Report instead of failing when -fe_max_steps is reached (for timing runs)",
+                     &allow_unconverged));
   PetscOptionsEnd();
   PetscFunctionReturn(0);
 }
@@ -60,11 +62,11 @@ void run_geogrid_tension_study(const StudyContext &ctx) {
   dr.setup();
   summary.phase("stable_step", MPI_Wtime() - t0);
   if (!summary.rank())
-    std::printf("[tension] %lld bricks, %lld nodes, %d rank(s); lambda_max: Gershgorin %.4e, Lanczos %.4e 1/s^2; "
-                "dt = %.4e s, mass scale %.4g\n",
-                static_cast<long long>(mesh.global_cells()), static_cast<long long>(mesh.global_nodes()),
-                ranks,
-                dr.eigen_unscaled().gershgorin, dr.eigen_unscaled().lanczos, dr.dt(), model.mass_scale());
+    std::printf(
+        "[tension] %lld bricks, %lld nodes, %d rank(s); lambda_max: Gershgorin %.4e, Lanczos %.4e 1/s^2; "
+        "dt = %.4e s, mass scale %.4g\n",
+        static_cast<long long>(mesh.global_cells()), static_cast<long long>(mesh.global_nodes()), ranks,
+        dr.eigen_unscaled().gershgorin, dr.eigen_unscaled().lanczos, dr.dt(), model.mass_scale());
   Progress progress(ctx.comm, "tension", fe.dr.max_steps, 5.0);
   PetscLogStage stage;
   FEDEM_PETSC(PetscLogStageRegister("FE relaxation", &stage));
@@ -127,15 +129,17 @@ void run_geogrid_tension_study(const StudyContext &ctx) {
                           : 0.0);
   summary.write();
   if (!summary.rank())
-    std::printf("[tension] %s after %lld steps (residual %.2e): pull %.3f N at %.2f %% strain, secant stiffness "
-                "%.2f kN/m grip to grip (%+.2f %% from E A/pitch = %.2f kN/m), %.2f kN/m on a rib gauge (%+.2f %%); "
-                "%.3f us per element-step; %s/summary.json\n",
-                r.converged ? "converged" : "NOT converged", static_cast<long long>(r.steps), r.residual_ratio, force,
-                100 * strain, stiffness / 1e3, 100 * (stiffness / expected - 1), expected / 1e3, rib_stiffness / 1e3,
-                100 * (rib_stiffness / expected - 1), us_per_element_step, ctx.out_dir.c_str());
+    std::printf(
+        "[tension] %s after %lld steps (residual %.2e): pull %.3f N at %.2f %% strain, secant stiffness "
+        "%.2f kN/m grip to grip (%+.2f %% from E A/pitch = %.2f kN/m), %.2f kN/m on a rib gauge (%+.2f %%); "
+        "%.3f us per element-step; %s/summary.json\n",
+        r.converged ? "converged" : "NOT converged", static_cast<long long>(r.steps), r.residual_ratio, force,
+        100 * strain, stiffness / 1e3, 100 * (stiffness / expected - 1), expected / 1e3, rib_stiffness / 1e3,
+        100 * (rib_stiffness / expected - 1), us_per_element_step, ctx.out_dir.c_str());
   if (!r.converged && !allow_unconverged)
     throw Error("geogrid tension: dynamic relaxation did not converge in -fe_max_steps " +
-                    std::to_string(fe.dr.max_steps) + " steps (residual ratio " + std::to_string(r.residual_ratio) + ")",
+                    std::to_string(fe.dr.max_steps) + " steps (residual ratio " +
+                    std::to_string(r.residual_ratio) + ")",
                 true);
 }
 

@@ -31,7 +31,8 @@ int main(int argc, char **argv) {
     // Every rank checks for itself and reaches the same verdict: no collective is needed.
     if (!fp) {
       if (rank == 0)
-        std::fprintf(stderr, "fedem: cannot read options file '%s': %s\n", file.c_str(), std::strerror(errno));
+        std::fprintf(stderr, "fedem: cannot read options file '%s': %s\n", file.c_str(),
+                     std::strerror(errno));
       MPI_Finalize();
       return 1;
     }

@@ -19,7 +19,9 @@ void Progress::update(std::int64_t step, double time, const std::function<double
   if (due) print(step, time, unbalanced());
 }
 
-void Progress::finish(std::int64_t step, double time, double unbalanced) { print(step, time, unbalanced); }
+void Progress::finish(std::int64_t step, double time, double unbalanced) {
+  print(step, time, unbalanced);
+}
 
 void Progress::print(std::int64_t step, double time, double unbalanced) {
   const double now = MPI_Wtime();

@@ -11,13 +11,13 @@
 namespace fedem {
 
 class Progress {
-public:
+ public:
   Progress(MPI_Comm comm, std::string stage, std::int64_t total_steps, double interval_seconds);
   // Call every step; `unbalanced` is evaluated (collectively) only when a line is printed.
   void update(std::int64_t step, double time, const std::function<double()> &unbalanced);
   void finish(std::int64_t step, double time, double unbalanced);
 
-private:
+ private:
   void print(std::int64_t step, double time, double unbalanced);
   MPI_Comm comm_;
   int rank_ = 0;

@@ -12,7 +12,7 @@
 namespace fedem {
 
 class RunSummary {
-public:
+ public:
   RunSummary(MPI_Comm comm, std::string out_dir);
   int rank() const { return rank_; }
   // Wall seconds of a phase (collective: the maximum over ranks is kept). `engine` phases are the
@@ -29,7 +29,7 @@ public:
   void set_memory(std::size_t tracked_bytes_local, std::size_t rss_growth, std::int64_t particles);
   void write();  // collective
 
-private:
+ private:
   MPI_Comm comm_;
   int rank_ = 0, size_ = 1;
   std::string dir_;

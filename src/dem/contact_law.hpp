@@ -27,8 +27,12 @@ inline double normal_stiffness(double ea, double ra, double eb, double rb) {
 // The kernels below are branch-free (selects instead of ifs, safe denominators), so that a loop
 // over pairs vectorises; with FMA contraction off (CMakeLists) a pair gives the same bits in a
 // vector lane and in a scalar remainder iteration.
-inline double select(bool c, double a, double b) { return c ? a : b; }
-inline Vec3 select(bool c, Vec3 a, Vec3 b) { return {c ? a.x : b.x, c ? a.y : b.y, c ? a.z : b.z}; }
+inline double select(bool c, double a, double b) {
+  return c ? a : b;
+}
+inline Vec3 select(bool c, Vec3 a, Vec3 b) {
+  return {c ? a.x : b.x, c ? a.y : b.y, c ? a.z : b.z};
+}
 constexpr double kTiny = 1e-300;
 
 // Rotates the stored tangential vector into the tangent plane of the new normal n: its normal
@@ -50,8 +54,8 @@ struct FrictionalForce {
 // Eq. 4-7 for any pair of bodies: normal spring FN = kn*dn, incremental tangential spring with
 // the relative tangential velocity of B with respect to A at the contact point (vrel), Coulomb
 // limit |FT| <= mu*FN. Returns the updated history in `ft_history`.
-inline FrictionalForce frictional_contact(Vec3 n, double dn, Vec3 vrel, double kn, double kt,
-                                          double mu, double dt, double twist, Vec3 &ft_history) {
+inline FrictionalForce frictional_contact(Vec3 n, double dn, Vec3 vrel, double kn, double kt, double mu,
+                                          double dt, double twist, Vec3 &ft_history) {
   const double fn = kn * dn;
   Vec3 ft = rotate_into_plane(ft_history, n, twist);
   const Vec3 vt = vrel - dot(vrel, n) * n;
@@ -70,8 +74,8 @@ inline FrictionalForce frictional_contact(Vec3 n, double dn, Vec3 vrel, double k
 // rolling (the sign that makes it a resistance) and is capped at eta_r*FN*(rA+rB)/2, in which case
 // theta_r is rescaled so that unloading is elastic. Returns the moment on B (-it acts on A).
 // beta_r = 0 switches it off.
-inline Vec3 rolling_moment(Vec3 n, Vec3 wa, Vec3 wb, double ra, double rb, double fn, double kt,
-                           double beta, double eta, double dt, Vec3 &roll_history) {
+inline Vec3 rolling_moment(Vec3 n, Vec3 wa, Vec3 wb, double ra, double rb, double fn, double kt, double beta,
+                           double eta, double dt, Vec3 &roll_history) {
   Vec3 theta = roll_history + dt * (wb - wa);
   theta -= dot(theta, n) * n;
   const double rmean = 0.5 * (ra + rb);
@@ -93,9 +97,8 @@ struct PairForce {
 // Particle-particle contact; kn = normal_stiffness(EA, rA, EB, rB) (a constant of the pair, so the
 // neighbour list keeps it). Returns whether the spheres overlap; when they do not, the forces are
 // zero and the history is reset.
-inline bool sphere_sphere(const PairMaterial &m, double kn, Vec3 xa, Vec3 xb, Vec3 va, Vec3 vb,
-                          Vec3 wa, Vec3 wb, double ra, double rb, double dt, ContactHistory &h,
-                          PairForce &out) {
+inline bool sphere_sphere(const PairMaterial &m, double kn, Vec3 xa, Vec3 xb, Vec3 va, Vec3 vb, Vec3 wa,
+                          Vec3 wb, double ra, double rb, double dt, ContactHistory &h, PairForce &out) {
   const Vec3 d = xb - xa;
   const double dist2 = norm2(d);
   const double rsum = ra + rb;

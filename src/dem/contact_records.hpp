@@ -38,6 +38,8 @@ struct ContactRecords {
   }
 };
 
-inline std::int64_t wall_partner_id(int wall) { return -static_cast<std::int64_t>(wall) - 1; }
+inline std::int64_t wall_partner_id(int wall) {
+  return -static_cast<std::int64_t>(wall) - 1;
+}
 
 }  // namespace fedem

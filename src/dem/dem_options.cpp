@@ -14,11 +14,16 @@ PetscErrorCode read_material(PetscOptionItems *PetscOptionsObject, const std::st
   PetscFunctionBeginUser;
   const std::string p = "-dem_" + prefix;
   PetscCall(opt_real(PetscOptionsObject, (p + "density").c_str(), "Particle density (kg/m^3)", &m.density));
-  PetscCall(opt_real(PetscOptionsObject, (p + "young").c_str(), "Particle contact modulus E of Eq. 5 (Pa)", &m.young));
-  PetscCall(opt_real(PetscOptionsObject, (p + "kt_kn").c_str(), "Tangential/normal stiffness ratio KT/KN (-)", &m.kt_kn));
-  PetscCall(opt_real(PetscOptionsObject, (p + "friction").c_str(), "Inter-particle friction tan(phi_micro) (-)", &m.friction));
-  PetscCall(opt_real(PetscOptionsObject, (p + "rolling_beta").c_str(), "Rolling stiffness coefficient beta_r (-)", &m.rolling_beta));
-  PetscCall(opt_real(PetscOptionsObject, (p + "rolling_eta").c_str(), "Rolling moment limit coefficient eta_r (-)", &m.rolling_eta));
+  PetscCall(opt_real(PetscOptionsObject, (p + "young").c_str(), "Particle contact modulus E of Eq. 5 (Pa)",
+                     &m.young));
+  PetscCall(opt_real(PetscOptionsObject, (p + "kt_kn").c_str(), "Tangential/normal stiffness ratio KT/KN (-)",
+                     &m.kt_kn));
+  PetscCall(opt_real(PetscOptionsObject, (p + "friction").c_str(),
+                     "Inter-particle friction tan(phi_micro) (-)", &m.friction));
+  PetscCall(opt_real(PetscOptionsObject, (p + "rolling_beta").c_str(),
+                     "Rolling stiffness coefficient beta_r (-)", &m.rolling_beta));
+  PetscCall(opt_real(PetscOptionsObject, (p + "rolling_eta").c_str(),
+                     "Rolling moment limit coefficient eta_r (-)", &m.rolling_eta));
   PetscFunctionReturn(0);
 }
 
@@ -36,35 +41,55 @@ PetscErrorCode read_all(MPI_Comm comm, DemOptions &o, long long &nmat, std::vect
                         long long &steps, long long &pmax, long long &out_every, long long &balance_every) {
   PetscFunctionBeginUser;
   PetscOptionsBegin(comm, "", "fedem DEM engine options (model.md section 1)", "");
-  PetscCall(opt_string(PetscOptionsObject, "-dem_particles_file",
-                       "Particle file: 'x y z r' per line, SI units, '#' comments; optional columns (see README)",
-                       &o.particles_file));
-  PetscCall(opt_int(PetscOptionsObject, "-dem_particles_max", "Read only the first N particles of the file (-1: all)", &pmax));
+  PetscCall(
+      opt_string(PetscOptionsObject, "-dem_particles_file",
+                 "Particle file: 'x y z r' per line, SI units, '#' comments; optional columns (see README)",
+                 &o.particles_file));
+  PetscCall(opt_int(PetscOptionsObject, "-dem_particles_max",
+                    "Read only the first N particles of the file (-1: all)", &pmax));
   PetscCall(opt_int(PetscOptionsObject, "-dem_steps", "Number of DE steps of the run (-)", &steps));
-  PetscCall(opt_real(PetscOptionsObject, "-dem_dt", "DE time step (s); 0: P-wave estimate dt_safety*min r*sqrt(rho/E)", &o.params.dt));
-  PetscCall(opt_real(PetscOptionsObject, "-dem_dt_safety", "Safety factor of the P-wave time step (-)", &o.params.dt_safety));
-  PetscCall(opt_real(PetscOptionsObject, "-dem_damping", "Cundall local damping coefficient lambda (-), in [0, 1)", &o.params.damping));
+  PetscCall(opt_real(PetscOptionsObject, "-dem_dt",
+                     "DE time step (s); 0: P-wave estimate dt_safety*min r*sqrt(rho/E)", &o.params.dt));
+  PetscCall(opt_real(PetscOptionsObject, "-dem_dt_safety", "Safety factor of the P-wave time step (-)",
+                     &o.params.dt_safety));
+  PetscCall(opt_real(PetscOptionsObject, "-dem_damping",
+                     "Cundall local damping coefficient lambda (-), in [0, 1)", &o.params.damping));
   PetscCall(opt_reals(PetscOptionsObject, "-dem_gravity", "Gravity vector gx,gy,gz (m/s^2)", &gravity));
-  PetscCall(opt_bool(PetscOptionsObject, "-dem_rolling", "Rolling resistance between particles (Eq. 8-10)", &o.params.rolling));
+  PetscCall(opt_bool(PetscOptionsObject, "-dem_rolling", "Rolling resistance between particles (Eq. 8-10)",
+                     &o.params.rolling));
   PetscCall(read_material(PetscOptionsObject, "", o.materials[0]));
-  PetscCall(opt_int(PetscOptionsObject, "-dem_material_count",
-                    "Number of particle materials; material k>0 is set by -dem_mat<k>_density etc. (default: material 0)", &nmat));
+  PetscCall(opt_int(
+      PetscOptionsObject, "-dem_material_count",
+      "Number of particle materials; material k>0 is set by -dem_mat<k>_density etc. (default: material 0)",
+      &nmat));
   if (nmat > 1 && nmat <= 64) {
     o.materials.resize(static_cast<std::size_t>(nmat), o.materials[0]);
     for (long long k = 1; k < nmat; ++k)
       PetscCall(read_material(PetscOptionsObject, "mat" + std::to_string(k) + "_", o.materials[k]));
   }
   PetscCall(opt_reals(PetscOptionsObject, "-dem_box", "Domain box xlo,xhi,ylo,yhi,zlo,zhi (m)", &box));
-  PetscCall(opt_real(PetscOptionsObject, "-dem_box_margin", "Distance a particle may leave the box by before it is an error (m)", &o.params.domain_margin));
-  PetscCall(opt_strings(PetscOptionsObject, "-dem_walls", "Box faces that are walls, from x0,x1,y0,y1,z0,z1", &wall_names));
-  PetscCall(opt_real(PetscOptionsObject, "-dem_wall_young", "Wall contact modulus (Pa); default: the particles'", &wall.young));
-  PetscCall(opt_real(PetscOptionsObject, "-dem_wall_kt_kn", "Wall KT/KN ratio (-); default: the particles'", &wall.kt_kn));
-  PetscCall(opt_real(PetscOptionsObject, "-dem_wall_friction", "Wall friction coefficient (-); 0: polished container", &wall.friction));
-  PetscCall(opt_real(PetscOptionsObject, "-dem_skin", "Verlet skin (m); 0: 0.2 x mean radius", &o.params.skin));
-  PetscCall(opt_int(PetscOptionsObject, "-dem_balance_every", "Neighbour rebuilds between slab load-balance checks (0: never)", &balance_every));
-  PetscCall(opt_real(PetscOptionsObject, "-dem_balance_tol", "Rebalance the slabs when max/mean work exceeds this (-)", &o.params.balance_tolerance));
-  PetscCall(opt_int(PetscOptionsObject, "-dem_output_every", "DE steps between HDF5/XDMF snapshots (0: the final state only)", &out_every));
-  PetscCall(opt_string(PetscOptionsObject, "-dem_export_file", "Write the final particles as text 'id x y z r vx vy vz' (sorted by id)", &o.export_file));
+  PetscCall(opt_real(PetscOptionsObject, "-dem_box_margin",
+                     "Distance a particle may leave the box by before it is an error (m)",
+                     &o.params.domain_margin));
+  PetscCall(opt_strings(PetscOptionsObject, "-dem_walls", "Box faces that are walls, from x0,x1,y0,y1,z0,z1",
+                        &wall_names));
+  PetscCall(opt_real(PetscOptionsObject, "-dem_wall_young",
+                     "Wall contact modulus (Pa); default: the particles'", &wall.young));
+  PetscCall(opt_real(PetscOptionsObject, "-dem_wall_kt_kn", "Wall KT/KN ratio (-); default: the particles'",
+                     &wall.kt_kn));
+  PetscCall(opt_real(PetscOptionsObject, "-dem_wall_friction",
+                     "Wall friction coefficient (-); 0: polished container", &wall.friction));
+  PetscCall(
+      opt_real(PetscOptionsObject, "-dem_skin", "Verlet skin (m); 0: 0.2 x mean radius", &o.params.skin));
+  PetscCall(opt_int(PetscOptionsObject, "-dem_balance_every",
+                    "Neighbour rebuilds between slab load-balance checks (0: never)", &balance_every));
+  PetscCall(opt_real(PetscOptionsObject, "-dem_balance_tol",
+                     "Rebalance the slabs when max/mean work exceeds this (-)", &o.params.balance_tolerance));
+  PetscCall(opt_int(PetscOptionsObject, "-dem_output_every",
+                    "DE steps between HDF5/XDMF snapshots (0: the final state only)", &out_every));
+  PetscCall(opt_string(PetscOptionsObject, "-dem_export_file",
+                       "Write the final particles as text 'id x y z r vx vy vz' (sorted by id)",
+                       &o.export_file));
   PetscOptionsEnd();
   PetscFunctionReturn(0);
 }
@@ -83,7 +108,8 @@ DemOptions read_dem_options(MPI_Comm comm) {
   o.params.domain_margin = -1;
   bool young_default = true, kt_default = true;
   const double young0 = wall.young, kt0 = wall.kt_kn;
-  FEDEM_PETSC_ALL(read_all(comm, o, nmat, box, wall_names, wall, gravity, steps, pmax, out_every, balance_every));
+  FEDEM_PETSC_ALL(
+      read_all(comm, o, nmat, box, wall_names, wall, gravity, steps, pmax, out_every, balance_every));
   // Wall stiffness follows the particles' unless it was given.
   young_default = wall.young == young0;
   kt_default = wall.kt_kn == kt0;
@@ -96,13 +122,15 @@ DemOptions read_dem_options(MPI_Comm comm) {
   for (std::size_t k = 0; k < o.materials.size(); ++k)
     check_material(e, k == 0 ? "" : "mat" + std::to_string(k) + "_", o.materials[k]);
   e.require(steps >= 0, "-dem_steps must be >= 0");
-  e.require(o.params.dt >= 0 && std::isfinite(o.params.dt), "-dem_dt must be >= 0 (s); 0 selects the P-wave estimate");
+  e.require(o.params.dt >= 0 && std::isfinite(o.params.dt),
+            "-dem_dt must be >= 0 (s); 0 selects the P-wave estimate");
   e.require(o.params.dt_safety > 0 && o.params.dt_safety <= 1, "-dem_dt_safety must be in (0, 1]");
   e.require(o.params.damping >= 0 && o.params.damping < 1, "-dem_damping must be in [0, 1)");
   e.require(gravity.size() == 3, "-dem_gravity needs 3 components gx,gy,gz");
   e.require(box.size() == 6, "-dem_box needs 6 values xlo,xhi,ylo,yhi,zlo,zhi");
   if (box.size() == 6)
-    e.require(box[1] > box[0] && box[3] > box[2] && box[5] > box[4], "-dem_box: each upper bound must exceed its lower bound");
+    e.require(box[1] > box[0] && box[3] > box[2] && box[5] > box[4],
+              "-dem_box: each upper bound must exceed its lower bound");
   e.require(wall.young > 0, "-dem_wall_young must be > 0 (Pa)");
   e.require(wall.friction >= 0, "-dem_wall_friction must be >= 0");
   e.require(wall.kt_kn >= 0 && wall.kt_kn <= 1, "-dem_wall_kt_kn must be in [0, 1]");

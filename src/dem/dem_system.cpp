@@ -58,7 +58,8 @@ void contact_batch(ContactBatch &__restrict c, int m, double dt) {
     PairForce o;
     sphere_sphere(pm, c.kn[j], {c.xa[0][j], c.xa[1][j], c.xa[2][j]}, {c.xb[0][j], c.xb[1][j], c.xb[2][j]},
                   {c.va[0][j], c.va[1][j], c.va[2][j]}, {c.vb[0][j], c.vb[1][j], c.vb[2][j]},
-                  {c.wa[0][j], c.wa[1][j], c.wa[2][j]}, {c.wb[0][j], c.wb[1][j], c.wb[2][j]}, c.ra[j], c.rb[j], dt, h, o);
+                  {c.wa[0][j], c.wa[1][j], c.wa[2][j]}, {c.wb[0][j], c.wb[1][j], c.wb[2][j]}, c.ra[j],
+                  c.rb[j], dt, h, o);
     c.h[0][j] = h.ft.x, c.h[1][j] = h.ft.y, c.h[2][j] = h.ft.z;
     c.h[3][j] = h.roll.x, c.h[4][j] = h.roll.y, c.h[5][j] = h.roll.z;
     c.f[0][j] = o.force_on_b.x, c.f[1][j] = o.force_on_b.y, c.f[2][j] = o.force_on_b.z;
@@ -72,8 +73,11 @@ void contact_batch(ContactBatch &__restrict c, int m, double dt) {
 
 DemSystem::DemSystem(MPI_Comm comm, const DemParams &p, MaterialTable particle_materials,
                      std::vector<Material> wall_materials, std::vector<Wall> walls)
-    : comm_(comm), p_(p), mats_(without_rolling_if(!p.rolling, std::move(particle_materials))),
-      wall_mats_(std::move(wall_materials)), walls_(std::move(walls)) {
+    : comm_(comm),
+      p_(p),
+      mats_(without_rolling_if(!p.rolling, std::move(particle_materials))),
+      wall_mats_(std::move(wall_materials)),
+      walls_(std::move(walls)) {
   MPI_Comm_rank(comm_, &rank_);
   MPI_Comm_size(comm_, &nranks_);
   const int nm = mats_.count();
@@ -171,8 +175,8 @@ void DemSystem::set_particles(const std::vector<ParticleInit> &mine) {
     else if (q.mat < 0 || q.mat >= mats_.count())
       bad = "particle " + std::to_string(q.gid) + " has material " + std::to_string(q.mat) + " but only " +
             std::to_string(mats_.count()) + " are defined (-dem_material_count)";
-    else if (!(q.x.x >= d.lo.x && q.x.x <= d.hi.x && q.x.y >= d.lo.y && q.x.y <= d.hi.y &&
-               q.x.z >= d.lo.z && q.x.z <= d.hi.z))
+    else if (!(q.x.x >= d.lo.x && q.x.x <= d.hi.x && q.x.y >= d.lo.y && q.x.y <= d.hi.y && q.x.z >= d.lo.z &&
+               q.x.z <= d.hi.z))
       bad = "particle " + std::to_string(q.gid) + " at " + vec_str(q.x) + " is outside the box " +
             vec_str(d.lo) + " - " + vec_str(d.hi) + " (-dem_box)";
     rmax = std::max(rmax, q.r);
@@ -529,8 +533,7 @@ void DemSystem::rebuild() {
   {
     PhaseScope s(t_migrate_);
     build_records();
-    if (p_.balance_every > 0 && nranks_ > 1 && rebuilds_ > 0 && rebuilds_ % p_.balance_every == 0)
-      balance();
+    if (p_.balance_every > 0 && nranks_ > 1 && rebuilds_ > 0 && rebuilds_ % p_.balance_every == 0) balance();
     ps_.resize(ps_.n_owned);  // drop the ghosts
     check_domain();
     migrate();
@@ -588,8 +591,10 @@ void DemSystem::compute_forces() {
   const std::uint32_t *__restrict pa = pairs_.a.data(), *__restrict pb = pairs_.b.data();
   const double *__restrict kn = pairs_.kn.data();
   const std::uint16_t *__restrict pm = pairs_.pm.data();
-  double *__restrict hfx = pairs_.ftx.data(), *__restrict hfy = pairs_.fty.data(), *__restrict hfz = pairs_.ftz.data();
-  double *__restrict hrx = pairs_.rx.data(), *__restrict hry = pairs_.ry.data(), *__restrict hrz = pairs_.rz.data();
+  double *__restrict hfx = pairs_.ftx.data(), *__restrict hfy = pairs_.fty.data(),
+                     *__restrict hfz = pairs_.ftz.data();
+  double *__restrict hrx = pairs_.rx.data(), *__restrict hry = pairs_.ry.data(),
+                     *__restrict hrz = pairs_.rz.data();
   const PairMaterial *__restrict pmat = &mats_.pair(0, 0);
   std::int64_t ncontact = 0;
   const std::size_t npairs = pairs_.size();
@@ -737,7 +742,8 @@ double DemSystem::unbalanced_force_ratio() {
   // Reproducible at any rank count (it decides when a stage is in equilibrium): every term goes
   // into a fixed-point sum against a bound agreed by all ranks.
   std::vector<double> net(ps_.n_owned), fn;
-  for (std::size_t i = 0; i < ps_.n_owned; ++i) net[i] = norm(ps_.f[i] + (1.0 / ps_.inv_mass[i]) * p_.gravity);
+  for (std::size_t i = 0; i < ps_.n_owned; ++i)
+    net[i] = norm(ps_.f[i] + (1.0 / ps_.inv_mass[i]) * p_.gravity);
   for (std::size_t k = 0; k < pairs_.size(); ++k) {
     const std::uint32_t a = pairs_.a[k], b = pairs_.b[k];
     if (a >= ps_.n_owned) continue;  // each pair once: on the rank owning A

@@ -35,16 +35,16 @@ struct Box {
 };
 
 struct DemParams {
-  double dt = 0.0;           // s; 0: P-wave estimate dt_safety * min r sqrt(rho/E)
-  double dt_safety = 0.3;    // of the P-wave estimate
-  double damping = 0.2;      // Cundall local damping lambda
+  double dt = 0.0;         // s; 0: P-wave estimate dt_safety * min r sqrt(rho/E)
+  double dt_safety = 0.3;  // of the P-wave estimate
+  double damping = 0.2;    // Cundall local damping lambda
   Vec3 gravity{0.0, 0.0, -9.81};
-  double skin = 0.0;         // Verlet skin, m; 0: 0.2 * mean radius
-  bool rolling = true;       // rolling resistance (Eq. 8-10) between particles
-  int balance_every = 20;    // rebuilds between load-balance checks; 0: never
+  double skin = 0.0;                // Verlet skin, m; 0: 0.2 * mean radius
+  bool rolling = true;              // rolling resistance (Eq. 8-10) between particles
+  int balance_every = 20;           // rebuilds between load-balance checks; 0: never
   double balance_tolerance = 1.05;  // rebalance when max/mean slab work exceeds this
-  Box domain;                // particles must stay inside (walls bound it)
-  double domain_margin = 0.0;  // m a particle may leave the domain by before it is an error
+  Box domain;                       // particles must stay inside (walls bound it)
+  double domain_margin = 0.0;       // m a particle may leave the domain by before it is an error
 };
 
 // Inputs and results of a batch of touching pairs, as contiguous columns (cache resident), so
@@ -67,13 +67,13 @@ struct ParticleInit {
 
 struct DemCounts {
   std::int64_t particles = 0;
-  std::int64_t contacts = 0;       // particle-particle contacts (each once)
+  std::int64_t contacts = 0;  // particle-particle contacts (each once)
   std::int64_t wall_contacts = 0;
-  std::int64_t list_pairs = 0;     // neighbour-list pairs (each once)
+  std::int64_t list_pairs = 0;  // neighbour-list pairs (each once)
 };
 
 class DemSystem {
-public:
+ public:
   DemSystem(MPI_Comm comm, const DemParams &p, MaterialTable particle_materials,
             std::vector<Material> wall_materials, std::vector<Wall> walls);
 
@@ -139,7 +139,7 @@ public:
   // The P-wave estimate of model.md for the particles held now (collective).
   double pwave_dt() const;
 
-private:
+ private:
   void rebuild();
   void build_records();
   void migrate();
@@ -151,8 +151,7 @@ private:
   void integrate();
   void check_domain() const;
   void append_particle(const double *&in, bool with_ref);
-  void pack_particle(std::size_t i, std::vector<double> &out, bool with_ref,
-                     bool with_wall_records) const;
+  void pack_particle(std::size_t i, std::vector<double> &out, bool with_ref, bool with_wall_records) const;
   void set_mass(std::size_t i);
   std::int64_t cell_key(Vec3 x, int &ix, int &iy, int &iz) const;
 

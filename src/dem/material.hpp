@@ -25,7 +25,7 @@ struct PairMaterial {
 PairMaterial mix(const Material &a, const Material &b);
 
 class MaterialTable {
-public:
+ public:
   explicit MaterialTable(std::vector<Material> m);
   int count() const { return static_cast<int>(mats_.size()); }
   const Material &operator[](int k) const { return mats_[k]; }
@@ -33,7 +33,7 @@ public:
   // Wall (or facet) material w against particle material p: indices into `walls`.
   const std::vector<Material> &all() const { return mats_; }
 
-private:
+ private:
   std::vector<Material> mats_;
   std::vector<PairMaterial> pairs_;
 };

@@ -46,7 +46,7 @@ struct PairList {
     return s;
   }
 
-private:
+ private:
   template <class F>
   void for_each_column(F f) {
     f(a), f(b), f(kn), f(pm), f(ftx), f(fty), f(ftz), f(rx), f(ry), f(rz);

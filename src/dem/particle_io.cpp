@@ -1,8 +1,8 @@
 #include "dem/particle_io.hpp"
 
 #include <algorithm>
-#include <cmath>
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -21,16 +21,21 @@ const char *column_names[kColumns] = {"id", "x", "y", "z", "r", "mat", "vx", "vy
 
 std::vector<int> default_columns(std::size_t n) {
   switch (n) {
-    case 4: return {kX, kY, kZ, kR};
-    case 5: return {kX, kY, kZ, kR, kMat};
-    case 8: return {kId, kX, kY, kZ, kR, kVx, kVy, kVz};
-    default: return {};
+    case 4:
+      return {kX, kY, kZ, kR};
+    case 5:
+      return {kX, kY, kZ, kR, kMat};
+    case 8:
+      return {kId, kX, kY, kZ, kR, kVx, kVy, kVz};
+    default:
+      return {};
   }
 }
 
 std::string parse_file(const std::string &path, std::int64_t max_count, std::vector<ParticleInit> &out) {
   std::ifstream in(path);
-  if (!in) return "cannot open particle file '" + path + "': " + std::strerror(errno) + " (-dem_particles_file)";
+  if (!in)
+    return "cannot open particle file '" + path + "': " + std::strerror(errno) + " (-dem_particles_file)";
   std::vector<int> cols;
   std::string line;
   std::int64_t lineno = 0;
@@ -57,8 +62,8 @@ std::string parse_file(const std::string &path, std::int64_t max_count, std::vec
         }
         for (int need : {kX, kY, kZ, kR})
           if (std::find(cols.begin(), cols.end(), need) == cols.end())
-            return path + ":" + std::to_string(lineno) + ": the columns header lacks '" +
-                   column_names[need] + "'";
+            return path + ":" + std::to_string(lineno) + ": the columns header lacks '" + column_names[need] +
+                   "'";
       }
       line.resize(hash);
     }
@@ -71,14 +76,16 @@ std::string parse_file(const std::string &path, std::int64_t max_count, std::vec
       errno = 0;
       const double v = std::strtod(s, &end);
       if (end == s || errno == ERANGE || !std::isfinite(v))
-        return path + ":" + std::to_string(lineno) + ": '" + std::string(s).substr(0, 20) + "' is not a number";
+        return path + ":" + std::to_string(lineno) + ": '" + std::string(s).substr(0, 20) +
+               "' is not a number";
       vals.push_back(v);
       s = end;
     }
     if (vals.empty()) continue;
     const std::vector<int> use = cols.empty() ? default_columns(vals.size()) : cols;
     if (use.empty() || use.size() != vals.size())
-      return path + ":" + std::to_string(lineno) + ": " + std::to_string(vals.size()) + " numbers, expected " +
+      return path + ":" + std::to_string(lineno) + ": " + std::to_string(vals.size()) +
+             " numbers, expected " +
              (cols.empty() ? std::string("4 (x y z r), 5 (x y z r mat) or 8 (id x y z r vx vy vz)")
                            : std::to_string(cols.size()) + " as in the columns header");
     ParticleInit p;
@@ -89,29 +96,46 @@ std::string parse_file(const std::string &path, std::int64_t max_count, std::vec
       switch (use[k]) {
         case kId:
           if (v != std::floor(v) || v < 0 || v > 9e15)
-            return path + ":" + std::to_string(lineno) + ": id " + std::to_string(v) + " is not a non-negative integer";
+            return path + ":" + std::to_string(lineno) + ": id " + std::to_string(v) +
+                   " is not a non-negative integer";
           p.gid = static_cast<std::int64_t>(v);
           has_id = true;
           break;
-        case kX: p.x.x = v; break;
-        case kY: p.x.y = v; break;
-        case kZ: p.x.z = v; break;
-        case kR: p.r = v; break;
+        case kX:
+          p.x.x = v;
+          break;
+        case kY:
+          p.x.y = v;
+          break;
+        case kZ:
+          p.x.z = v;
+          break;
+        case kR:
+          p.r = v;
+          break;
         case kMat:
           if (v != std::floor(v) || v < 0)
-            return path + ":" + std::to_string(lineno) + ": material " + std::to_string(v) + " is not a non-negative integer";
+            return path + ":" + std::to_string(lineno) + ": material " + std::to_string(v) +
+                   " is not a non-negative integer";
           p.mat = static_cast<int>(v);
           break;
-        case kVx: p.v.x = v; break;
-        case kVy: p.v.y = v; break;
-        case kVz: p.v.z = v; break;
+        case kVx:
+          p.v.x = v;
+          break;
+        case kVy:
+          p.v.y = v;
+          break;
+        case kVz:
+          p.v.z = v;
+          break;
       }
     }
     if (!(p.r > 0))
       return path + ":" + std::to_string(lineno) + ": radius " + std::to_string(p.r) + " must be positive";
     if (has_id) explicit_ids = true;
     if (!ids.insert(p.gid).second)
-      return path + ":" + std::to_string(lineno) + ": particle id " + std::to_string(p.gid) + " appears twice";
+      return path + ":" + std::to_string(lineno) + ": particle id " + std::to_string(p.gid) +
+             " appears twice";
     out.push_back(p);
   }
   (void)explicit_ids;
@@ -124,7 +148,8 @@ std::string parse_file(const std::string &path, std::int64_t max_count, std::vec
 
 }  // namespace
 
-std::vector<ParticleInit> read_particles_text(MPI_Comm comm, const std::string &path, std::int64_t max_count) {
+std::vector<ParticleInit> read_particles_text(MPI_Comm comm, const std::string &path,
+                                              std::int64_t max_count) {
   int rank = 0;
   MPI_Comm_rank(comm, &rank);
   std::vector<ParticleInit> out;
@@ -173,8 +198,8 @@ void export_particles_text(const DemSystem &dem, const std::string &path) {
       std::fprintf(fp, "# fedem particles at step %lld, t = %.17g s\n# columns: id x y z r vx vy vz\n",
                    static_cast<long long>(dem.step_count()), dem.time());
       for (const auto &p : rows)
-        std::fprintf(fp, "%lld %.17g %.17g %.17g %.17g %.17g %.17g %.17g\n", static_cast<long long>(p.id), p.x,
-                     p.y, p.z, p.r, p.vx, p.vy, p.vz);
+        std::fprintf(fp, "%lld %.17g %.17g %.17g %.17g %.17g %.17g %.17g\n", static_cast<long long>(p.id),
+                     p.x, p.y, p.z, p.r, p.vx, p.vy, p.vz);
       const bool ok = std::fflush(fp) == 0 && !std::ferror(fp);
       if (std::fclose(fp) != 0 || !ok)
         err = "writing '" + tmp + "' failed (disk full?)";

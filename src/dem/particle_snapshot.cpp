@@ -62,22 +62,25 @@ void ParticleSnapshots::write(DemSystem &dem) {
   h5.close();
   written_.push_back({name, dem.time(), np, nc});
   if (rank != 0) return;
-  std::string x = "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n<Domain>\n"
-                  "<Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+  std::string x =
+      "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n<Domain>\n"
+      "<Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
   for (const auto &e : written_) {
     const std::string n_s = std::to_string(e.particles);
     auto attr = [&](const char *aname, const char *type, int width, const char *num, int prec) {
       std::string dims = width == 1 ? n_s : n_s + " " + std::to_string(width);
-      return std::string("  <Attribute Name=\"") + aname + "\" AttributeType=\"" + type + "\" Center=\"Node\">\n" +
-             "   <DataItem Dimensions=\"" + dims + "\" NumberType=\"" + num + "\" Precision=\"" +
-             std::to_string(prec) + "\" Format=\"HDF\">" + e.file + ":/" + aname + "</DataItem>\n  </Attribute>\n";
+      return std::string("  <Attribute Name=\"") + aname + "\" AttributeType=\"" + type +
+             "\" Center=\"Node\">\n" + "   <DataItem Dimensions=\"" + dims + "\" NumberType=\"" + num +
+             "\" Precision=\"" + std::to_string(prec) + "\" Format=\"HDF\">" + e.file + ":/" + aname +
+             "</DataItem>\n  </Attribute>\n";
     };
     char t[64];
     std::snprintf(t, sizeof t, "%.17g", e.time);
     x += " <Grid Name=\"" + e.file + "\" GridType=\"Uniform\">\n  <Time Value=\"" + t + "\"/>\n";
     x += "  <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" + n_s + "\"/>\n";
     x += "  <Geometry GeometryType=\"XYZ\">\n   <DataItem Dimensions=\"" + n_s +
-         " 3\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" + e.file + ":/position</DataItem>\n  </Geometry>\n";
+         " 3\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" + e.file +
+         ":/position</DataItem>\n  </Geometry>\n";
     x += attr("radius", "Scalar", 1, "Float", 8);
     x += attr("velocity", "Vector", 3, "Float", 8);
     x += attr("angular_velocity", "Vector", 3, "Float", 8);

@@ -9,12 +9,12 @@
 namespace fedem {
 
 class ParticleSnapshots {
-public:
+ public:
   explicit ParticleSnapshots(std::string out_dir) : dir_(std::move(out_dir)) {}
   // Collective: writes <dir>/particles_<step>.h5 and rewrites <dir>/particles.xdmf.
   void write(DemSystem &dem);
 
-private:
+ private:
   struct Entry {
     std::string file;
     double time;

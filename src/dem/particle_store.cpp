@@ -5,7 +5,8 @@
 namespace fedem {
 
 template <class T>
-static void permute_array(std::vector<T> &a, std::vector<char> &buffer, const std::vector<std::size_t> &perm) {
+static void permute_array(std::vector<T> &a, std::vector<char> &buffer,
+                          const std::vector<std::size_t> &perm) {
   const std::size_t n = perm.size();
   buffer.resize(n * sizeof(T));
   T *tmp = reinterpret_cast<T *>(buffer.data());

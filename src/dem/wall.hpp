@@ -23,8 +23,8 @@ struct WallForce {
 // Sphere-wall contact: the particle is A, the wall B; Eq. 5 with the particle's radius on the wall
 // side ([ours], as for facets), no rolling resistance at walls [ours]. False (and history reset)
 // when the sphere does not touch the plane.
-inline bool sphere_wall(const PairMaterial &m, const Wall &wall, Vec3 x, Vec3 v, Vec3 w, double r,
-                        double dt, Vec3 &ft_history, WallForce &out) {
+inline bool sphere_wall(const PairMaterial &m, const Wall &wall, Vec3 x, Vec3 v, Vec3 w, double r, double dt,
+                        Vec3 &ft_history, WallForce &out) {
   const double gap = dot(x - wall.point, wall.normal);
   const double dn = r - gap;
   if (dn <= 0.0) {  // few wall candidates: a plain branch

@@ -39,8 +39,11 @@ void DynamicRelaxation::setup(double dt_target) {
   double s = 1;
   std::string bad;
   switch (p_.mass_scaling) {
-    case MassScaling::none: break;
-    case MassScaling::factor: s = p_.mass_factor; break;
+    case MassScaling::none:
+      break;
+    case MassScaling::factor:
+      s = p_.mass_factor;
+      break;
     case MassScaling::automatic:
       if (!(requested > 0))
         bad = "-fe_mass_scaling auto needs a requested FE step (-fe_dt, or n DE steps from the coupling)";
@@ -54,18 +57,20 @@ void DynamicRelaxation::setup(double dt_target) {
     dt_ = requested;
     if (dt_ > p_.dt_safety * dt_stable_ * (1 + 1e-12) && bad.empty()) {
       char msg[256];
-      std::snprintf(msg, sizeof msg,
-                    "FE step %.6e s exceeds the stable step %.6e s (safety %.2f x 2/sqrt(lambda_max), mass scale "
-                    "%.4g); lower -fe_dt or use -fe_mass_scaling",
-                    dt_, p_.dt_safety * dt_stable_, p_.dt_safety, s);
+      std::snprintf(
+          msg, sizeof msg,
+          "FE step %.6e s exceeds the stable step %.6e s (safety %.2f x 2/sqrt(lambda_max), mass scale "
+          "%.4g); lower -fe_dt or use -fe_mass_scaling",
+          dt_, p_.dt_safety * dt_stable_, p_.dt_safety, s);
       bad = msg;
     }
   } else {
     dt_ = std::isfinite(dt_stable_) ? p_.dt_safety * dt_stable_ : 1.0;
   }
   check_collective(model_.comm(), bad);
-  c_ = p_.damping_mode == DampingMode::fixed ? p_.damping
-                                              : (eig_.lanczos_min > 0 ? 2 * std::sqrt(eig_.lanczos_min / s) : 0.0);
+  c_ = p_.damping_mode == DampingMode::fixed
+           ? p_.damping
+           : (eig_.lanczos_min > 0 ? 2 * std::sqrt(eig_.lanczos_min / s) : 0.0);
   have_previous_ = false;
 }
 

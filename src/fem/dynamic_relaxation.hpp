@@ -26,15 +26,15 @@ enum class MassScaling { none, factor, automatic };
 enum class DampingMode { adaptive, fixed };
 
 struct DrParams {
-  double dt = 0;               // s; 0: dt_safety * 2/sqrt(lambda_max)
-  double dt_safety = 0.8;      // -
+  double dt = 0;           // s; 0: dt_safety * 2/sqrt(lambda_max)
+  double dt_safety = 0.8;  // -
   MassScaling mass_scaling = MassScaling::none;
-  double mass_factor = 1;      // for MassScaling::factor (-)
+  double mass_factor = 1;  // for MassScaling::factor (-)
   DampingMode damping_mode = DampingMode::adaptive;
-  double damping = 0;          // c for DampingMode::fixed (1/s)
-  double tolerance = 1e-6;     // residual / applied load (-)
+  double damping = 0;       // c for DampingMode::fixed (1/s)
+  double tolerance = 1e-6;  // residual / applied load (-)
   std::int64_t max_steps = 1000000;
-  int check_every = 10;        // steps between residual checks and damping updates
+  int check_every = 10;  // steps between residual checks and damping updates
   int lanczos_iterations = 40;
 };
 
@@ -45,7 +45,7 @@ struct DrResult {
 };
 
 class DynamicRelaxation {
-public:
+ public:
   DynamicRelaxation(FeModel &model, const DrParams &params);
   ~DynamicRelaxation();
   DynamicRelaxation(const DynamicRelaxation &) = delete;
@@ -66,13 +66,13 @@ public:
 
   double dt() const { return dt_; }
   double damping() const { return c_; }
-  double dt_stable() const { return dt_stable_; }              // with the scaled masses (s)
+  double dt_stable() const { return dt_stable_; }               // with the scaled masses (s)
   const EigenEstimate &eigen_unscaled() const { return eig_; }  // physical masses (1/s^2)
   std::int64_t steps() const { return steps_; }
   double last_residual_ratio() const { return last_ratio_; }
   PhaseTimer &update_timer() { return update_timer_; }
 
-private:
+ private:
   // The fused loop over the owned dofs: residual and damping terms (check), central-difference
   // update (advance).
   void update(bool check, bool advance);
@@ -84,7 +84,8 @@ private:
   double dt_ = 0, dt_stable_ = 0, c_ = 0, last_ratio_ = 1;
   std::int64_t steps_ = 0;
   bool have_previous_ = false;
-  Vec f_prev_ = nullptr, residual_ = nullptr, reaction_ = nullptr, df_ = nullptr, mv_ = nullptr, v_old_ = nullptr;
+  Vec f_prev_ = nullptr, residual_ = nullptr, reaction_ = nullptr, df_ = nullptr, mv_ = nullptr,
+      v_old_ = nullptr;
   PhaseTimer update_timer_{"FE update"};
 };
 

@@ -115,7 +115,8 @@ double add_traction_box(FeModel &model, const Box &box, const std::array<double,
           a1[i] += dr[a] * x[a][i];
           a2[i] += dt[a] * x[a][i];
         }
-      const double n[3] = {a1[1] * a2[2] - a1[2] * a2[1], a1[2] * a2[0] - a1[0] * a2[2], a1[0] * a2[1] - a1[1] * a2[0]};
+      const double n[3] = {a1[1] * a2[2] - a1[2] * a2[1], a1[2] * a2[0] - a1[0] * a2[2],
+                           a1[0] * a2[1] - a1[1] * a2[0]};
       const double dA = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
       area += dA;
       for (int a = 0; a < 4; ++a)

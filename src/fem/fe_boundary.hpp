@@ -26,7 +26,8 @@ std::vector<PetscInt> nodes_of_group(const FeMesh &mesh, int group);
 using Components = std::array<bool, 3>;
 inline constexpr Components kAllComponents{true, true, true};
 
-void fix_box(FeModel &model, const Box &box, Components comps = kAllComponents, std::array<double, 3> value = {});
+void fix_box(FeModel &model, const Box &box, Components comps = kAllComponents,
+             std::array<double, 3> value = {});
 void fix_node_set(FeModel &model, const std::vector<std::int64_t> &ids, Components comps = kAllComponents,
                   std::array<double, 3> value = {});
 // All nodes of the group fixed where they are (zero displacement): a rigid formation.

@@ -52,10 +52,11 @@ std::vector<int> partition_cells(const HexMesh &mesh, const std::vector<std::int
   options[METIS_OPTION_NUMBERING] = 0;
   std::vector<idx_t> p(static_cast<std::size_t>(nc), 0);
   // Recursive bisection gives better cuts for a few parts; k-way is the recommended one beyond 8.
-  const int rc = parts <= 8 ? METIS_PartGraphRecursive(&nvtxs, &ncon, xadj.data(), adjncy.data(), nullptr, nullptr,
-                                                       nullptr, &nparts, nullptr, nullptr, options, &objval, p.data())
-                            : METIS_PartGraphKway(&nvtxs, &ncon, xadj.data(), adjncy.data(), nullptr, nullptr, nullptr,
-                                                  &nparts, nullptr, nullptr, options, &objval, p.data());
+  const int rc =
+      parts <= 8 ? METIS_PartGraphRecursive(&nvtxs, &ncon, xadj.data(), adjncy.data(), nullptr, nullptr,
+                                            nullptr, &nparts, nullptr, nullptr, options, &objval, p.data())
+                 : METIS_PartGraphKway(&nvtxs, &ncon, xadj.data(), adjncy.data(), nullptr, nullptr, nullptr,
+                                       &nparts, nullptr, nullptr, options, &objval, p.data());
   if (rc != METIS_OK) throw Error("METIS partition of the FE mesh failed (code " + std::to_string(rc) + ")");
   for (std::int64_t c = 0; c < nc; ++c) part[c] = static_cast<int>(p[c]);
   return part;
@@ -75,7 +76,8 @@ FeMesh::FeMesh(MPI_Comm comm, const HexMesh &mesh) : comm_(comm), group_names_(m
   if (root) {
     if (mesh.cells.size() != 8 * mesh.cell_group.size()) bad = "FE mesh: cells and cell groups disagree";
     for (std::size_t k = 0; k < mesh.cells.size() && bad.empty(); ++k)
-      if (mesh.cells[k] < 0 || mesh.cells[k] >= mesh.num_nodes()) bad = "FE mesh: a cell refers to a missing node";
+      if (mesh.cells[k] < 0 || mesh.cells[k] >= mesh.num_nodes())
+        bad = "FE mesh: a cell refers to a missing node";
     for (std::size_t c = 0; c < mesh.cell_group.size() && bad.empty(); ++c)
       if (mesh.cell_group[c] < 0 || mesh.cell_group[c] >= static_cast<int>(mesh.group_names.size()))
         bad = "FE mesh: a cell has no valid group";
@@ -92,11 +94,13 @@ FeMesh::FeMesh(MPI_Comm comm, const HexMesh &mesh) : comm_(comm), group_names_(m
 
   // Per serial point: [cell or node id, group, 6 face-neighbour groups].
   const PetscInt np_serial = nc + nv;
-  std::vector<std::vector<std::int64_t>> root_data(8, std::vector<std::int64_t>(static_cast<std::size_t>(np_serial), -1));
+  std::vector<std::vector<std::int64_t>> root_data(
+      8, std::vector<std::int64_t>(static_cast<std::size_t>(np_serial), -1));
   for (PetscInt c = 0; c < nc; ++c) {
     root_data[0][c] = c;
     root_data[1][c] = mesh.cell_group[c];
-    for (int f = 0; f < 6; ++f) root_data[2 + f][c] = nbr[6 * c + f] >= 0 ? mesh.cell_group[nbr[6 * c + f]] : -1;
+    for (int f = 0; f < 6; ++f)
+      root_data[2 + f][c] = nbr[6 * c + f] >= 0 ? mesh.cell_group[nbr[6 * c + f]] : -1;
   }
   for (PetscInt v = 0; v < nv; ++v) root_data[0][nc + v] = v;
 
@@ -131,7 +135,8 @@ FeMesh::FeMesh(MPI_Comm comm, const HexMesh &mesh) : comm_(comm), group_names_(m
   FEDEM_PETSC(DMPlexGetChart(dm_, &pStart, &pEnd));
   FEDEM_PETSC(DMPlexGetHeightStratum(dm_, 0, &cStart, &cEnd));
   FEDEM_PETSC(DMPlexGetDepthStratum(dm_, 0, &vStart, &vEnd));
-  std::vector<std::vector<std::int64_t>> leaf(8, std::vector<std::int64_t>(static_cast<std::size_t>(pEnd - pStart), -1));
+  std::vector<std::vector<std::int64_t>> leaf(
+      8, std::vector<std::int64_t>(static_cast<std::size_t>(pEnd - pStart), -1));
   for (int k = 0; k < 8; ++k) bcast_points(migration, root_data[k], leaf[k]);
   FEDEM_PETSC(PetscSFDestroy(&migration));
 
@@ -222,7 +227,9 @@ FeMesh::FeMesh(MPI_Comm comm, const HexMesh &mesh) : comm_(comm), group_names_(m
   global_nodes_ = global_sum(comm, static_cast<std::int64_t>(num_owned_));
 }
 
-FeMesh::~FeMesh() { DMDestroy(&dm_); }
+FeMesh::~FeMesh() {
+  DMDestroy(&dm_);
+}
 
 int FeMesh::group_index(const std::string &name) const {
   for (std::size_t g = 0; g < group_names_.size(); ++g)

@@ -25,7 +25,7 @@
 namespace fedem {
 
 class FeMesh {
-public:
+ public:
   // Collective. The cells and nodes of `mesh` are read on rank 0 only; group_names must be the
   // same list on every rank (the generators, run on every rank, give that).
   FeMesh(MPI_Comm comm, const HexMesh &mesh);
@@ -42,7 +42,9 @@ public:
   std::int64_t cell_id(PetscInt c) const { return cell_id_[c]; }
   int cell_group(PetscInt c) const { return cell_group_[c]; }
   // Group of the cell across face f (kHexFaceNodes order), -1 on the mesh boundary.
-  int face_neighbour_group(PetscInt c, int f) const { return face_group_[6 * static_cast<std::size_t>(c) + f]; }
+  int face_neighbour_group(PetscInt c, int f) const {
+    return face_group_[6 * static_cast<std::size_t>(c) + f];
+  }
 
   // Vertices on this rank (owned and shared).
   PetscInt num_nodes() const { return static_cast<PetscInt>(node_id_.size()); }
@@ -60,7 +62,7 @@ public:
   std::int64_t global_cells() const { return global_cells_; }
   std::int64_t global_nodes() const { return global_nodes_; }
 
-private:
+ private:
   MPI_Comm comm_;
   DM dm_ = nullptr;
   std::vector<PetscInt> cell_nodes_;

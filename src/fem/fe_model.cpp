@@ -6,7 +6,8 @@
 
 namespace fedem {
 
-FeModel::FeModel(FeMesh &mesh, const std::vector<hex8::Material> &group_materials, hex8::Kinematics kinematics)
+FeModel::FeModel(FeMesh &mesh, const std::vector<hex8::Material> &group_materials,
+                 hex8::Kinematics kinematics)
     : mesh_(mesh), kinematics_(kinematics), materials_(group_materials) {
   std::string bad;
   if (materials_.size() != mesh_.group_names().size())
@@ -208,7 +209,8 @@ double FeModel::total_physical_mass() const {
 
 void FeModel::deactivate_group(int g) {
   std::string bad;
-  if (g < 0 || g >= static_cast<int>(group_active_.size())) bad = "FE model: no element group " + std::to_string(g);
+  if (g < 0 || g >= static_cast<int>(group_active_.size()))
+    bad = "FE model: no element group " + std::to_string(g);
   check_collective(comm(), bad);
   group_active_[g] = 0;
   compute_mass();
@@ -225,7 +227,10 @@ void FeModel::rebuild_surface() {
     for (int f = 0; f < 6; ++f) {
       const int ng = mesh_.face_neighbour_group(c, f);
       if (ng >= 0 && group_active_[ng]) continue;
-      SurfaceFace s{c, f, {n[kHexFaceNodes[f][0]], n[kHexFaceNodes[f][1]], n[kHexFaceNodes[f][2]], n[kHexFaceNodes[f][3]]}};
+      SurfaceFace s{
+          c,
+          f,
+          {n[kHexFaceNodes[f][0]], n[kHexFaceNodes[f][1]], n[kHexFaceNodes[f][2]], n[kHexFaceNodes[f][3]]}};
       surface_.push_back(s);
     }
   }

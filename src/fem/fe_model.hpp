@@ -30,7 +30,7 @@ struct SurfaceFace {
 };
 
 class FeModel {
-public:
+ public:
   // Collective. One material per mesh group (mesh.group_names() order).
   FeModel(FeMesh &mesh, const std::vector<hex8::Material> &group_materials, hex8::Kinematics kinematics);
   ~FeModel();
@@ -106,7 +106,7 @@ public:
 
   PhaseTimer &force_timer() { return force_timer_; }
 
-private:
+ private:
   void compute_mass();
   void rebuild_surface();
   void rebuild_constrained();

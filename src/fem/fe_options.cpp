@@ -11,7 +11,8 @@ namespace fedem {
 namespace {
 
 struct Raw {
-  long long layers, long_ribs, trans_ribs, seg_el, width_el, thick_el, substeps, max_steps, check_every, lanczos;
+  long long layers, long_ribs, trans_ribs, seg_el, width_el, thick_el, substeps, max_steps, check_every,
+      lanczos;
   std::vector<double> center, fbox, fcavity;
   std::string kinematics = "small_strain", mass_scaling = "none", damping = "adaptive";
 };
@@ -20,9 +21,12 @@ PetscErrorCode read_material(PetscOptionItems *PetscOptionsObject, const char *p
                              hex8::Material &m) {
   PetscFunctionBeginUser;
   const std::string p = std::string("-fe_") + prefix + "_";
-  PetscCall(opt_real(PetscOptionsObject, (p + "young").c_str(), (std::string(what) + " Young's modulus E (Pa)").c_str(), &m.young));
-  PetscCall(opt_real(PetscOptionsObject, (p + "poisson").c_str(), (std::string(what) + " Poisson's ratio (-)").c_str(), &m.poisson));
-  PetscCall(opt_real(PetscOptionsObject, (p + "density").c_str(), (std::string(what) + " density (kg/m^3)").c_str(), &m.density));
+  PetscCall(opt_real(PetscOptionsObject, (p + "young").c_str(),
+                     (std::string(what) + " Young's modulus E (Pa)").c_str(), &m.young));
+  PetscCall(opt_real(PetscOptionsObject, (p + "poisson").c_str(),
+                     (std::string(what) + " Poisson's ratio (-)").c_str(), &m.poisson));
+  PetscCall(opt_real(PetscOptionsObject, (p + "density").c_str(),
+                     (std::string(what) + " density (kg/m^3)").c_str(), &m.density));
   PetscFunctionReturn(0);
 }
 
@@ -30,45 +34,71 @@ PetscErrorCode read_all(MPI_Comm comm, FeOptions &o, Raw &r) {
   PetscFunctionBeginUser;
   GeogridParams &g = o.grid;
   DrParams &d = o.dr;
-  PetscOptionsBegin(comm, "", "fedem FE options: geogrid, formation, hex8, dynamic relaxation (model.md section 2)", "");
+  PetscOptionsBegin(
+      comm, "", "fedem FE options: geogrid, formation, hex8, dynamic relaxation (model.md section 2)", "");
   PetscCall(opt_int(PetscOptionsObject, "-fe_grid_layers", "Number of geogrid sheets (0: none)", &r.layers));
-  PetscCall(opt_real(PetscOptionsObject, "-fe_grid_top_z", "Height of the top sheet's mid-plane (m)", &o.grid_top_z));
-  PetscCall(opt_real(PetscOptionsObject, "-fe_grid_spacing", "Vertical distance between sheets, downwards (m)", &o.grid_spacing));
-  PetscCall(opt_real(PetscOptionsObject, "-fe_grid_length", "Sheet length along x between outer rib centre lines (m)", &g.length));
-  PetscCall(opt_real(PetscOptionsObject, "-fe_grid_width", "Sheet width along y between outer rib centre lines (m)", &g.width));
-  PetscCall(opt_int(PetscOptionsObject, "-fe_grid_long_ribs", "Longitudinal ribs (along x) per sheet", &r.long_ribs));
-  PetscCall(opt_int(PetscOptionsObject, "-fe_grid_trans_ribs", "Transverse ribs (along y) per sheet", &r.trans_ribs));
+  PetscCall(opt_real(PetscOptionsObject, "-fe_grid_top_z", "Height of the top sheet's mid-plane (m)",
+                     &o.grid_top_z));
+  PetscCall(opt_real(PetscOptionsObject, "-fe_grid_spacing",
+                     "Vertical distance between sheets, downwards (m)", &o.grid_spacing));
+  PetscCall(opt_real(PetscOptionsObject, "-fe_grid_length",
+                     "Sheet length along x between outer rib centre lines (m)", &g.length));
+  PetscCall(opt_real(PetscOptionsObject, "-fe_grid_width",
+                     "Sheet width along y between outer rib centre lines (m)", &g.width));
+  PetscCall(opt_int(PetscOptionsObject, "-fe_grid_long_ribs", "Longitudinal ribs (along x) per sheet",
+                    &r.long_ribs));
+  PetscCall(opt_int(PetscOptionsObject, "-fe_grid_trans_ribs", "Transverse ribs (along y) per sheet",
+                    &r.trans_ribs));
   PetscCall(opt_real(PetscOptionsObject, "-fe_grid_rib_width", "Rib width (m)", &g.rib_width));
   PetscCall(opt_real(PetscOptionsObject, "-fe_grid_rib_thickness", "Rib thickness (m)", &g.rib_thickness));
   PetscCall(opt_reals(PetscOptionsObject, "-fe_grid_center", "Sheet centre x,y (m)", &r.center));
-  PetscCall(opt_int(PetscOptionsObject, "-fe_grid_segment_elements", "Bricks along a rib segment between junctions", &r.seg_el));
+  PetscCall(opt_int(PetscOptionsObject, "-fe_grid_segment_elements",
+                    "Bricks along a rib segment between junctions", &r.seg_el));
   PetscCall(opt_int(PetscOptionsObject, "-fe_grid_width_elements", "Bricks across a rib", &r.width_el));
-  PetscCall(opt_int(PetscOptionsObject, "-fe_grid_thickness_elements", "Bricks through a rib's thickness", &r.thick_el));
+  PetscCall(opt_int(PetscOptionsObject, "-fe_grid_thickness_elements", "Bricks through a rib's thickness",
+                    &r.thick_el));
   PetscCall(read_material(PetscOptionsObject, "grid", "Geogrid", o.grid_material));
-  PetscCall(opt_bool(PetscOptionsObject, "-fe_formation", "Add the rigid formation block with its cavity", &o.formation));
-  PetscCall(opt_reals(PetscOptionsObject, "-fe_formation_box", "Formation block xlo,xhi,ylo,yhi,zlo,zhi (m)", &r.fbox));
-  PetscCall(opt_reals(PetscOptionsObject, "-fe_formation_cavity", "Cavity xlo,xhi,ylo,yhi,zlo,zhi inside the block (m)", &r.fcavity));
-  PetscCall(opt_real(PetscOptionsObject, "-fe_formation_h", "Formation brick size (m)", &o.formation_params.element_size));
+  PetscCall(opt_bool(PetscOptionsObject, "-fe_formation", "Add the rigid formation block with its cavity",
+                     &o.formation));
+  PetscCall(opt_reals(PetscOptionsObject, "-fe_formation_box", "Formation block xlo,xhi,ylo,yhi,zlo,zhi (m)",
+                      &r.fbox));
+  PetscCall(opt_reals(PetscOptionsObject, "-fe_formation_cavity",
+                      "Cavity xlo,xhi,ylo,yhi,zlo,zhi inside the block (m)", &r.fcavity));
+  PetscCall(opt_real(PetscOptionsObject, "-fe_formation_h", "Formation brick size (m)",
+                     &o.formation_params.element_size));
   PetscCall(read_material(PetscOptionsObject, "formation", "Formation", o.formation_material));
   PetscCall(opt_choice(PetscOptionsObject, "-fe_kinematics",
-                       "Element kinematics: small_strain (the paper's) or total_lagrangian (St. Venant-Kirchhoff, large rotations)",
+                       "Element kinematics: small_strain (the paper's) or total_lagrangian (St. "
+                       "Venant-Kirchhoff, large rotations)",
                        {"small_strain", "total_lagrangian"}, &r.kinematics));
-  PetscCall(opt_real(PetscOptionsObject, "-fe_dt", "FE time step (s); 0: dt_safety x 2/sqrt(lambda_max)", &d.dt));
-  PetscCall(opt_real(PetscOptionsObject, "-fe_dt_safety", "Safety factor on the stable FE step 2/sqrt(lambda_max) (-)", &d.dt_safety));
+  PetscCall(
+      opt_real(PetscOptionsObject, "-fe_dt", "FE time step (s); 0: dt_safety x 2/sqrt(lambda_max)", &d.dt));
+  PetscCall(opt_real(PetscOptionsObject, "-fe_dt_safety",
+                     "Safety factor on the stable FE step 2/sqrt(lambda_max) (-)", &d.dt_safety));
   PetscCall(opt_choice(PetscOptionsObject, "-fe_mass_scaling",
-                       "Fictitious FE masses: none, factor (x -fe_mass_factor), auto (smallest factor making the requested step stable)",
+                       "Fictitious FE masses: none, factor (x -fe_mass_factor), auto (smallest factor making "
+                       "the requested step stable)",
                        {"none", "factor", "auto"}, &r.mass_scaling));
-  PetscCall(opt_real(PetscOptionsObject, "-fe_mass_factor", "Mass factor for -fe_mass_scaling factor (-)", &d.mass_factor));
-  PetscCall(opt_int(PetscOptionsObject, "-fe_substeps", "DE steps per FE step (multiple time stepping, dt_FE = n dt_DE)", &r.substeps));
+  PetscCall(opt_real(PetscOptionsObject, "-fe_mass_factor", "Mass factor for -fe_mass_scaling factor (-)",
+                     &d.mass_factor));
+  PetscCall(opt_int(PetscOptionsObject, "-fe_substeps",
+                    "DE steps per FE step (multiple time stepping, dt_FE = n dt_DE)", &r.substeps));
   PetscCall(opt_choice(PetscOptionsObject, "-fe_damping",
-                       "Dynamic-relaxation damping: adaptive (critical for the current motion) or fixed (-fe_damping_coefficient)",
+                       "Dynamic-relaxation damping: adaptive (critical for the current motion) or fixed "
+                       "(-fe_damping_coefficient)",
                        {"adaptive", "fixed"}, &r.damping));
-  PetscCall(opt_real(PetscOptionsObject, "-fe_damping_coefficient", "Mass-proportional damping c for -fe_damping fixed (1/s)", &d.damping));
-  PetscCall(opt_real(PetscOptionsObject, "-fe_tolerance", "Equilibrium: residual force norm / applied load norm (-)", &d.tolerance));
-  PetscCall(opt_int(PetscOptionsObject, "-fe_max_steps", "Most FE steps of one equilibrium solve", &r.max_steps));
-  PetscCall(opt_int(PetscOptionsObject, "-fe_check_every", "FE steps between residual checks and damping updates", &r.check_every));
-  PetscCall(opt_int(PetscOptionsObject, "-fe_lanczos_its", "CG (Lanczos) iterations of the lambda_max estimate", &r.lanczos));
-  PetscCall(opt_bool(PetscOptionsObject, "-fe_output", "Write the FE mesh, displacement and element stresses (HDF5 + XDMF)", &o.output));
+  PetscCall(opt_real(PetscOptionsObject, "-fe_damping_coefficient",
+                     "Mass-proportional damping c for -fe_damping fixed (1/s)", &d.damping));
+  PetscCall(opt_real(PetscOptionsObject, "-fe_tolerance",
+                     "Equilibrium: residual force norm / applied load norm (-)", &d.tolerance));
+  PetscCall(
+      opt_int(PetscOptionsObject, "-fe_max_steps", "Most FE steps of one equilibrium solve", &r.max_steps));
+  PetscCall(opt_int(PetscOptionsObject, "-fe_check_every",
+                    "FE steps between residual checks and damping updates", &r.check_every));
+  PetscCall(opt_int(PetscOptionsObject, "-fe_lanczos_its",
+                    "CG (Lanczos) iterations of the lambda_max estimate", &r.lanczos));
+  PetscCall(opt_bool(PetscOptionsObject, "-fe_output",
+                     "Write the FE mesh, displacement and element stresses (HDF5 + XDMF)", &o.output));
   PetscOptionsEnd();
   PetscFunctionReturn(0);
 }
@@ -105,7 +135,8 @@ FeOptions read_fe_options(MPI_Comm comm) {
   e.require(o.grid_spacing > 0, "-fe_grid_spacing must be > 0 (m)");
   e.require(g.length > 0 && g.width > 0, "-fe_grid_length and -fe_grid_width must be > 0 (m)");
   e.require(r.long_ribs >= 2 && r.trans_ribs >= 2, "-fe_grid_long_ribs and -fe_grid_trans_ribs must be >= 2");
-  e.require(g.rib_width > 0 && g.rib_thickness > 0, "-fe_grid_rib_width and -fe_grid_rib_thickness must be > 0 (m)");
+  e.require(g.rib_width > 0 && g.rib_thickness > 0,
+            "-fe_grid_rib_width and -fe_grid_rib_thickness must be > 0 (m)");
   if (r.long_ribs >= 2 && r.trans_ribs >= 2)
     e.require(g.rib_width < g.length / (r.trans_ribs - 1) && g.rib_width < g.width / (r.long_ribs - 1),
               "-fe_grid_rib_width must be smaller than the rib pitch (no apertures left)");
@@ -115,7 +146,8 @@ FeOptions read_fe_options(MPI_Comm comm) {
   for (const auto *m : {&o.grid_material, &o.formation_material}) {
     const char *which = m == &o.grid_material ? "grid" : "formation";
     e.require(m->young > 0, std::string("-fe_") + which + "_young must be > 0 (Pa)");
-    e.require(m->poisson > -1 && m->poisson < 0.5, std::string("-fe_") + which + "_poisson must be in (-1, 0.5)");
+    e.require(m->poisson > -1 && m->poisson < 0.5,
+              std::string("-fe_") + which + "_poisson must be in (-1, 0.5)");
     e.require(m->density > 0, std::string("-fe_") + which + "_density must be > 0 (kg/m^3)");
   }
   e.require(r.fbox.size() == 6 && r.fcavity.size() == 6,
@@ -147,7 +179,8 @@ FeOptions read_fe_options(MPI_Comm comm) {
     o.formation_params.box[k] = r.fbox[k];
     o.formation_params.cavity[k] = r.fcavity[k];
   }
-  o.kinematics = r.kinematics == "total_lagrangian" ? hex8::Kinematics::total_lagrangian : hex8::Kinematics::small_strain;
+  o.kinematics = r.kinematics == "total_lagrangian" ? hex8::Kinematics::total_lagrangian
+                                                    : hex8::Kinematics::small_strain;
   o.dr.mass_scaling = parse_mass_scaling(r.mass_scaling);
   o.dr.damping_mode = parse_damping_mode(r.damping);
   o.dr.max_steps = r.max_steps;

@@ -16,16 +16,16 @@ namespace fedem {
 struct FeOptions {
   GeogridParams grid;
   int grid_layers = 1;
-  double grid_top_z = 0.875;     // mid-plane of the top sheet (m)
-  double grid_spacing = 0.025;   // between sheets, downwards (m)
+  double grid_top_z = 0.875;    // mid-plane of the top sheet (m)
+  double grid_spacing = 0.025;  // between sheets, downwards (m)
   hex8::Material grid_material{1.4e9, 0.3, 910};
   bool formation = false;
   FormationParams formation_params;
   hex8::Material formation_material{30e9, 0.2, 2400};
   hex8::Kinematics kinematics = hex8::Kinematics::small_strain;
   DrParams dr;
-  int substeps = 1;              // DE steps per FE step (multiple time stepping)
-  bool output = true;            // write the FE mesh and fields (HDF5 + XDMF)
+  int substeps = 1;    // DE steps per FE step (multiple time stepping)
+  bool output = true;  // write the FE mesh and fields (HDF5 + XDMF)
 
   std::vector<double> layer_heights() const;
 };

@@ -61,13 +61,15 @@ void FeOutput::write(const FeModel &model, double time, std::int64_t step) {
   written_.push_back({name, time, nn, nc});
   if (rank != 0) return;
 
-  std::string s = "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n<Domain>\n"
-                  "<Grid Name=\"" + name_ + "\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+  std::string s =
+      "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n<Domain>\n"
+      "<Grid Name=\"" +
+      name_ + "\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
   for (const Entry &e : written_) {
     const std::string n = std::to_string(e.nodes), c = std::to_string(e.cells);
     auto item = [&](const std::string &ds, const std::string &dims, const char *type, int prec) {
-      return "   <DataItem Dimensions=\"" + dims + "\" NumberType=\"" + type + "\" Precision=\"" + std::to_string(prec) +
-             "\" Format=\"HDF\">" + e.file + ":/" + ds + "</DataItem>\n";
+      return "   <DataItem Dimensions=\"" + dims + "\" NumberType=\"" + type + "\" Precision=\"" +
+             std::to_string(prec) + "\" Format=\"HDF\">" + e.file + ":/" + ds + "</DataItem>\n";
     };
     auto attr = [&](const std::string &ds, const char *kind, const char *center, const std::string &dims,
                     const char *type, int prec) {
@@ -79,7 +81,8 @@ void FeOutput::write(const FeModel &model, double time, std::int64_t step) {
     s += " <Grid Name=\"" + e.file + "\" GridType=\"Uniform\">\n  <Time Value=\"" + t + "\"/>\n";
     s += "  <Topology TopologyType=\"Hexahedron\" NumberOfElements=\"" + c + "\">\n" +
          item("connectivity", c + " 8", "Int", 8) + "  </Topology>\n";
-    s += "  <Geometry GeometryType=\"XYZ\">\n" + item("node_position", n + " 3", "Float", 8) + "  </Geometry>\n";
+    s += "  <Geometry GeometryType=\"XYZ\">\n" + item("node_position", n + " 3", "Float", 8) +
+         "  </Geometry>\n";
     s += attr("displacement", "Vector", "Node", n + " 3", "Float", 8);
     s += attr("node_id", "Scalar", "Node", n, "Int", 8);
     s += attr("sxx", "Scalar", "Cell", c, "Float", 8);

@@ -13,13 +13,13 @@
 namespace fedem {
 
 class FeOutput {
-public:
+ public:
   // Files are <dir>/<name>_<step>.h5 and <dir>/<name>.xdmf.
   FeOutput(std::string dir, std::string name = "fe") : dir_(std::move(dir)), name_(std::move(name)) {}
   // Collective.
   void write(const FeModel &model, double time, std::int64_t step);
 
-private:
+ private:
   struct Entry {
     std::string file;
     double time;

@@ -33,8 +33,10 @@ HexMesh build_formation(const FormationParams &p) {
   const auto &b = p.box;
   const auto &c = p.cavity;
   std::vector<double> ax[3];
-  for (int d = 0; d < 3; ++d) ax[d] = axis_lines(b[2 * d], b[2 * d + 1], c[2 * d], c[2 * d + 1], p.element_size);
-  const std::int64_t n0 = static_cast<std::int64_t>(ax[0].size()), n1 = static_cast<std::int64_t>(ax[1].size()),
+  for (int d = 0; d < 3; ++d)
+    ax[d] = axis_lines(b[2 * d], b[2 * d + 1], c[2 * d], c[2 * d + 1], p.element_size);
+  const std::int64_t n0 = static_cast<std::int64_t>(ax[0].size()),
+                     n1 = static_cast<std::int64_t>(ax[1].size()),
                      n2 = static_cast<std::int64_t>(ax[2].size());
   HexMesh m;
   const int solid = m.add_group("formation");
@@ -51,9 +53,9 @@ HexMesh build_formation(const FormationParams &p) {
   for (std::int64_t k = 0; k + 1 < n2; ++k)
     for (std::int64_t j = 0; j + 1 < n1; ++j)
       for (std::int64_t i = 0; i + 1 < n0; ++i) {
-        const std::int64_t cell[8] = {node(i, j, k),     node(i + 1, j, k),     node(i + 1, j + 1, k),
-                                      node(i, j + 1, k), node(i, j, k + 1),     node(i + 1, j, k + 1),
-                                      node(i + 1, j + 1, k + 1), node(i, j + 1, k + 1)};
+        const std::int64_t cell[8] = {
+            node(i, j, k),     node(i + 1, j, k),     node(i + 1, j + 1, k),     node(i, j + 1, k),
+            node(i, j, k + 1), node(i + 1, j, k + 1), node(i + 1, j + 1, k + 1), node(i, j + 1, k + 1)};
         m.cells.insert(m.cells.end(), cell, cell + 8);
         const double mid[3] = {0.5 * (ax[0][i] + ax[0][i + 1]), 0.5 * (ax[1][j] + ax[1][j + 1]),
                                0.5 * (ax[2][k] + ax[2][k + 1])};

@@ -10,9 +10,9 @@
 namespace fedem {
 
 struct FormationParams {
-  std::array<double, 6> box{0.0, 1.1, 0.0, 0.3, 0.0, 0.3};        // xlo,xhi,ylo,yhi,zlo,zhi (m)
-  std::array<double, 6> cavity{0.45, 0.65, 0.0, 0.3, 0.0, 0.3};   // inside box (m); empty: no cavity
-  double element_size = 0.05;                                      // target brick edge (m)
+  std::array<double, 6> box{0.0, 1.1, 0.0, 0.3, 0.0, 0.3};       // xlo,xhi,ylo,yhi,zlo,zhi (m)
+  std::array<double, 6> cavity{0.45, 0.65, 0.0, 0.3, 0.0, 0.3};  // inside box (m); empty: no cavity
+  double element_size = 0.05;                                    // target brick edge (m)
 };
 
 // Groups "formation" and (if the cavity has cells) "formation_cavity".

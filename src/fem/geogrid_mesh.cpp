@@ -9,10 +9,10 @@ namespace {
 // Lattice lines along one axis: the ribs crossing this axis are "bands" (nb intervals each),
 // the apertures between them have ns intervals each.
 struct Lattice {
-  std::vector<double> line;       // coordinates of the lattice lines (m)
-  std::vector<char> band;         // per interval: inside a rib crossing this axis
-  std::vector<char> node_in_band; // per line: touches a band interval
-  std::vector<std::int64_t> rank; // per line: index among the lines with node_in_band
+  std::vector<double> line;        // coordinates of the lattice lines (m)
+  std::vector<char> band;          // per interval: inside a rib crossing this axis
+  std::vector<char> node_in_band;  // per line: touches a band interval
+  std::vector<std::int64_t> rank;  // per line: index among the lines with node_in_band
   std::int64_t band_lines = 0;
 };
 
@@ -60,7 +60,8 @@ HexMesh build_geogrid(const GeogridParams &p, double z_mid, const std::string &g
                                   p.width_elements, p.segment_elements);
   const Lattice ly = make_lattice(p.center_y - 0.5 * p.width, p.pitch_y(), p.longitudinal_ribs, p.rib_width,
                                   p.width_elements, p.segment_elements);
-  const std::int64_t nxl = static_cast<std::int64_t>(lx.line.size()), nyl = static_cast<std::int64_t>(ly.line.size());
+  const std::int64_t nxl = static_cast<std::int64_t>(lx.line.size()),
+                     nyl = static_cast<std::int64_t>(ly.line.size());
   const int nz = p.thickness_elements;
 
   // Node numbering without a dense lattice: a row j (fixed y line) holds every x line if it lies
@@ -92,9 +93,9 @@ HexMesh build_geogrid(const GeogridParams &p, double z_mid, const std::string &g
     for (std::int64_t j = 0; j + 1 < nyl; ++j)
       for (std::int64_t i = 0; i + 1 < nxl; ++i) {
         if (!lx.band[i] && !ly.band[j]) continue;  // an aperture
-        const std::int64_t c[8] = {node(i, j, k),         node(i + 1, j, k),         node(i + 1, j + 1, k),
-                                   node(i, j + 1, k),     node(i, j, k + 1),         node(i + 1, j, k + 1),
-                                   node(i + 1, j + 1, k + 1), node(i, j + 1, k + 1)};
+        const std::int64_t c[8] = {
+            node(i, j, k),     node(i + 1, j, k),     node(i + 1, j + 1, k),     node(i, j + 1, k),
+            node(i, j, k + 1), node(i + 1, j, k + 1), node(i + 1, j + 1, k + 1), node(i, j + 1, k + 1)};
         m.cells.insert(m.cells.end(), c, c + 8);
         m.cell_group.push_back(g);
       }
@@ -103,7 +104,8 @@ HexMesh build_geogrid(const GeogridParams &p, double z_mid, const std::string &g
 
 HexMesh build_geogrid_layers(const GeogridParams &p, const std::vector<double> &z_mid) {
   HexMesh all;
-  for (std::size_t k = 0; k < z_mid.size(); ++k) all.append(build_geogrid(p, z_mid[k], "geogrid" + std::to_string(k)));
+  for (std::size_t k = 0; k < z_mid.size(); ++k)
+    all.append(build_geogrid(p, z_mid[k], "geogrid" + std::to_string(k)));
   return all;
 }
 

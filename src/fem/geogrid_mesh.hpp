@@ -13,17 +13,17 @@
 namespace fedem {
 
 struct GeogridParams {
-  double length = 0.76;            // sheet length along x between outer rib centre lines (m)
-  double width = 0.30;             // sheet width along y between outer rib centre lines (m)
-  int longitudinal_ribs = 11;      // ribs along x
-  int transverse_ribs = 21;        // ribs along y
-  double rib_width = 3.0e-3;       // m
-  double rib_thickness = 1.3e-3;   // m
-  double center_x = 0.55;          // sheet centre (m)
-  double center_y = 0.15;          // m
-  int segment_elements = 4;        // bricks along a rib segment between two junctions
-  int width_elements = 1;          // bricks across a rib (and a junction side)
-  int thickness_elements = 1;      // bricks through the thickness
+  double length = 0.76;           // sheet length along x between outer rib centre lines (m)
+  double width = 0.30;            // sheet width along y between outer rib centre lines (m)
+  int longitudinal_ribs = 11;     // ribs along x
+  int transverse_ribs = 21;       // ribs along y
+  double rib_width = 3.0e-3;      // m
+  double rib_thickness = 1.3e-3;  // m
+  double center_x = 0.55;         // sheet centre (m)
+  double center_y = 0.15;         // m
+  int segment_elements = 4;       // bricks along a rib segment between two junctions
+  int width_elements = 1;         // bricks across a rib (and a junction side)
+  int thickness_elements = 1;     // bricks through the thickness
   double pitch_x() const { return length / (transverse_ribs - 1); }
   double pitch_y() const { return width / (longitudinal_ribs - 1); }
   // Cells of one sheet (closed form, for option checks and reports).

@@ -38,7 +38,8 @@ double grip_force(FeModel &model, const TensionGrips &g) {
   // order; the bound is generous (1 GN).
   FixedPointSum sum(1e9);
   for (PetscInt v = 0; v < mesh.num_nodes(); ++v)
-    if (mesh.owned(v) && mesh.reference_position(v)[0] > g.x_hi - tol) sum.add(PetscRealPart(f[mesh.owned_dof(v)]));
+    if (mesh.owned(v) && mesh.reference_position(v)[0] > g.x_hi - tol)
+      sum.add(PetscRealPart(f[mesh.owned_dof(v)]));
   FEDEM_PETSC(VecRestoreArrayRead(model.internal_force(), &f));
   return sum.finish(model.comm());
 }

@@ -73,7 +73,8 @@ inline void first_piola(const Lame &m, Kinematics k, const double H[3][3], doubl
 
 void shape(const double xi[3], double N[8], double dN[8][3]) {
   for (int a = 0; a < 8; ++a) {
-    const double s0 = 1 + kNodeSign[a][0] * xi[0], s1 = 1 + kNodeSign[a][1] * xi[1], s2 = 1 + kNodeSign[a][2] * xi[2];
+    const double s0 = 1 + kNodeSign[a][0] * xi[0], s1 = 1 + kNodeSign[a][1] * xi[1],
+                 s2 = 1 + kNodeSign[a][2] * xi[2];
     N[a] = 0.125 * s0 * s1 * s2;
     dN[a][0] = 0.125 * kNodeSign[a][0] * s1 * s2;
     dN[a][1] = 0.125 * kNodeSign[a][1] * s0 * s2;
@@ -145,7 +146,8 @@ void stiffness(const Geometry &g, const Lame &m, double K[24][24]) {
         // K_(ai)(bj) = lambda da_i db_j + mu (da_k db_k delta_ij + da_j db_i)
         for (int i = 0; i < 3; ++i)
           for (int j = 0; j < 3; ++j)
-            K[3 * a + i][3 * b + j] += w * (m.lambda * da[i] * db[j] + m.mu * (da[j] * db[i] + (i == j ? dot : 0.0)));
+            K[3 * a + i][3 * b + j] +=
+                w * (m.lambda * da[i] * db[j] + m.mu * (da[j] * db[i] + (i == j ? dot : 0.0)));
       }
     }
   }
@@ -160,7 +162,8 @@ void lumped_mass(const Geometry &g, double density, double mass[8]) {
   }
 }
 
-void gauss_stress(const Geometry &g, int gp, const Lame &m, Kinematics k, const double u[8][3], double sigma[3][3]) {
+void gauss_stress(const Geometry &g, int gp, const Lame &m, Kinematics k, const double u[8][3],
+                  double sigma[3][3]) {
   double H[3][3], P[3][3], S[3][3];
   gradient(g, gp, u, H);
   first_piola(m, k, H, P, S);
@@ -173,7 +176,8 @@ void gauss_stress(const Geometry &g, int gp, const Lame &m, Kinematics k, const 
   double F[3][3];
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) F[i][j] = H[i][j] + (i == j ? 1.0 : 0.0);
-  const double J = F[0][0] * (F[1][1] * F[2][2] - F[1][2] * F[2][1]) - F[0][1] * (F[1][0] * F[2][2] - F[1][2] * F[2][0]) +
+  const double J = F[0][0] * (F[1][1] * F[2][2] - F[1][2] * F[2][1]) -
+                   F[0][1] * (F[1][0] * F[2][2] - F[1][2] * F[2][0]) +
                    F[0][2] * (F[1][0] * F[2][1] - F[1][1] * F[2][0]);
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) {

@@ -7,9 +7,9 @@
 namespace fedem::hex8 {
 
 struct Material {
-  double young = 1.4e9;   // Pa
-  double poisson = 0.3;   // -
-  double density = 910;   // kg/m^3
+  double young = 1.4e9;  // Pa
+  double poisson = 0.3;  // -
+  double density = 910;  // kg/m^3
   double lambda() const { return young * poisson / ((1 + poisson) * (1 - 2 * poisson)); }
   double mu() const { return young / (2 * (1 + poisson)); }
 };
@@ -52,6 +52,7 @@ struct Stress {
 Stress stress(const Geometry &g, const Lame &m, Kinematics k, const double u[8][3]);
 
 // Cauchy stress at one Gauss point (symmetric 3x3, Pa); exposed for tests.
-void gauss_stress(const Geometry &g, int gp, const Lame &m, Kinematics k, const double u[8][3], double sigma[3][3]);
+void gauss_stress(const Geometry &g, int gp, const Lame &m, Kinematics k, const double u[8][3],
+                  double sigma[3][3]);
 
 }  // namespace fedem::hex8

@@ -31,7 +31,8 @@ std::vector<std::int64_t> face_neighbours(const HexMesh &mesh) {
   for (std::int64_t c = 0; c < nc; ++c)
     for (int f = 0; f < 6; ++f) {
       FaceKey &k = faces[static_cast<std::size_t>(6 * c + f)];
-      for (int j = 0; j < 4; ++j) k.nodes[j] = mesh.cells[static_cast<std::size_t>(8 * c + kHexFaceNodes[f][j])];
+      for (int j = 0; j < 4; ++j)
+        k.nodes[j] = mesh.cells[static_cast<std::size_t>(8 * c + kHexFaceNodes[f][j])];
       std::sort(k.nodes.begin(), k.nodes.end());
       k.slot = 6 * c + f;
     }
@@ -54,7 +55,8 @@ double mesh_volume(const HexMesh &mesh) {
     double x[8][3];
     for (int a = 0; a < 8; ++a)
       for (int i = 0; i < 3; ++i)
-        x[a][i] = mesh.coords[static_cast<std::size_t>(3 * mesh.cells[static_cast<std::size_t>(8 * c + a)] + i)];
+        x[a][i] =
+            mesh.coords[static_cast<std::size_t>(3 * mesh.cells[static_cast<std::size_t>(8 * c + a)] + i)];
     hex8::Geometry g;
     hex8::compute_geometry(x, g);
     v += g.volume;

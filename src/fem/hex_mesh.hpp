@@ -18,9 +18,9 @@ inline constexpr int kHexFaceNodes[6][4] = {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5
                                             {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}};
 
 struct HexMesh {
-  std::vector<double> coords;        // 3 per node (m)
-  std::vector<std::int64_t> cells;   // 8 node indices per cell, VTK order
-  std::vector<int> cell_group;       // index into group_names, one per cell
+  std::vector<double> coords;       // 3 per node (m)
+  std::vector<std::int64_t> cells;  // 8 node indices per cell, VTK order
+  std::vector<int> cell_group;      // index into group_names, one per cell
   std::vector<std::string> group_names;
 
   std::int64_t num_nodes() const { return static_cast<std::int64_t>(coords.size() / 3); }

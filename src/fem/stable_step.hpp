@@ -10,9 +10,9 @@
 namespace fedem {
 
 struct EigenEstimate {
-  double gershgorin = 0;  // 1/s^2
-  double lanczos = 0;     // 1/s^2
-  double lanczos_min = 0; // smallest Ritz value seen (a rough upper bound of lambda_min), 1/s^2
+  double gershgorin = 0;   // 1/s^2
+  double lanczos = 0;      // 1/s^2
+  double lanczos_min = 0;  // smallest Ritz value seen (a rough upper bound of lambda_min), 1/s^2
   int iterations = 0;
 };
 

@@ -47,7 +47,8 @@ std::int64_t Hdf5Writer::write_any(const std::string &name, const T *data, std::
   hsize_t start[2] = {static_cast<hsize_t>(before), 0};
   const std::string what = "dataset '" + name + "' of '" + path_ + "'";
   hid_t fspace = checked(H5Screate_simple(rank_dims, gdims, nullptr), what);
-  hid_t dset = checked(H5Dcreate2(file_, name.c_str(), type, fspace, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), what);
+  hid_t dset =
+      checked(H5Dcreate2(file_, name.c_str(), type, fspace, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), what);
   if (total == 0) {  // an empty dataset (e.g. no contacts yet): nothing to write
     H5Dclose(dset);
     H5Sclose(fspace);

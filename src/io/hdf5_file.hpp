@@ -13,7 +13,7 @@
 namespace fedem {
 
 class Hdf5Writer {
-public:
+ public:
   Hdf5Writer(MPI_Comm comm, const std::string &path);
   ~Hdf5Writer();
   Hdf5Writer(const Hdf5Writer &) = delete;
@@ -25,9 +25,9 @@ public:
   std::int64_t write(const std::string &name, const std::vector<std::int64_t> &data, int width = 1);
   std::int64_t write(const std::string &name, const std::vector<int> &data, int width = 1);
   void attribute(const std::string &name, double value);  // on the root group
-  void close();  // collective: closes and renames
+  void close();                                           // collective: closes and renames
 
-private:
+ private:
   template <class T>
   std::int64_t write_any(const std::string &name, const T *data, std::int64_t rows, int width, hid_t type);
   MPI_Comm comm_;

@@ -66,7 +66,8 @@ std::string JsonObject::str(int indent) const {
   std::string o = "{\n";
   std::size_t nested = 0;
   for (std::size_t i = 0; i < items_.size(); ++i) {
-    const std::string value = items_[i].second == "\x01" ? nested_[nested++].str(indent + 2) : items_[i].second;
+    const std::string value =
+        items_[i].second == "\x01" ? nested_[nested++].str(indent + 2) : items_[i].second;
     o += pad + json_escape(items_[i].first) + ": " + value + (i + 1 < items_.size() ? ",\n" : "\n");
   }
   return o + std::string(indent, ' ') + "}";

@@ -7,7 +7,7 @@
 namespace fedem {
 
 class JsonObject {
-public:
+ public:
   JsonObject &set(const std::string &key, double v);
   JsonObject &set(const std::string &key, std::int64_t v);
   JsonObject &set(const std::string &key, int v) { return set(key, static_cast<std::int64_t>(v)); }
@@ -18,7 +18,7 @@ public:
   JsonObject &set(const std::string &key, const std::vector<double> &v);
   std::string str(int indent = 0) const;
 
-private:
+ private:
   std::vector<std::pair<std::string, std::string>> items_;  // key -> encoded value, in order
   std::vector<JsonObject> nested_;
 };

@@ -16,7 +16,9 @@ PetscErrorCode record_error(MPI_Comm, int, const char *, const char *, PetscErro
 }
 }  // namespace
 
-void install_petsc_error_handler() { PetscPushErrorHandler(record_error, nullptr); }
+void install_petsc_error_handler() {
+  PetscPushErrorHandler(record_error, nullptr);
+}
 
 void throw_petsc_error(PetscErrorCode code, const char *call, const char *file, int line, bool collective) {
   std::string msg = last_petsc_message();

@@ -13,12 +13,12 @@
 namespace fedem {
 
 class Error : public std::runtime_error {
-public:
+ public:
   explicit Error(const std::string &what, bool collective = false)
       : std::runtime_error(what), collective_(collective) {}
   bool collective() const { return collective_; }
 
-private:
+ private:
   bool collective_;
 };
 
@@ -36,15 +36,15 @@ void check_collective(MPI_Comm comm, const std::string &local_message);
 
 }  // namespace fedem
 
-#define FEDEM_PETSC(call)                                                       \
-  do {                                                                          \
-    PetscErrorCode fedem_ierr_ = (call);                                        \
+#define FEDEM_PETSC(call)                                                                \
+  do {                                                                                   \
+    PetscErrorCode fedem_ierr_ = (call);                                                 \
     if (fedem_ierr_) ::fedem::throw_petsc_error(fedem_ierr_, #call, __FILE__, __LINE__); \
   } while (0)
 
 // For calls that fail on every rank alike (reading the options database, which all ranks share).
-#define FEDEM_PETSC_ALL(call)                                                   \
-  do {                                                                          \
-    PetscErrorCode fedem_ierr_ = (call);                                        \
+#define FEDEM_PETSC_ALL(call)                                                                  \
+  do {                                                                                         \
+    PetscErrorCode fedem_ierr_ = (call);                                                       \
     if (fedem_ierr_) ::fedem::throw_petsc_error(fedem_ierr_, #call, __FILE__, __LINE__, true); \
   } while (0)

@@ -2,8 +2,7 @@
 
 namespace fedem {
 
-void exchange_with_neighbors(MPI_Comm comm, int left, int right, NeighborBuffers &buf,
-                             bool sizes_known) {
+void exchange_with_neighbors(MPI_Comm comm, int left, int right, NeighborBuffers &buf, bool sizes_known) {
   const int peer[2] = {left, right};
   constexpr int tag_size = 7101, tag_data = 7102;
   if (!sizes_known) {
@@ -23,8 +22,8 @@ void exchange_with_neighbors(MPI_Comm comm, int left, int right, NeighborBuffers
   for (int s = 0; s < 2; ++s) {
     MPI_Irecv(buf.recv[s].data(), static_cast<int>(buf.recv[s].size()), MPI_DOUBLE, peer[s],
               tag_data + (1 - s), comm, &req[s]);
-    MPI_Isend(buf.send[s].data(), static_cast<int>(buf.send[s].size()), MPI_DOUBLE, peer[s],
-              tag_data + s, comm, &req[2 + s]);
+    MPI_Isend(buf.send[s].data(), static_cast<int>(buf.send[s].size()), MPI_DOUBLE, peer[s], tag_data + s,
+              comm, &req[2 + s]);
   }
   MPI_Waitall(4, req, MPI_STATUSES_IGNORE);
 }

@@ -15,7 +15,6 @@ struct NeighborBuffers {
 // Exchanges send[s] with the neighbour on side s. When `sizes_known` the receive buffers must
 // already have the right size (a fixed plan, e.g. the per-step ghost refresh); otherwise the sizes
 // are exchanged first and the receive buffers resized.
-void exchange_with_neighbors(MPI_Comm comm, int left, int right, NeighborBuffers &buf,
-                             bool sizes_known);
+void exchange_with_neighbors(MPI_Comm comm, int left, int right, NeighborBuffers &buf, bool sizes_known);
 
 }  // namespace fedem

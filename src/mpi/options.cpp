@@ -40,7 +40,9 @@ PetscErrorCode bad_value(PetscErrorCode ierr, const char *name, const char *what
 }
 }  // namespace
 
-void register_option(const std::string &name) { registry().insert(name); }
+void register_option(const std::string &name) {
+  registry().insert(name);
+}
 
 std::string closest_option(const std::string &name) {
   std::string best;
@@ -62,8 +64,8 @@ void OptionErrors::throw_if_any() const {
   if (!first_.empty()) throw Error(first_, true);
 }
 
-PetscErrorCode opt_real(PetscOptionItems *PetscOptionsObject, const char *name, const char *help, double *value,
-                        PetscBool *set) {
+PetscErrorCode opt_real(PetscOptionItems *PetscOptionsObject, const char *name, const char *help,
+                        double *value, PetscBool *set) {
   PetscFunctionBeginUser;
   register_option(name);
   PetscReal v = *value;
@@ -72,8 +74,8 @@ PetscErrorCode opt_real(PetscOptionItems *PetscOptionsObject, const char *name, 
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode opt_int(PetscOptionItems *PetscOptionsObject, const char *name, const char *help, long long *value,
-                       PetscBool *set) {
+PetscErrorCode opt_int(PetscOptionItems *PetscOptionsObject, const char *name, const char *help,
+                       long long *value, PetscBool *set) {
   PetscFunctionBeginUser;
   register_option(name);
   // Read as a real so that 64-bit counts and "2e6" both work; integers are checked.
@@ -116,7 +118,8 @@ PetscErrorCode opt_reals(PetscOptionItems *PetscOptionsObject, const char *name,
   PetscInt n = 64;
   PetscBool s = PETSC_FALSE;
   for (std::size_t k = 0; k < value->size() && k < 64; ++k) buf[k] = (*value)[k];
-  PetscCall(bad_value(PetscOptionsRealArray(name, help, "", buf, &n, &s), name, "a comma-separated list of reals"));
+  PetscCall(
+      bad_value(PetscOptionsRealArray(name, help, "", buf, &n, &s), name, "a comma-separated list of reals"));
   if (s) value->assign(buf, buf + n);
   if (set) *set = s;
   PetscFunctionReturn(0);

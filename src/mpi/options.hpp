@@ -15,13 +15,13 @@ void register_option(const std::string &name);
 std::string closest_option(const std::string &name);
 
 class OptionErrors {
-public:
+ public:
   void require(bool ok, const std::string &message) {
     if (!ok && first_.empty()) first_ = message;
   }
   void throw_if_any() const;  // collective fedem::Error with the first message
 
-private:
+ private:
   std::string first_;
 };
 
@@ -30,8 +30,8 @@ PetscErrorCode opt_real(PetscOptionItems *PetscOptionsObject, const char *name, 
                         double *value, PetscBool *set = nullptr);
 PetscErrorCode opt_int(PetscOptionItems *PetscOptionsObject, const char *name, const char *help,
                        long long *value, PetscBool *set = nullptr);
-PetscErrorCode opt_bool(PetscOptionItems *PetscOptionsObject, const char *name, const char *help,
-                        bool *value, PetscBool *set = nullptr);
+PetscErrorCode opt_bool(PetscOptionItems *PetscOptionsObject, const char *name, const char *help, bool *value,
+                        PetscBool *set = nullptr);
 PetscErrorCode opt_string(PetscOptionItems *PetscOptionsObject, const char *name, const char *help,
                           std::string *value, PetscBool *set = nullptr);
 // A comma-separated list of reals; `count` entries expected (0: any number up to 64).

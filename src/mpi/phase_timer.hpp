@@ -1,8 +1,8 @@
 // Per-phase wall-clock accounting: each phase is a PETSc log event (so -log_view explains a run)
 // and also keeps its own accumulated seconds for summary.json.
 #pragma once
-#include <petscsys.h>
 #include <petsclog.h>
+#include <petscsys.h>
 
 #include <string>
 #include <vector>
@@ -10,7 +10,7 @@
 namespace fedem {
 
 class PhaseTimer {
-public:
+ public:
   // Registers (once per process) a PETSc log event called `name`.
   explicit PhaseTimer(const std::string &name);
   void begin() {
@@ -25,7 +25,7 @@ public:
   const std::string &name() const { return name_; }
   void reset() { seconds_ = 0; }
 
-private:
+ private:
   std::string name_;
   PetscLogEvent event_ = 0;
   double start_ = 0, seconds_ = 0;
@@ -33,13 +33,13 @@ private:
 
 // RAII section of a phase.
 class PhaseScope {
-public:
+ public:
   explicit PhaseScope(PhaseTimer &t) : t_(t) { t_.begin(); }
   ~PhaseScope() { t_.end(); }
   PhaseScope(const PhaseScope &) = delete;
   PhaseScope &operator=(const PhaseScope &) = delete;
 
-private:
+ private:
   PhaseTimer &t_;
 };
 

@@ -15,12 +15,12 @@ std::int64_t global_sum(MPI_Comm comm, std::int64_t v);
 // bound of the sum of |terms| over all ranks). Exact, associative, so any order gives the same
 // bits; finish() sums over ranks.
 class FixedPointSum {
-public:
+ public:
   explicit FixedPointSum(double bound);
   void add(double v) { acc_ += static_cast<std::int64_t>(v * scale_ + (v >= 0 ? 0.5 : -0.5)); }
   double finish(MPI_Comm comm) const;
 
-private:
+ private:
   double scale_;
   std::int64_t acc_ = 0;
 };

@@ -82,8 +82,7 @@ double SlabDecomposition::balance(const std::vector<std::int64_t> &weights) {
     nb_bounds[k] = xlo_ + (b + std::min(1.0, std::max(0.0, frac))) * h;
   }
   for (int k = 1; k < size_; ++k) nb_bounds[k] = std::max(nb_bounds[k], nb_bounds[k - 1] + min_width_);
-  for (int k = size_ - 1; k >= 1; --k)
-    nb_bounds[k] = std::min(nb_bounds[k], nb_bounds[k + 1] - min_width_);
+  for (int k = size_ - 1; k >= 1; --k) nb_bounds[k] = std::min(nb_bounds[k], nb_bounds[k + 1] - min_width_);
   set_bounds(nb_bounds);
   return before;
 }

@@ -14,7 +14,7 @@
 namespace fedem {
 
 class SlabDecomposition {
-public:
+ public:
   SlabDecomposition(MPI_Comm comm, double xlo, double xhi, double min_width);
 
   int owner(double x) const;
@@ -40,7 +40,7 @@ public:
 
   void set_bounds(const std::vector<double> &bounds);
 
-private:
+ private:
   MPI_Comm comm_;
   int rank_ = 0, size_ = 1;
   double xlo_, xhi_, min_width_;

@@ -54,7 +54,8 @@ inline std::vector<ParticleInit> random_packing(MPI_Comm comm, Box box, int n, d
   for (int attempt = 0; attempt < 50 * n && static_cast<int>(out.size()) < n; ++attempt) {
     double r = gauss(rng);
     if (r < rmin || r > rmax) continue;
-    const Vec3 x{box.lo.x + r + (box.hi.x - box.lo.x - 2 * r) * u(rng), box.lo.y + r + (box.hi.y - box.lo.y - 2 * r) * u(rng),
+    const Vec3 x{box.lo.x + r + (box.hi.x - box.lo.x - 2 * r) * u(rng),
+                 box.lo.y + r + (box.hi.y - box.lo.y - 2 * r) * u(rng),
                  box.lo.z + r + (box.hi.z - box.lo.z - 2 * r) * u(rng)};
     const int cx = static_cast<int>((x.x - box.lo.x) / h), cy = static_cast<int>((x.y - box.lo.y) / h),
               cz = static_cast<int>((x.z - box.lo.z) / h);

@@ -26,7 +26,9 @@ DemParams quiet_params(Box box, double dt) {
   return p;
 }
 
-Material sand() { return Material{}; }  // Table 1 defaults
+Material sand() {
+  return Material{};
+}  // Table 1 defaults
 
 }  // namespace
 
@@ -104,7 +106,8 @@ TEST(ContactLaw, RollingMomentCapAndElasticUnloading) {
   int k = 0;
   bool capped = false;
   for (; k < 200000 && !capped; ++k) {
-    const Vec3 mr = rolling_moment(n, {}, {0, omega, 0}, ra, rb, fn, kt, m.rolling_beta, m.rolling_eta, dt, theta);
+    const Vec3 mr =
+        rolling_moment(n, {}, {0, omega, 0}, ra, rb, fn, kt, m.rolling_beta, m.rolling_eta, dt, theta);
     const double elastic = kr * omega * dt * (k + 1);
     if (elastic < mlim) {
       ASSERT_NEAR(norm(mr), elastic, 1e-9 * mlim);
@@ -116,15 +119,18 @@ TEST(ContactLaw, RollingMomentCapAndElasticUnloading) {
   }
   ASSERT_TRUE(capped);
   for (int j = 0; j < 10; ++j)  // keep rolling: stays at the cap
-    EXPECT_NEAR(norm(rolling_moment(n, {}, {0, omega, 0}, ra, rb, fn, kt, m.rolling_beta, m.rolling_eta, dt, theta)), mlim,
-                1e-12 * mlim);
+    EXPECT_NEAR(
+        norm(rolling_moment(n, {}, {0, omega, 0}, ra, rb, fn, kt, m.rolling_beta, m.rolling_eta, dt, theta)),
+        mlim, 1e-12 * mlim);
   for (int j = 1; j <= 10; ++j) {  // reverse: the moment falls elastically at once
-    const Vec3 mr = rolling_moment(n, {}, {0, -omega, 0}, ra, rb, fn, kt, m.rolling_beta, m.rolling_eta, dt, theta);
+    const Vec3 mr =
+        rolling_moment(n, {}, {0, -omega, 0}, ra, rb, fn, kt, m.rolling_beta, m.rolling_eta, dt, theta);
     EXPECT_NEAR(norm(mr), mlim - kr * omega * dt * j, 1e-9 * mlim);
   }
   // The twist part of a relative rotation (along n) is not rolling.
   Vec3 t2;
-  EXPECT_EQ(norm(rolling_moment(n, {}, {0, 0, omega}, ra, rb, fn, kt, m.rolling_beta, m.rolling_eta, dt, t2)), 0.0);
+  EXPECT_EQ(norm(rolling_moment(n, {}, {0, 0, omega}, ra, rb, fn, kt, m.rolling_beta, m.rolling_eta, dt, t2)),
+            0.0);
 }
 
 // Cundall local damping scales the net force by (1 - lambda) when it drives the motion and by
@@ -220,7 +226,8 @@ TEST(Walls, ColumnSettlesUntilFloorCarriesWeight) {
   std::printf("column of 10: after %lld steps floor force / total weight - 1 = %.2e\n",
               static_cast<long long>(dem.step_count()), carried / weight - 1);
   EXPECT_GT(dem.step_count(), 500);
-  EXPECT_NEAR(carried / weight, 1.0, 1e-6) << "after " << dem.step_count() << " steps the floor carries " << carried << " N of " << weight << " N";
+  EXPECT_NEAR(carried / weight, 1.0, 1e-6)
+      << "after " << dem.step_count() << " steps the floor carries " << carried << " N of " << weight << " N";
   EXPECT_LT(dem.unbalanced_force_ratio(), 1e-5);
 }
 

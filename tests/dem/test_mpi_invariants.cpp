@@ -43,7 +43,8 @@ std::map<std::int64_t, std::pair<Vec3, Vec3>> all_owned(const DemSystem &dem, st
   int total = 0;
   for (int k = 0; k < size; ++k) displs[k] = total, total += counts[k];
   std::vector<double> all(total);
-  MPI_Allgatherv(mine.data(), n, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE, dem.comm());
+  MPI_Allgatherv(mine.data(), n, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE,
+                 dem.comm());
   std::map<std::int64_t, std::pair<Vec3, Vec3>> out;
   *duplicates = 0;
   for (int k = 0; k < total; k += 7) {
@@ -101,7 +102,8 @@ TEST(DemMpi, MigrationKeepsEveryParticleOnceAndConservesMomentum) {
     int mismatched = 0;
     for (std::size_t g = ps.n_owned; g < ps.size(); ++g) {
       auto it = owned.find(ps.gid[g]);
-      if (it == owned.end() || norm(it->second.first - ps.x[g]) != 0 || norm(it->second.second - ps.v[g]) != 0)
+      if (it == owned.end() || norm(it->second.first - ps.x[g]) != 0 ||
+          norm(it->second.second - ps.v[g]) != 0)
         ++mismatched;
     }
     EXPECT_EQ(mismatched, 0);
@@ -144,8 +146,10 @@ TEST(DemMpi, SettledPackingIsBitwiseIdenticalAtAnyRankCount) {
     double max_dx = 0, max_dv = 0;
     for (std::size_t k = 0; k < ser.size(); ++k) {
       ASSERT_EQ(par[k].id, ser[k].id);
-      max_dx = std::max({max_dx, std::fabs(par[k].x - ser[k].x), std::fabs(par[k].y - ser[k].y), std::fabs(par[k].z - ser[k].z)});
-      max_dv = std::max({max_dv, std::fabs(par[k].vx - ser[k].vx), std::fabs(par[k].vy - ser[k].vy), std::fabs(par[k].vz - ser[k].vz)});
+      max_dx = std::max({max_dx, std::fabs(par[k].x - ser[k].x), std::fabs(par[k].y - ser[k].y),
+                         std::fabs(par[k].z - ser[k].z)});
+      max_dv = std::max({max_dv, std::fabs(par[k].vx - ser[k].vx), std::fabs(par[k].vy - ser[k].vy),
+                         std::fabs(par[k].vz - ser[k].vz)});
     }
     EXPECT_EQ(max_dx, 0.0) << "positions differ from the serial run";
     EXPECT_EQ(max_dv, 0.0) << "velocities differ from the serial run";

@@ -22,7 +22,9 @@ inline HexMesh box_mesh(int nx, int ny, int nz, std::array<double, 3> lo, std::a
   HexMesh m;
   const int g = m.add_group(group);
   const double h[3] = {(hi[0] - lo[0]) / nx, (hi[1] - lo[1]) / ny, (hi[2] - lo[2]) / nz};
-  auto node = [&](int i, int j, int k) { return static_cast<std::int64_t>((k * (ny + 1) + j) * (nx + 1) + i); };
+  auto node = [&](int i, int j, int k) {
+    return static_cast<std::int64_t>((k * (ny + 1) + j) * (nx + 1) + i);
+  };
   for (int k = 0; k <= nz; ++k)
     for (int j = 0; j <= ny; ++j)
       for (int i = 0; i <= nx; ++i) {
@@ -31,7 +33,8 @@ inline HexMesh box_mesh(int nx, int ny, int nz, std::array<double, 3> lo, std::a
         for (int d = 0; d < 3; ++d) {
           double shift = 0;
           if (interior && distort > 0) {
-            const double s = std::sin(12.9898 * (i + 1) + 78.233 * (j + 1) + 37.719 * (k + 1) + 3.1 * d) * 43758.5453;
+            const double s =
+                std::sin(12.9898 * (i + 1) + 78.233 * (j + 1) + 37.719 * (k + 1) + 3.1 * d) * 43758.5453;
             shift = distort * h[d] * 2 * (s - std::floor(s) - 0.5);
           }
           m.coords.push_back(lo[d] + h[d] * idx[d] + shift);
@@ -40,9 +43,9 @@ inline HexMesh box_mesh(int nx, int ny, int nz, std::array<double, 3> lo, std::a
   for (int k = 0; k < nz; ++k)
     for (int j = 0; j < ny; ++j)
       for (int i = 0; i < nx; ++i) {
-        const std::int64_t c[8] = {node(i, j, k),         node(i + 1, j, k),     node(i + 1, j + 1, k),
-                                   node(i, j + 1, k),     node(i, j, k + 1),     node(i + 1, j, k + 1),
-                                   node(i + 1, j + 1, k + 1), node(i, j + 1, k + 1)};
+        const std::int64_t c[8] = {
+            node(i, j, k),     node(i + 1, j, k),     node(i + 1, j + 1, k),     node(i, j + 1, k),
+            node(i, j, k + 1), node(i + 1, j, k + 1), node(i + 1, j + 1, k + 1), node(i, j + 1, k + 1)};
         m.cells.insert(m.cells.end(), c, c + 8);
         m.cell_group.push_back(g);
       }

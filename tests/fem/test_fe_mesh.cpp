@@ -100,8 +100,10 @@ TEST(FeMesh, SurfaceFacesPointOutwards) {
       for (int i = 0; i < 3; ++i) cc[i] += 0.125 * mesh.reference_position(mesh.cell_nodes(f.cell)[a])[i];
     const double *x0 = mesh.reference_position(f.nodes[0]), *x1 = mesh.reference_position(f.nodes[1]),
                  *x3 = mesh.reference_position(f.nodes[3]);
-    const double e1[3] = {x1[0] - x0[0], x1[1] - x0[1], x1[2] - x0[2]}, e2[3] = {x3[0] - x0[0], x3[1] - x0[1], x3[2] - x0[2]};
-    const double nrm[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
+    const double e1[3] = {x1[0] - x0[0], x1[1] - x0[1], x1[2] - x0[2]},
+                 e2[3] = {x3[0] - x0[0], x3[1] - x0[1], x3[2] - x0[2]};
+    const double nrm[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
+                           e1[0] * e2[1] - e1[1] * e2[0]};
     EXPECT_GT(nrm[0] * (fc[0] - cc[0]) + nrm[1] * (fc[1] - cc[1]) + nrm[2] * (fc[2] - cc[2]), 0);
   }
 }
@@ -116,7 +118,8 @@ TEST(FeModel, LumpedMassesSumToElementMass) {
   FeModel model(mesh, {mat}, hex8::Kinematics::small_strain);
   const double expected = mat.density * mesh_volume(serial);
   std::printf("[fe] SS-0 sheet: %lld bricks, %lld nodes, mass %.6f kg (rho V = %.6f kg)\n",
-              (long long)mesh.global_cells(), (long long)mesh.global_nodes(), model.total_physical_mass(), expected);
+              (long long)mesh.global_cells(), (long long)mesh.global_nodes(), model.total_physical_mass(),
+              expected);
   EXPECT_NEAR(model.total_physical_mass(), expected, 1e-12 * expected);
 }
 
@@ -147,7 +150,9 @@ TEST(FeModel, DeactivatedElementsContributeNothing) {
   for (PetscInt c = 0; c < mesh.num_cells(); ++c)
     if (model.cell_active(c))
       for (int a = 0; a < 8; ++a) in_active[mesh.cell_nodes(c)[a]] = 1;
-  auto field = [](const double *x) { return std::array<double, 3>{1e-4 * std::sin(9 * x[0]), 2e-4 * x[2], 1e-4 * x[1]}; };
+  auto field = [](const double *x) {
+    return std::array<double, 3>{1e-4 * std::sin(9 * x[0]), 2e-4 * x[2], 1e-4 * x[1]};
+  };
   set_nodal(model, model.displacement(), field);
   model.refresh_local();
   model.compute_internal_force();

@@ -35,10 +35,12 @@ TEST(Geogrid, UniaxialTensionStiffnessPerMetreWidth) {
   const double grip_k = force / (strain * grips.tributary_width);
   const double rib_k = force / (rib_gauge_strain(model, p) * grips.tributary_width);
   if (rank_of(comm) == 0)
-    std::printf("[tension] %lld DR steps: pull %.3f N; stiffness per metre width %.2f kN/m on a rib gauge (%+.2f %%), "
-                "%.2f kN/m grip to grip (%+.2f %%); E A/pitch = %.2f kN/m\n",
-                (long long)r.steps, force, rib_k / 1e3, 100 * (rib_k / expected - 1), grip_k / 1e3,
-                100 * (grip_k / expected - 1), expected / 1e3);
+    std::printf(
+        "[tension] %lld DR steps: pull %.3f N; stiffness per metre width %.2f kN/m on a rib gauge (%+.2f "
+        "%%), "
+        "%.2f kN/m grip to grip (%+.2f %%); E A/pitch = %.2f kN/m\n",
+        (long long)r.steps, force, rib_k / 1e3, 100 * (rib_k / expected - 1), grip_k / 1e3,
+        100 * (grip_k / expected - 1), expected / 1e3);
   EXPECT_NEAR(expected, 182e3, 0.5e3);
   EXPECT_NEAR(rib_k, expected, 0.02 * expected);
   // Junctions tied to transverse ribs stiffen the sheet: a few per cent above, never below.
@@ -87,9 +89,11 @@ TEST(Geogrid, SameDisplacementsAtAnyRankCount) {
   int size = 1;
   MPI_Comm_size(comm, &size);
   if (rank_of(comm) == 0)
-    std::printf("[ranks] %d rank(s) vs 1: %lld steps, dt %.17g vs %.17g s, max |u - u_1| = %.3e m of max |u| = %.3e m "
-                "(%.2e relative)\n",
-                size, (long long)steps, dt, dt_ref, diff, scale, diff / scale);
+    std::printf(
+        "[ranks] %d rank(s) vs 1: %lld steps, dt %.17g vs %.17g s, max |u - u_1| = %.3e m of max |u| = %.3e "
+        "m "
+        "(%.2e relative)\n",
+        size, (long long)steps, dt, dt_ref, diff, scale, diff / scale);
   EXPECT_GT(scale, 1e-4);  // the sheet has really moved (sagged) by then
   EXPECT_LT(diff / scale, 1e-9);
   EXPECT_NEAR(dt, dt_ref, 1e-12 * dt_ref);

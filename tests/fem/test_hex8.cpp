@@ -13,9 +13,10 @@ namespace {
 
 // A distorted brick (positive Jacobian everywhere) in VTK node order.
 void distorted(double X[8][3]) {
-  const double base[8][3] = {{0, 0, 0}, {2, 0, 0}, {2, 1, 0}, {0, 1, 0}, {0, 0, 1}, {2, 0, 1}, {2, 1, 1}, {0, 1, 1}};
-  const double shift[8][3] = {{0.1, 0.05, 0}, {0, 0.1, -0.05}, {0.2, -0.1, 0.1}, {-0.1, 0, 0.05},
-                              {0.05, -0.05, 0.1}, {-0.1, 0.1, 0}, {0.1, 0.05, -0.1}, {0, -0.1, 0.2}};
+  const double base[8][3] = {{0, 0, 0}, {2, 0, 0}, {2, 1, 0}, {0, 1, 0},
+                             {0, 0, 1}, {2, 0, 1}, {2, 1, 1}, {0, 1, 1}};
+  const double shift[8][3] = {{0.1, 0.05, 0},     {0, 0.1, -0.05}, {0.2, -0.1, 0.1},  {-0.1, 0, 0.05},
+                              {0.05, -0.05, 0.1}, {-0.1, 0.1, 0},  {0.1, 0.05, -0.1}, {0, -0.1, 0.2}};
   for (int a = 0; a < 8; ++a)
     for (int i = 0; i < 3; ++i) X[a][i] = 1e-2 * (base[a][i] + shift[a][i]);
 }
@@ -143,7 +144,8 @@ TEST(Hex8, TotalLagrangianRigidRotationIsStressFree) {
                           {k * k * (1 - c) + k * s, c + k * k * (1 - c), k * k * (1 - c) - k * s},
                           {k * k * (1 - c) - k * s, k * k * (1 - c) + k * s, c + k * k * (1 - c)}};
   for (int a = 0; a < 8; ++a)
-    for (int i = 0; i < 3; ++i) u[a][i] = 0.3 + R[i][0] * X[a][0] + R[i][1] * X[a][1] + R[i][2] * X[a][2] - X[a][i];
+    for (int i = 0; i < 3; ++i)
+      u[a][i] = 0.3 + R[i][0] * X[a][0] + R[i][1] * X[a][1] + R[i][2] * X[a][2] - X[a][i];
   double max_tl = 0, max_ss = 0;
   for (int gp = 0; gp < 8; ++gp) {
     double st[3][3], ss[3][3];
@@ -155,8 +157,9 @@ TEST(Hex8, TotalLagrangianRigidRotationIsStressFree) {
         max_ss = std::fmax(max_ss, std::fabs(ss[i][j]));
       }
   }
-  std::printf("[hex8] 90 deg rotation: max |stress| total-Lagrangian %.3e Pa, small-strain %.3e Pa (E = %.2e Pa)\n",
-              max_tl, max_ss, kMat.young);
+  std::printf(
+      "[hex8] 90 deg rotation: max |stress| total-Lagrangian %.3e Pa, small-strain %.3e Pa (E = %.2e Pa)\n",
+      max_tl, max_ss, kMat.young);
   EXPECT_LT(max_tl, 1e-12 * kMat.young);
   EXPECT_GT(max_ss, 0.1 * kMat.young);  // small strain mistakes the rotation for a huge strain
   hex8::internal_force(g, m, hex8::Kinematics::total_lagrangian, u, f);

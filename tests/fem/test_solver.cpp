@@ -57,7 +57,8 @@ TEST(StableStep, EstimatesBracketTheDenseEigenvalue) {
       for (int i = 0; i < 3; ++i) {
         M(3 * na + i) += me[a];
         for (int b = 0; b < 8; ++b)
-          for (int j = 0; j < 3; ++j) K(3 * na + i, 3 * serial.cells[8 * c + b] + j) += Ke[3 * a + i][3 * b + j];
+          for (int j = 0; j < 3; ++j)
+            K(3 * na + i, 3 * serial.cells[8 * c + b] + j) += Ke[3 * a + i][3 * b + j];
       }
     }
   }
@@ -79,9 +80,10 @@ TEST(StableStep, EstimatesBracketTheDenseEigenvalue) {
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(A, Eigen::EigenvaluesOnly);
   const double lmax = es.eigenvalues()(nf - 1);
   if (rank_of(comm) == 0)
-    std::printf("[eig] %d free dofs: dense lambda_max %.6e, PETSc Lanczos %.6e (%d its, %.3f %% low), Gershgorin "
-                "%.6e (dense %.6e), 1/s^2\n",
-                nf, lmax, e.lanczos, e.iterations, 100 * (1 - e.lanczos / lmax), e.gershgorin, gersh);
+    std::printf(
+        "[eig] %d free dofs: dense lambda_max %.6e, PETSc Lanczos %.6e (%d its, %.3f %% low), Gershgorin "
+        "%.6e (dense %.6e), 1/s^2\n",
+        nf, lmax, e.lanczos, e.iterations, 100 * (1 - e.lanczos / lmax), e.gershgorin, gersh);
   EXPECT_GE(e.gershgorin, lmax);
   EXPECT_NEAR(e.gershgorin, gersh, 1e-10 * gersh);  // Eq. 3 exactly, not a looser element-wise bound
   EXPECT_GE(e.gershgorin, e.lanczos);
@@ -105,8 +107,10 @@ TEST(DynamicRelaxation, ConvergesToTheDirectStaticSolution) {
   const DrResult r = dr.solve();
   const double err = rel_diff(gather_by_id(model, model.displacement()), gather_by_id(model, ref));
   if (rank_of(comm) == 0)
-    std::printf("[dr] %lld steps of dt %.3e s (stable %.3e s), residual ratio %.2e, |u - u_direct|/|u_direct| = %.2e\n",
-                (long long)r.steps, dr.dt(), dr.dt_stable(), r.residual_ratio, err);
+    std::printf(
+        "[dr] %lld steps of dt %.3e s (stable %.3e s), residual ratio %.2e, |u - u_direct|/|u_direct| = "
+        "%.2e\n",
+        (long long)r.steps, dr.dt(), dr.dt_stable(), r.residual_ratio, err);
   EXPECT_TRUE(r.converged);
   EXPECT_LT(err, 1e-6);
   VecDestroy(&ref);
@@ -223,7 +227,7 @@ TEST(TotalLagrangian, ClampedStripCarriesMembraneTension) {
   }
   if (rank_of(comm) == 0) std::printf("[membrane] E/(2L) int w'^2 dx = %.4e Pa\n", membrane_estimate);
   EXPECT_LT(mid[1], 0.75 * mid[0]);  // membrane action carries a third of the load at this deflection
-  EXPECT_GT(sxx_mid[1], 0.0);                 // in tension
+  EXPECT_GT(sxx_mid[1], 0.0);        // in tension
   EXPECT_NEAR(sxx_mid[1], membrane_estimate, 0.05 * membrane_estimate);
   EXPECT_LT(std::fabs(sxx_mid[0]), 1e-3 * sxx_mid[1]);  // small strain: no membrane force
 }

@@ -32,7 +32,8 @@ TEST(Verification, PatchTestOnDistortedMesh) {
   for (PetscInt v = 0; v < mesh.num_nodes(); ++v) {
     const double *x = mesh.reference_position(v);
     const bool on = std::fabs(x[0]) < 1e-12 || std::fabs(x[0] - 0.04) < 1e-12 || std::fabs(x[1]) < 1e-12 ||
-                    std::fabs(x[1] - 0.03) < 1e-12 || std::fabs(x[2]) < 1e-12 || std::fabs(x[2] - 0.03) < 1e-12;
+                    std::fabs(x[1] - 0.03) < 1e-12 || std::fabs(x[2]) < 1e-12 ||
+                    std::fabs(x[2] - 0.03) < 1e-12;
     if (on) model.constrain_local_nodes({v}, kAllComponents, linear(x));
   }
   Vec u = model.create_global_vec();
@@ -57,7 +58,8 @@ TEST(Verification, PatchTestOnDistortedMesh) {
   const double tr = A[0][0] + A[1][1] + A[2][2];
   const double sxx = 2 * m.mu * A[0][0] + m.lambda * tr;
   double serr = 0;
-  for (const auto &s : model.element_stress()) serr = std::fmax(serr, std::fabs(s.sxx - sxx) / std::fabs(sxx));
+  for (const auto &s : model.element_stress())
+    serr = std::fmax(serr, std::fabs(s.sxx - sxx) / std::fabs(sxx));
   serr = max_over_ranks(comm, serr);
   // Internal forces at interior nodes vanish for the exact field.
   model.compute_internal_force();
@@ -70,8 +72,9 @@ TEST(Verification, PatchTestOnDistortedMesh) {
   VecRestoreArrayRead(model.internal_force(), &a);
   fint = max_over_ranks(comm, fint) / max_over_ranks(comm, fmax);
   if (rank_of(comm) == 0)
-    std::printf("[patch] distorted 4x3x3: max nodal error %.2e (relative), Sxx error %.2e, interior force %.2e\n", err,
-                serr, fint);
+    std::printf(
+        "[patch] distorted 4x3x3: max nodal error %.2e (relative), Sxx error %.2e, interior force %.2e\n",
+        err, serr, fint);
   EXPECT_LT(err, 1e-10);
   EXPECT_LT(serr, 1e-9);
   EXPECT_LT(fint, 1e-10);
@@ -124,8 +127,8 @@ TEST(Verification, CantileverConvergesToBeamTheory) {
     const double tip = -probe_uz(model, u, s.L, s.h / 2);
     errors.push_back(std::fabs(tip - exact) / exact);
     if (rank_of(comm) == 0)
-      std::printf("[cantilever] %3d x %d x %d bricks: tip %.6e m, beam theory %.6e m, error %.3f %%\n", nx, ny, nz,
-                  tip, exact, 100 * errors.back());
+      std::printf("[cantilever] %3d x %d x %d bricks: tip %.6e m, beam theory %.6e m, error %.3f %%\n", nx,
+                  ny, nz, tip, exact, 100 * errors.back());
     VecDestroy(&u);
   }
   // Fully integrated bricks lock in bending (error ~ (element length / depth)^2 x const at a
@@ -158,8 +161,9 @@ TEST(Verification, SimplySupportedStripConvergesToBeamTheory) {
     const double mid = -probe_uz(model, u, s.L / 2, s.h / 2);
     errors.push_back(std::fabs(mid - exact) / exact);
     if (rank_of(comm) == 0)
-      std::printf("[simply supported] %3d x %d x %2d bricks: midspan %.6e m, beam theory %.6e m, error %.3f %%\n", nx,
-                  ny, nz, mid, exact, 100 * errors.back());
+      std::printf(
+          "[simply supported] %3d x %d x %2d bricks: midspan %.6e m, beam theory %.6e m, error %.3f %%\n", nx,
+          ny, nz, mid, exact, 100 * errors.back());
     VecDestroy(&u);
   }
   for (std::size_t k = 1; k < errors.size(); ++k) EXPECT_LT(errors[k], 0.4 * errors[k - 1]);
