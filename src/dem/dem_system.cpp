@@ -581,8 +581,9 @@ void DemSystem::refresh_ghosts() {
 void DemSystem::compute_forces() {
   PhaseScope s(t_force_);
   const std::size_t n_owned = ps_.n_owned;
-  std::fill(ps_.f.begin(), ps_.f.end(), Vec3{});
-  std::fill(ps_.t.begin(), ps_.t.end(), Vec3{});
+  // Owned particles' sums were zeroed by the integrator (it reads them last); ghosts' are scratch.
+  std::fill(ps_.f.begin() + n_owned, ps_.f.end(), Vec3{});
+  std::fill(ps_.t.begin() + n_owned, ps_.t.end(), Vec3{});
   const double dt = dt_;
   const int *mat = ps_.mat.data();
   const double *__restrict rad = ps_.r.data();
@@ -677,14 +678,18 @@ void DemSystem::integrate() {
     Vec3 *xs = ps_.x.data(), *vs = ps_.v.data(), *ws = ps_.w.data(), *fs = ps_.f.data(), *ts = ps_.t.data();
     const Vec3 *xb = ps_.x_build.data();
     const double *im = ps_.inv_mass.data(), *ii = ps_.inv_inertia.data();
+    acc2_.resize(n_owned);
+    double *acc2 = acc2_.data();
     for (std::size_t i = 0; i < n_owned; ++i) {
       Vec3 &v = vs[i], &w = ws[i], &x = xs[i];
       const Vec3 a = im[i] * fs[i] + g;
+      acc2[i] = norm2(a);  // for the unbalanced force (a measurement)
+      const Vec3 al = ii[i] * ts[i];
+      fs[i] = ts[i] = Vec3{};  // zeroed here, where they are read last: no separate pass
       v.x += dt * damp(a.x, v.x);
       v.y += dt * damp(a.y, v.y);
       v.z += dt * damp(a.z, v.z);
       x += dt * v;
-      const Vec3 al = ii[i] * ts[i];
       w.x += dt * damp(al.x, w.x);
       w.y += dt * damp(al.y, w.y);
       w.z += dt * damp(al.z, w.z);
@@ -741,9 +746,9 @@ double DemSystem::unbalanced_force_ratio() {
   ensure_ghosts_current();
   // Reproducible at any rank count (it decides when a stage is in equilibrium): every term goes
   // into a fixed-point sum against a bound agreed by all ranks.
-  std::vector<double> net(ps_.n_owned), fn;
-  for (std::size_t i = 0; i < ps_.n_owned; ++i)
-    net[i] = norm(ps_.f[i] + (1.0 / ps_.inv_mass[i]) * p_.gravity);
+  // Net force of each particle in the last step, from the acceleration the integrator kept.
+  std::vector<double> net(acc2_.size() == ps_.n_owned ? ps_.n_owned : 0), fn;
+  for (std::size_t i = 0; i < net.size(); ++i) net[i] = std::sqrt(acc2_[i]) / ps_.inv_mass[i];
   for (std::size_t k = 0; k < pairs_.size(); ++k) {
     const std::uint32_t a = pairs_.a[k], b = pairs_.b[k];
     if (a >= ps_.n_owned) continue;  // each pair once: on the rank owning A

@@ -196,6 +196,7 @@ class DemSystem {
   // Per-step sums for measurements (this rank's share).
   std::int64_t n_contacts_ = 0, n_wall_contacts_ = 0;
   std::vector<Vec3> wall_force_;
+  std::vector<double> acc2_;  // |net acceleration|^2 of the owned particles in the last step
 
   PhaseTimer t_neigh_{"DEM neighbour"}, t_force_{"DEM forces"}, t_integ_{"DEM integrate"},
       t_migrate_{"DEM migrate"}, t_ghost_{"DEM ghosts"}, t_sync_{"DEM sync"};
