@@ -80,6 +80,7 @@ TEST(DemMpi, MigrationKeepsEveryParticleOnceAndConservesMomentum) {
   DemSystem dem(PETSC_COMM_WORLD, p, MaterialTable({Material{}}), {Material{}}, {});
   dem.set_particles(init);
   const Vec3 p0 = dem.total_momentum();
+  const std::vector<double> bounds0 = dem.slabs().bounds();
   double scale = 0;
   {
     double local = 0;
@@ -115,6 +116,8 @@ TEST(DemMpi, MigrationKeepsEveryParticleOnceAndConservesMomentum) {
     EXPECT_EQ(outside, 0);
   }
   EXPECT_GT(dem.rebuild_count(), 5);
+  // The slabs followed the work (particles fly apart unevenly): the boundaries moved.
+  if (dem.slabs().size() > 1) EXPECT_NE(dem.slabs().bounds(), bounds0);
 }
 
 // A bed settles under gravity in a box, then runs 2,000 more steps; the positions are bitwise those
