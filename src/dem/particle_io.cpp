@@ -40,7 +40,6 @@ std::string parse_file(const std::string &path, std::int64_t max_count, std::vec
   std::string line;
   std::int64_t lineno = 0;
   std::unordered_set<std::int64_t> ids;
-  bool explicit_ids = false;
   while ((max_count < 0 || static_cast<std::int64_t>(out.size()) < max_count) && std::getline(in, line)) {
     ++lineno;
     const auto hash = line.find('#');
@@ -90,7 +89,6 @@ std::string parse_file(const std::string &path, std::int64_t max_count, std::vec
                            : std::to_string(cols.size()) + " as in the columns header");
     ParticleInit p;
     p.gid = static_cast<std::int64_t>(out.size()) + 1;
-    bool has_id = false;
     for (std::size_t k = 0; k < use.size(); ++k) {
       const double v = vals[k];
       switch (use[k]) {
@@ -99,7 +97,6 @@ std::string parse_file(const std::string &path, std::int64_t max_count, std::vec
             return path + ":" + std::to_string(lineno) + ": id " + std::to_string(v) +
                    " is not a non-negative integer";
           p.gid = static_cast<std::int64_t>(v);
-          has_id = true;
           break;
         case kX:
           p.x.x = v;
@@ -132,13 +129,11 @@ std::string parse_file(const std::string &path, std::int64_t max_count, std::vec
     }
     if (!(p.r > 0))
       return path + ":" + std::to_string(lineno) + ": radius " + std::to_string(p.r) + " must be positive";
-    if (has_id) explicit_ids = true;
     if (!ids.insert(p.gid).second)
       return path + ":" + std::to_string(lineno) + ": particle id " + std::to_string(p.gid) +
              " appears twice";
     out.push_back(p);
   }
-  (void)explicit_ids;
   if (max_count > 0 && static_cast<std::int64_t>(out.size()) < max_count)
     return "particle file '" + path + "' has only " + std::to_string(out.size()) + " particles, " +
            std::to_string(max_count) + " requested (-dem_particles_max)";

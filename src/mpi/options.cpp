@@ -165,7 +165,7 @@ PetscErrorCode opt_choice(PetscOptionItems *PetscOptionsObject, const char *name
   PetscFunctionReturn(0);
 }
 
-void check_leftover_options(MPI_Comm comm) {
+void check_leftover_options(MPI_Comm) {
   PetscInt n = 0;
   char **names = nullptr, **values = nullptr;
   FEDEM_PETSC(PetscOptionsLeftGet(nullptr, &n, &names, &values));
@@ -179,7 +179,6 @@ void check_leftover_options(MPI_Comm comm) {
   }
   FEDEM_PETSC(PetscOptionsLeftRestore(nullptr, &n, &names, &values));
   if (!msg.empty()) throw Error(msg, true);
-  (void)comm;
 }
 
 }  // namespace fedem

@@ -46,6 +46,7 @@ PetscErrorCode opt_choice(PetscOptionItems *PetscOptionsObject, const char *name
 
 // After every module has read its options: an option nobody read is a collective error
 // naming it (and the closest known option).
+// Every rank of `comm` holds the same database, so every rank throws the same error.
 void check_leftover_options(MPI_Comm comm);
 
 }  // namespace fedem
