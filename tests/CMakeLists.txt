@@ -44,9 +44,8 @@ function(fedem_add_cli_test)
 endfunction()
 
 add_subdirectory(dem)
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fem/CMakeLists.txt)
-  add_subdirectory(fem)
-endif()
+add_subdirectory(fem)
+add_subdirectory(coupling)
 
 add_test(NAME dem_bed_rank_invariance
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/rank_invariance.sh $<TARGET_FILE:fedem> ${FEDEM_MPIEXEC}

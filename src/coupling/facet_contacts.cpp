@@ -9,10 +9,12 @@
 
 namespace fedem {
 
-FacetContacts::FacetContacts(FacetContactParams p) : p_(std::move(p)), cos_smooth_(std::cos(p_.smoothing_angle)) {
+FacetContacts::FacetContacts(FacetContactParams p)
+    : p_(std::move(p)), cos_smooth_(std::cos(p_.smoothing_angle)) {
   if (p_.material.empty()) throw Error("FacetContacts: no pair material");
   if (!(p_.smoothing_angle >= 0 && p_.smoothing_angle < 1.5707963267948966))
-    throw Error("FacetContacts: the smoothing angle must be in [0, 90) deg: a right-angle corner has two contacts");
+    throw Error(
+        "FacetContacts: the smoothing angle must be in [0, 90) deg: a right-angle corner has two contacts");
 }
 
 void FacetContacts::rebuild(const FacetGrid &grid, const ParticleSpan &particles) {
@@ -25,8 +27,8 @@ void FacetContacts::rebuild(const FacetGrid &grid, const ParticleSpan &particles
   }
 }
 
-void FacetContacts::compute(const InterfaceFacets &facets, const ParticleSpan &particles, double dt, Vec3 *force,
-                            Vec3 *torque, std::vector<NodalForce> &nodal) {
+void FacetContacts::compute(const InterfaceFacets &facets, const ParticleSpan &particles, double dt,
+                            Vec3 *force, Vec3 *torque, std::vector<NodalForce> &nodal) {
   if (particles.n != n_particles_)
     throw Error("FacetContacts::compute: " + std::to_string(particles.n) +
                 " particles, the candidates were built for " + std::to_string(n_particles_));
@@ -66,25 +68,28 @@ void FacetContacts::compute(const InterfaceFacets &facets, const ParticleSpan &p
     auto hi = lo;
     while (hi != previous_.end() && hi->particle == pid) ++hi;
     used_.assign(static_cast<std::size_t>(hi - lo), 0);
+    // The kept contacts in facet-id order, so that the spring hand-over and the force sums do not
+    // depend on the order the candidates were found in.
+    order_.clear();
+    for (int k = 0; k < nt; ++k)
+      if (keep_[k]) order_.push_back(k);
+    std::sort(order_.begin(), order_.end(), [this](int a, int b) { return gid_[a] < gid_[b]; });
     const std::size_t first_new = kept_.size();
-    has_spring_.clear();
+    has_spring_.assign(order_.size(), 0);
     // Pass 1: contacts that continue on the same facet take their own spring.
-    for (int k = 0; k < nt; ++k) {
-      if (!keep_[k]) continue;
+    for (int k : order_) {
       FacetContactRecord rec{};
       rec.particle = pid;
       rec.facet = gid_[k];
       rec.local_facet = touch_[k].facet;
       rec.vertices = ids_[k];
-      char found = 0;
       for (auto it = lo; it != hi; ++it)
         if (it->facet == rec.facet) {
           rec.ft = it->ft;
-          found = 1;
+          has_spring_[kept_.size() - first_new] = 1;
           used_[it - lo] = 1;
         }
       kept_.push_back(rec);
-      has_spring_.push_back(found);
     }
     // Pass 2: a new contact on a neighbour of a facet left behind inherits that spring, once.
     for (std::size_t m = first_new; m < kept_.size(); ++m) {
@@ -97,21 +102,17 @@ void FacetContacts::compute(const InterfaceFacets &facets, const ParticleSpan &p
           break;
         }
     }
-    // Forces of the kept contacts, in facet-id order (independent of the candidate order).
-    std::sort(kept_.begin() + static_cast<std::ptrdiff_t>(first_new), kept_.end(), by_pair);
     const PairMaterial &mat = p_.material[particles.material[i]];
     for (std::size_t m = first_new; m < kept_.size(); ++m) {
       FacetContactRecord &rec = kept_[m];
-      const FacetTouch *t = nullptr;
-      for (int k = 0; k < nt; ++k)
-        if (keep_[k] && gid_[k] == rec.facet) t = &touch_[k];
+      const FacetTouch &t = touch_[order_[m - first_new]];
       WallForce out;
-      sphere_facet_force(mat, *t, particles.v[i], particles.w[i], r, Vec3{}, dt, rec.ft, out);
+      sphere_facet_force(mat, t, particles.v[i], particles.w[i], r, Vec3{}, dt, rec.ft, out);
       force[i] += out.force;
       torque[i] += out.torque;
-      rec.feature = t->cp.feature;
-      rec.point = t->cp.point;
-      for (int d = 0; d < 3; ++d) rec.w[d] = t->cp.w[d];
+      rec.feature = t.cp.feature;
+      rec.point = t.cp.point;
+      for (int d = 0; d < 3; ++d) rec.w[d] = t.cp.w[d];
       rec.force = out.force;
       rec.fn = out.fn;
       transfer_to_nodes(facets, rec.local_facet, rec.w, -out.force, nodal);

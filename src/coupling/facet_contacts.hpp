@@ -8,6 +8,10 @@
 // one), the new contact inherits the old one's spring, once: a sliding particle keeps its friction
 // force across facet edges instead of rebuilding it from zero at every edge.
 //
+// The candidates are local facet indices: call rebuild() again whenever the InterfaceFacets are
+// rebuilt (element deactivation) and, as for the particle Verlet list, before any particle or facet
+// node has moved more than half the skin since the last rebuild.
+//
 // Facets are held fixed in space between FE steps here (surface velocity 0 at the contact point);
 // the multiple-time-stepping choice of issue 4 will set it.
 #pragma once
@@ -41,20 +45,20 @@ struct FacetContactParams {
 
 // A kept contact of the last step.
 struct FacetContactRecord {
-  std::int64_t particle;       // global particle id
-  std::int64_t facet;          // global facet id
-  std::uint32_t local_facet;   // index in the InterfaceFacets of that step
-  FacetFeature feature;        // where the contact point lies on the facet
-  Vec3 point;                  // contact point on the facet, m
-  double w[3];                 // its barycentric coordinates
-  Vec3 force;                  // on the particle, N (the facet gets -force)
-  double fn;                   // normal force, N
-  Vec3 ft;                     // tangential spring (history), N
-  FacetVertexIds vertices;     // of the facet: to hand the spring over to a neighbour
+  std::int64_t particle;      // global particle id
+  std::int64_t facet;         // global facet id
+  std::uint32_t local_facet;  // index in the InterfaceFacets of that step
+  FacetFeature feature;       // where the contact point lies on the facet
+  Vec3 point;                 // contact point on the facet, m
+  double w[3];                // its barycentric coordinates
+  Vec3 force;                 // on the particle, N (the facet gets -force)
+  double fn;                  // normal force, N
+  Vec3 ft;                    // tangential spring (history), N
+  FacetVertexIds vertices;    // of the facet: to hand the spring over to a neighbour
 };
 
 class FacetContacts {
-public:
+ public:
   explicit FacetContacts(FacetContactParams p);
 
   // At a neighbour rebuild: candidate facets of particles [0, n) from the grid (built with a
@@ -64,14 +68,14 @@ public:
   // One step: adds the facet forces and torques on the particles into force[i], torque[i] (N, N m)
   // and appends the facets' reactions to `nodal` (Eq. 12). Particle i of the span must be the
   // particle i of the last rebuild.
-  void compute(const InterfaceFacets &facets, const ParticleSpan &particles, double dt, Vec3 *force, Vec3 *torque,
-               std::vector<NodalForce> &nodal);
+  void compute(const InterfaceFacets &facets, const ParticleSpan &particles, double dt, Vec3 *force,
+               Vec3 *torque, std::vector<NodalForce> &nodal);
 
   const std::vector<FacetContactRecord> &contacts() const { return kept_; }  // sorted by (particle, facet)
   std::int64_t candidate_pairs() const { return static_cast<std::int64_t>(cand_facet_.size()); }
   std::int64_t touching_pairs() const { return touching_; }
 
-private:
+ private:
   FacetContactParams p_;
   double cos_smooth_;
   std::size_t n_particles_ = 0;
@@ -84,6 +88,7 @@ private:
   std::vector<FacetVertexIds> ids_;
   std::vector<std::int64_t> gid_;
   std::vector<char> keep_;
+  std::vector<int> order_;
   std::vector<char> used_, has_spring_;
 };
 

@@ -50,8 +50,10 @@ void FacetGrid::build(const InterfaceFacets &facets, double margin, double cell)
     const double l[3] = {blo.x - lo_.x, blo.y - lo_.y, blo.z - lo_.z};
     const double h[3] = {bhi.x - lo_.x, bhi.y - lo_.y, bhi.z - lo_.z};
     for (int d = 0; d < 3; ++d) {
-      lo_i[d] = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor(l[d] * inv_cell_)), 0, n_[d] - 1);
-      hi_i[d] = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor(h[d] * inv_cell_)), 0, n_[d] - 1);
+      lo_i[d] =
+          std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor(l[d] * inv_cell_)), 0, n_[d] - 1);
+      hi_i[d] =
+          std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor(h[d] * inv_cell_)), 0, n_[d] - 1);
     }
   };
   auto for_cells = [&](std::size_t f, auto &&visit) {
@@ -59,7 +61,8 @@ void FacetGrid::build(const InterfaceFacets &facets, double margin, double cell)
     range(f, a, b);
     for (std::int64_t k = a[2]; k <= b[2]; ++k)
       for (std::int64_t j = a[1]; j <= b[1]; ++j)
-        for (std::int64_t i = a[0]; i <= b[0]; ++i) visit(static_cast<std::size_t>((k * n_[1] + j) * n_[0] + i));
+        for (std::int64_t i = a[0]; i <= b[0]; ++i)
+          visit(static_cast<std::size_t>((k * n_[1] + j) * n_[0] + i));
   };
   for (std::size_t f = 0; f < nf; ++f) for_cells(f, [&](std::size_t c) { ++start_[c + 1]; });
   for (std::size_t c = 0; c < ncell; ++c) start_[c + 1] += start_[c];

@@ -15,7 +15,7 @@
 namespace fedem {
 
 class FacetGrid {
-public:
+ public:
   // margin and cell in m (cell > 0). The cell edge is enlarged if the grid would otherwise have
   // more than 8 cells per facet plus 4096, so memory stays O(facets) whatever the caller asks.
   void build(const InterfaceFacets &facets, double margin, double cell);
@@ -34,7 +34,7 @@ public:
   std::size_t num_cells() const { return start_.empty() ? 0 : start_.size() - 1; }
   std::size_t num_entries() const { return items_.size(); }
 
-private:
+ private:
   bool cell_of(Vec3 x, std::int64_t &c) const;
 
   Vec3 lo_;

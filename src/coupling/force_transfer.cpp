@@ -22,7 +22,8 @@ std::vector<NodalForce> sum_by_node(const std::vector<NodalForce> &contributions
   return out;
 }
 
-void add_nodal_forces(FeModel &model, const InterfaceFacets &facets, const std::vector<NodalForce> &contributions) {
+void add_nodal_forces(FeModel &model, const InterfaceFacets &facets,
+                      const std::vector<NodalForce> &contributions) {
   // Node id -> slot, sorted once per call: the facet node table is small next to the particles.
   std::vector<std::pair<std::int64_t, std::uint32_t>> slot_of(facets.num_nodes());
   for (std::uint32_t s = 0; s < facets.num_nodes(); ++s) slot_of[s] = {facets.node_id(s), s};
@@ -35,7 +36,8 @@ void add_nodal_forces(FeModel &model, const InterfaceFacets &facets, const std::
   PetscScalar *f = nullptr;
   FEDEM_PETSC(VecGetArray(f_local.v, &f));
   for (const NodalForce &c : sum_by_node(contributions)) {
-    const auto it = std::lower_bound(slot_of.begin(), slot_of.end(), std::make_pair(c.node, std::uint32_t{0}));
+    const auto it =
+        std::lower_bound(slot_of.begin(), slot_of.end(), std::make_pair(c.node, std::uint32_t{0}));
     if (it == slot_of.end() || it->first != c.node) {
       problem = "add_nodal_forces: node " + std::to_string(c.node) + " is not on the interface";
       break;

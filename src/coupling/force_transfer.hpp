@@ -44,6 +44,7 @@ std::vector<NodalForce> sum_by_node(const std::vector<NodalForce> &contributions
 // external force (Eq. 1's P). Collective (FeModel::add_external_force_local is). A contribution
 // for a node the facets do not know is an error; one for a node of the facets that this FeModel
 // does not have (a ghost facet) is an error too until the PetscSF reduction exists.
-void add_nodal_forces(FeModel &model, const InterfaceFacets &facets, const std::vector<NodalForce> &contributions);
+void add_nodal_forces(FeModel &model, const InterfaceFacets &facets,
+                      const std::vector<NodalForce> &contributions);
 
 }  // namespace fedem

@@ -9,19 +9,25 @@
 
 namespace fedem {
 
-InterfaceFacets::InterfaceFacets(std::vector<std::int64_t> quad_ids, std::vector<std::array<std::uint32_t, 4>> corners,
+InterfaceFacets::InterfaceFacets(std::vector<std::int64_t> quad_ids,
+                                 std::vector<std::array<std::uint32_t, 4>> corners,
                                  std::vector<std::int64_t> node_ids, std::vector<PetscInt> node_petsc_index,
                                  std::vector<PetscInt> node_fe_local, std::vector<Vec3> node_positions)
-    : quad_id_(std::move(quad_ids)), corners_(std::move(corners)), centre_(quad_id_.size()),
-      node_id_(std::move(node_ids)), node_petsc_(std::move(node_petsc_index)),
-      node_fe_local_(std::move(node_fe_local)), x_(std::move(node_positions)) {
+    : quad_id_(std::move(quad_ids)),
+      corners_(std::move(corners)),
+      centre_(quad_id_.size()),
+      node_id_(std::move(node_ids)),
+      node_petsc_(std::move(node_petsc_index)),
+      node_fe_local_(std::move(node_fe_local)),
+      x_(std::move(node_positions)) {
   const std::size_t nn = node_id_.size();
   if (corners_.size() != quad_id_.size() || node_petsc_.size() != nn || node_fe_local_.size() != nn ||
       x_.size() != nn)
     throw Error("InterfaceFacets: inconsistent table sizes");
   for (const auto &c : corners_)
     for (std::uint32_t s : c)
-      if (s >= nn) throw Error("InterfaceFacets: corner slot " + std::to_string(s) + " beyond the node table");
+      if (s >= nn)
+        throw Error("InterfaceFacets: corner slot " + std::to_string(s) + " beyond the node table");
   update_centres();
 }
 
@@ -51,8 +57,8 @@ InterfaceFacets InterfaceFacets::from_fe_model(const FeModel &model) {
     corners.push_back(c);
   }
   std::vector<Vec3> x(node_ids.size());
-  InterfaceFacets f(std::move(quad_ids), std::move(corners), std::move(node_ids), std::move(petsc), std::move(local),
-                    std::move(x));
+  InterfaceFacets f(std::move(quad_ids), std::move(corners), std::move(node_ids), std::move(petsc),
+                    std::move(local), std::move(x));
   f.update_positions(model);
   return f;
 }

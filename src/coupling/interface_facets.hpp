@@ -37,7 +37,7 @@ struct FacetVertexIds {
 };
 
 class InterfaceFacets {
-public:
+ public:
   // Facets of the active surface of this rank's FE cells, at the FE model's current positions.
   // Not collective. Rebuild after FeModel::deactivate_group (the surface changes).
   static InterfaceFacets from_fe_model(const FeModel &model);
@@ -61,7 +61,9 @@ public:
   std::size_t num_nodes() const { return node_id_.size(); }
 
   std::int64_t quad_id(std::size_t q) const { return quad_id_[q]; }
-  std::int64_t facet_id(std::size_t f) const { return 4 * quad_id_[f / 4] + static_cast<std::int64_t>(f % 4); }
+  std::int64_t facet_id(std::size_t f) const {
+    return 4 * quad_id_[f / 4] + static_cast<std::int64_t>(f % 4);
+  }
   std::uint32_t corner(std::size_t q, int k) const { return corners_[q][k]; }
   Vec3 centre(std::size_t q) const { return centre_[q]; }
 
@@ -83,7 +85,7 @@ public:
   // Axis-aligned box of all facets (m); empty (lo > hi) when there is none.
   void bounds(Vec3 &lo, Vec3 &hi) const;
 
-private:
+ private:
   void update_centres();
 
   std::vector<std::int64_t> quad_id_;

@@ -17,7 +17,10 @@
 //     centre: any other touching facet has a smooth neighbour nearer to the centre (the one across
 //     the edge or vertex that faces the centre). The nearest distance is continuous in the
 //     position, and on a shared edge both facets give the same point, normal and nodal split, so
-//     nothing jumps when the sphere slides across an edge, a quad edge or a centre node.
+//     nothing jumps when the sphere slides across an edge, a quad edge or a centre node. At a
+//     gentle concave kink (a sagging grid) the kept facet switches where both are equally near:
+//     the size of the force is continuous, its direction turns by the kink angle, the faceted
+//     surface's own normal jump.
 //   - At a sharp convex edge or corner (a rib's top edge, a junction corner), the facets meeting
 //     there all report the same point on the feature and rule (a) keeps one of them; while the
 //     centre still projects onto one face, that face's contact (nearer by construction: the point
@@ -26,8 +29,8 @@
 //     face contact: a sphere in a corner is pushed by both walls. The second face starts touching
 //     from zero overlap as long as the overlap dn < r (1 - cos(smoothing angle)) (13 % of r at
 //     30 deg, far above DEM overlaps), so no step appears there either.
-//   - A dropped contact always has a kept one nearer or equal (i precedes j in the key order and
-//     the order is strict), so some contact always survives: never none.
+//   - Only a contact later in a strict total order can be dropped, so the first touching contact
+//     in key order always survives: never none.
 // Facets are one-sided: a centre behind a facet's plane (inside the body, or seen through a thin
 // rib from the other side) does not touch it.
 #pragma once
@@ -52,8 +55,8 @@ inline const char *feature_kind(FacetFeature f) {
 }
 
 struct ClosestPoint {
-  Vec3 point;       // m
-  double w[3];      // barycentric coordinates of point (weights of a, b, c; sum 1)
+  Vec3 point;   // m
+  double w[3];  // barycentric coordinates of point (weights of a, b, c; sum 1)
   FacetFeature feature;
 };
 
@@ -93,14 +96,15 @@ inline ClosestPoint closest_point_on_triangle(Vec3 p, const Triangle &t) {
 struct FacetTouch {
   std::uint32_t facet;  // local facet index in InterfaceFacets
   ClosestPoint cp;
-  Vec3 n;               // unit normal from the particle centre towards the contact point
-  Vec3 facet_normal;    // outward unit normal of the facet
-  double dist;          // centre to closest point, m (< r)
+  Vec3 n;             // unit normal from the particle centre towards the contact point
+  Vec3 facet_normal;  // outward unit normal of the facet
+  double dist;        // centre to closest point, m (< r)
 };
 
 // Geometric contact of a sphere (centre x, radius r) with triangle t: true when the centre is in
 // front of the facet (outer side of its plane) and closer than r to it.
-inline bool sphere_touches_triangle(Vec3 x, double r, const Triangle &t, std::uint32_t facet, FacetTouch &out) {
+inline bool sphere_touches_triangle(Vec3 x, double r, const Triangle &t, std::uint32_t facet,
+                                    FacetTouch &out) {
   const Vec3 nf = cross(t.b - t.a, t.c - t.a);
   const double area2 = norm(nf);
   if (!(area2 > 0)) return false;  // degenerate (collapsed) facet: no direction to push along
@@ -120,13 +124,20 @@ inline bool sphere_touches_triangle(Vec3 x, double r, const Triangle &t, std::ui
 inline bool facet_has_feature(const FacetVertexIds &in, const FacetVertexIds &of, FacetFeature feature) {
   auto has = [&in](std::int64_t v) { return in.v[0] == v || in.v[1] == v || in.v[2] == v; };
   switch (feature) {
-    case FacetFeature::face: return false;
-    case FacetFeature::edge_ab: return has(of.v[0]) && has(of.v[1]);
-    case FacetFeature::edge_bc: return has(of.v[1]) && has(of.v[2]);
-    case FacetFeature::edge_ca: return has(of.v[2]) && has(of.v[0]);
-    case FacetFeature::vertex_a: return has(of.v[0]);
-    case FacetFeature::vertex_b: return has(of.v[1]);
-    case FacetFeature::vertex_c: return has(of.v[2]);
+    case FacetFeature::face:
+      return false;
+    case FacetFeature::edge_ab:
+      return has(of.v[0]) && has(of.v[1]);
+    case FacetFeature::edge_bc:
+      return has(of.v[1]) && has(of.v[2]);
+    case FacetFeature::edge_ca:
+      return has(of.v[2]) && has(of.v[0]);
+    case FacetFeature::vertex_a:
+      return has(of.v[0]);
+    case FacetFeature::vertex_b:
+      return has(of.v[1]);
+    case FacetFeature::vertex_c:
+      return has(of.v[2]);
   }
   return false;
 }

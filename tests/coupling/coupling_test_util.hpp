@@ -20,7 +20,9 @@
 namespace fedem::test {
 
 // The soil grains of the paper: quartz density, E = 38 MPa (Table 1).
-inline Material soil_material() { return Material{}; }
+inline Material soil_material() {
+  return Material{};
+}
 
 inline FacetContactParams interface_params() {
   FacetContactParams p;
@@ -28,11 +30,13 @@ inline FacetContactParams interface_params() {
   return p;
 }
 
-// nx x ny x 1 bricks over [0, lx] x [0, ly] x [0, t]; the interior node columns are shifted in x and
-// y by up to `distort` of the spacing (deterministic), so the quads of the top surface are general
-// quadrilaterals while the top stays the plane z = t.
+// nx x ny x 1 bricks over [0, lx] x [0, ly] x [-t, 0]; the interior node columns are shifted in x
+// and y by up to `distort` of the spacing (deterministic), so the quads of the top surface are
+// general quadrilaterals while the top stays the plane z = 0. The top at z = 0 resolves a resting
+// particle's overlap best: its centre height r - dn (about 2 mm) is stored to 4e-19 m, which is
+// 4e-11 of a 1e-8 m overlap.
 inline HexMesh brick_plate(int nx, int ny, double lx, double ly, double t, double distort) {
-  HexMesh m = box_mesh(nx, ny, 1, {0, 0, 0}, {lx, ly, t});
+  HexMesh m = box_mesh(nx, ny, 1, {0, 0, -t}, {lx, ly, 0});
   const double hx = lx / nx, hy = ly / ny;
   for (int k = 0; k <= 1; ++k)
     for (int j = 1; j < ny; ++j)
@@ -64,14 +68,14 @@ struct OneParticle {
 };
 
 struct StepResult {
-  Vec3 force, torque;                 // on the particle
-  std::vector<NodalForce> nodal;      // raw contributions
+  Vec3 force, torque;             // on the particle
+  std::vector<NodalForce> nodal;  // raw contributions
   std::vector<FacetContactRecord> contacts;
 };
 
 // Candidates (rebuild) and one force evaluation.
-inline StepResult press(FacetContacts &fc, const InterfaceFacets &facets, const FacetGrid &grid, const OneParticle &p,
-                        double dt, bool rebuild = true) {
+inline StepResult press(FacetContacts &fc, const InterfaceFacets &facets, const FacetGrid &grid,
+                        const OneParticle &p, double dt, bool rebuild = true) {
   StepResult r;
   if (rebuild) fc.rebuild(grid, p.span());
   fc.compute(facets, p.span(), dt, &r.force, &r.torque, r.nodal);

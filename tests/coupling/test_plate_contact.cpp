@@ -17,7 +17,8 @@ using namespace fedem::test;
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kLx = 0.03, kLy = 0.03, kThick = 2e-3;  // n x n bricks over 30 mm x 30 mm, 2 mm thick
+// n x n bricks over 30 mm x 30 mm, 2 mm thick, top face at z = kTop.
+constexpr double kLx = 0.03, kLy = 0.03, kThick = 2e-3, kTop = 0.0;
 const hex8::Material kPlate{1.4e9, 0.3, 910};
 
 struct Plate {
@@ -35,7 +36,7 @@ struct Plate {
     for (std::size_t q = 0; q < facets.num_quads(); ++q) {
       const Vec3 c = facets.centre(q);
       const Triangle t = facets.triangle(4 * q);
-      if (std::abs(c.z - kThick) > 1e-12 || cross(t.b - t.a, t.c - t.a).z <= 0) continue;
+      if (std::abs(c.z - kTop) > 1e-12 || cross(t.b - t.a, t.c - t.a).z <= 0) continue;
       const double d = std::hypot(c.x - x, c.y - y);
       if (d < best_d) best_d = d, best = q;
     }
@@ -43,7 +44,9 @@ struct Plate {
   }
 };
 
-double particle_weight(double r) { return soil_material().density * 4.0 / 3.0 * kPi * r * r * r * 9.81; }
+double particle_weight(double r) {
+  return soil_material().density * 4.0 / 3.0 * kPi * r * r * r * 9.81;
+}
 
 }  // namespace
 
@@ -81,7 +84,8 @@ TEST(PlateContact, FacetsCoverTheSurfaceAroundCentreNodes) {
   for (std::uint32_t s = 0; s < p.facets.num_nodes(); ++s) {
     const double *x0 = p.mesh.reference_position(p.facets.node_fe_local(s));
     const std::array<double, 3> d = u(x0);
-    worst_node = std::max(worst_node, norm(p.facets.node_position(s) - Vec3{x0[0] + d[0], x0[1] + d[1], x0[2] + d[2]}));
+    worst_node = std::max(worst_node,
+                          norm(p.facets.node_position(s) - Vec3{x0[0] + d[0], x0[1] + d[1], x0[2] + d[2]}));
   }
   for (std::size_t q = 0; q < p.facets.num_quads(); ++q) {
     Vec3 mean;
@@ -158,11 +162,11 @@ TEST(PlateContact, RestingParticleLoadsTheNodesWithItsWeightWhereverItSits) {
     EXPECT_LT(worst, 1e-12);
     if (first_total == 0) first_total = -sum.z;
     EXPECT_TRUE(near_rel(-sum.z, first_total, 1e-10));
-    std::printf("[rest] %-30s touched %lld facets, kept 1 (%s): weight %.6e N, nodal sum %.6e N (rel %.1e), "
-                "worst share error %.1e\n",
-                s.name, (long long)fc.touching_pairs(),
-                feature_kind(res.contacts[0].feature),
-                weight, -sum.z, std::abs(-sum.z / weight - 1), worst);
+    std::printf(
+        "[rest] %-30s touched %lld facets, kept 1 (%s): weight %.6e N, nodal sum %.6e N (rel %.1e), "
+        "worst share error %.1e\n",
+        s.name, (long long)fc.touching_pairs(), feature_kind(res.contacts[0].feature), weight, -sum.z,
+        std::abs(-sum.z / weight - 1), worst);
   }
 }
 
@@ -187,7 +191,7 @@ SlideStats slide(const Plate &p, Vec3 start, Vec3 direction, double length) {
   OneParticle part;
   part.radius = r;
   part.v = (speed / norm(direction)) * direction;
-  start.z = kThick + r - dn;
+  start.z = kTop + r - dn;
   const double kn = normal_stiffness(38e6, r, 38e6, r);
   const double fn0 = kn * dn, mu = interface_params().material[0].friction;
   SlideStats st;
@@ -221,11 +225,12 @@ SlideStats slide(const Plate &p, Vec3 start, Vec3 direction, double length) {
 }
 
 void expect_steady(const char *name, const SlideStats &st) {
-  std::printf("[slide] %-34s %ld steps: %zu facets visited, %ld switches; kept contact on face %ld, edge %ld, "
-              "vertex %ld steps; max |FN/FN0 - 1| = %.1e, max ||FT|/(mu FN) - 1| = %.1e (after step %ld), "
-              "max |sum nodal + F|/FN = %.1e\n",
-              name, st.steps, st.visited, st.switches, st.features[2], st.features[1], st.features[0], st.worst_fn,
-              st.worst_ft, st.saturated, st.worst_sum);
+  std::printf(
+      "[slide] %-34s %ld steps: %zu facets visited, %ld switches; kept contact on face %ld, edge %ld, "
+      "vertex %ld steps; max |FN/FN0 - 1| = %.1e, max ||FT|/(mu FN) - 1| = %.1e (after step %ld), "
+      "max |sum nodal + F|/FN = %.1e\n",
+      name, st.steps, st.visited, st.switches, st.features[2], st.features[1], st.features[0], st.worst_fn,
+      st.worst_ft, st.saturated, st.worst_sum);
   EXPECT_EQ(st.not_one, 0) << name;  // never two contacts, never none
   EXPECT_LT(st.worst_fn, 0.01) << name;
   // At the Coulomb limit all along, also right after each switch to a new facet (the spring is
@@ -271,8 +276,9 @@ TEST(PlateContact, GridFindsEveryTouchingFacetWithFewCandidates) {
   long queries = 0, missed = 0;
   double candidates = 0;
   for (int i = 0; i < 4000; ++i) {
-    const double u = std::fmod(0.618034 * i, 1.0), v = std::fmod(0.754878 * i, 1.0), w = std::fmod(0.569840 * i, 1.0);
-    const Vec3 x{-3e-3 + 36e-3 * u, -3e-3 + 36e-3 * v, -3e-3 + (kThick + 6e-3) * w};
+    const double u = std::fmod(0.618034 * i, 1.0), v = std::fmod(0.754878 * i, 1.0),
+                 w = std::fmod(0.569840 * i, 1.0);
+    const Vec3 x{-3e-3 + 36e-3 * u, -3e-3 + 36e-3 * v, kTop - kThick - 3e-3 + (kThick + 6e-3) * w};
     std::set<std::uint32_t> brute, found;
     FacetTouch t;
     for (std::uint32_t f = 0; f < p.facets.num_facets(); ++f)
@@ -285,10 +291,73 @@ TEST(PlateContact, GridFindsEveryTouchingFacetWithFewCandidates) {
     ++queries;
   }
   const double mean = candidates / static_cast<double>(queries);
-  std::printf("[grid] %zu facets, %zu cells of %.1f mm, %zu entries; %.1f candidates per query, %ld touching facets "
-              "missed\n",
-              p.facets.num_facets(), grid.num_cells(), grid.cell() * 1e3, grid.num_entries(), mean, missed);
+  std::printf(
+      "[grid] %zu facets, %zu cells of %.1f mm, %zu entries; %.1f candidates per query, %ld touching facets "
+      "missed\n",
+      p.facets.num_facets(), grid.num_cells(), grid.cell() * 1e3, grid.num_entries(), mean, missed);
   EXPECT_EQ(missed, 0);
   EXPECT_LT(mean, 0.15 * static_cast<double>(p.facets.num_facets()));
   EXPECT_LT(grid.num_entries(), 16 * p.facets.num_facets());
+}
+
+TEST(PlateContact, DroppedParticleComesToRestCarriedByTheNodes) {
+  // Dropped from 0.2 mm onto a quad corner (8 facets meet there) and onto a general point, under
+  // gravity with Cundall local damping (0.7, as in the DEM): at rest the nodes carry its weight.
+  Plate p;
+  const double r = 2e-3, dt = 1e-6, damping = 0.7, g = -9.81;
+  const double mass = soil_material().density * 4.0 / 3.0 * kPi * r * r * r, weight = -mass * g;
+  FacetGrid grid;
+  grid.build(p.facets, r + 1e-3, 5e-3);
+  const std::size_t q = p.top_quad_near(0.4 * kLx, 0.6 * kLy);
+  const Vec3 spots[] = {p.facets.node_position(p.facets.corner(q, 0)),
+                        0.1 * p.facets.node_position(p.facets.corner(q, 2)) + 0.9 * p.facets.centre(q)};
+  for (const Vec3 &spot : spots) {
+    FacetContacts fc(interface_params());
+    OneParticle part;
+    part.radius = r;
+    part.x = spot + Vec3{0, 0, r + 2e-4};
+    StepResult res;
+    // 0.1 s, about 480 periods of the contact spring: the damped bounce has died out to the
+    // resolution of the centre height (a 4e-19 m step of the overlap is 4e-11 of the weight).
+    const long kSteps = 100000;
+    for (long s = 0; s < kSteps; ++s) {
+      res = press(fc, p.facets, grid, part, dt, s % 100 == 0);
+      const Vec3 a = (1 / mass) * res.force + Vec3{0, 0, g};
+      auto damp = [damping](double f, double v) { return f * (1 - damping * ((f * v > 0) - (f * v < 0))); };
+      part.v += dt * Vec3{damp(a.x, part.v.x), damp(a.y, part.v.y), damp(a.z, part.v.z)};
+      part.x += dt * part.v;
+    }
+    const double fz = -total(res.nodal).z;
+    std::printf(
+        "[drop] after %ld steps on %zu contact(s): nodal sum %.9e N, weight %.9e N (rel %.1e), "
+        "lateral drift %.1e m\n",
+        kSteps, res.contacts.size(), fz, weight, std::abs(fz / weight - 1),
+        std::hypot(part.x.x - spot.x, part.x.y - spot.y));
+    ASSERT_EQ(res.contacts.size(), 1u);
+    EXPECT_TRUE(near_rel(fz, weight, 1e-10));
+    EXPECT_LT(std::hypot(part.x.x - spot.x, part.x.y - spot.y), 1e-12);
+  }
+}
+
+TEST(PlateContact, GridCostGrowsWithTheFacetsNotTheirProduct) {
+  // Plates of 6 x 6 and 48 x 48 bricks over the same area, cell = brick size: entries per facet
+  // and candidates per particle stay bounded (O(N + M) search), whatever the number of facets.
+  for (int n : {6, 48}) {
+    Plate p(n, 0.2);
+    const double h = kLx / n, r = 0.5 * h;
+    FacetGrid grid;
+    grid.build(p.facets, r + 0.1 * h, h);
+    double candidates = 0;
+    const int queries = 2000;
+    for (int i = 0; i < queries; ++i) {
+      const Vec3 x{kLx * std::fmod(0.618034 * i, 1.0), kLy * std::fmod(0.754878 * i, 1.0), kTop + 0.9 * r};
+      candidates += static_cast<double>(grid.candidates(x).size());
+    }
+    const double per_facet =
+        static_cast<double>(grid.num_entries()) / static_cast<double>(p.facets.num_facets());
+    std::printf("[grid scaling] %5zu facets: %.2f entries per facet, %.1f candidates per particle\n",
+                p.facets.num_facets(), per_facet, candidates / queries);
+    EXPECT_LT(per_facet, 27.0);  // a grown facet box spans at most 3 x 3 x 3 cells here
+    EXPECT_LT(candidates / queries, 100.0);
+  }
 }

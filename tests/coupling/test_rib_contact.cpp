@@ -24,7 +24,8 @@ struct Rib {
   InterfaceFacets facets;
   FacetGrid grid;
   explicit Rib(HexMesh m)
-      : mesh(PETSC_COMM_WORLD, m), model(mesh, {kRib}, hex8::Kinematics::small_strain),
+      : mesh(PETSC_COMM_WORLD, m),
+        model(mesh, {kRib}, hex8::Kinematics::small_strain),
         facets(InterfaceFacets::from_fe_model(model)) {
     grid.build(facets, 2.1e-3, 2.5e-3);
   }
@@ -45,7 +46,9 @@ StepResult touch_at(const Rib &rib, Vec3 x) {
   return press(fc, rib.facets, rib.grid, p, 1e-6);
 }
 
-double kn() { return normal_stiffness(38e6, kR, 38e6, kR); }
+double kn() {
+  return normal_stiffness(38e6, kR, 38e6, kR);
+}
 
 }  // namespace
 
@@ -91,9 +94,12 @@ TEST(RibContact, EdgeContactIsCaughtOnceAndSplitAlongTheEdge) {
   double f0 = 0, f1 = 0, others = 0;
   for (const NodalForce &n : nodes) {
     const double along = -dot(n.force, d) / (kn() * kDn);
-    if (n.node == n0) f0 = along;
-    else if (n.node == n1) f1 = along;
-    else others += std::abs(along);
+    if (n.node == n0)
+      f0 = along;
+    else if (n.node == n1)
+      f1 = along;
+    else
+      others += std::abs(along);
   }
   std::printf("[rib edge] one edge contact: FN = %.6e N (kn dn = %.6e), split %.6f / %.6f, elsewhere %.1e\n",
               res.contacts[0].fn, kn() * kDn, f0, f1, others);
@@ -118,9 +124,10 @@ TEST(RibContact, CornerContactIsCaughtOnceOnTheCornerNode) {
   const std::int64_t nc = rib.node_at(corner);
   double on_corner = 0, others = 0;
   for (const NodalForce &n : nodes) (n.node == nc ? on_corner : others) += norm(n.force) / (kn() * kDn);
-  std::printf("[rib corner] %lld facets touched, one vertex contact: %.12f of the force on the corner node, %.1e "
-              "elsewhere\n",
-              (long long)fc.touching_pairs(), on_corner, others);
+  std::printf(
+      "[rib corner] %lld facets touched, one vertex contact: %.12f of the force on the corner node, %.1e "
+      "elsewhere\n",
+      (long long)fc.touching_pairs(), on_corner, others);
   EXPECT_GE(fc.touching_pairs(), 3);  // top, front and end faces all reach the corner
   EXPECT_NEAR(on_corner, 1.0, 1e-9);
   EXPECT_LT(others, 1e-12);
@@ -130,7 +137,8 @@ TEST(RibContact, RollingOverTheEdgeKeepsAConstantForce) {
   Rib rib(box_mesh(4, 1, 1, {0, 0, 0}, {kL, kW, kT}));
   const double h = kR - kDn, x = 5.8e-3;
   std::vector<Vec3> path;
-  for (int i = 0; i <= 200; ++i) path.push_back({x, 2.0e-3 * (1 - i / 200.0), kT + h});  // top face to the edge
+  for (int i = 0; i <= 200; ++i)
+    path.push_back({x, 2.0e-3 * (1 - i / 200.0), kT + h});  // top face to the edge
   for (int i = 1; i <= 200; ++i) {  // around the edge: outward direction from +z to -y
     const double phi = 0.5 * 3.14159265358979323846 * (1 - i / 200.0);
     path.push_back(Vec3{x, 0, kT} + h * Vec3{0, -std::cos(phi), std::sin(phi)});
@@ -147,8 +155,8 @@ TEST(RibContact, RollingOverTheEdgeKeepsAConstantForce) {
     ++kinds[feature_dimension(res.contacts[0].feature)];
     worst = std::max(worst, std::abs(norm(res.force) / (kn() * kDn) - 1));
   }
-  std::printf("[rib roll] %zu positions: face %d, edge %d, vertex %d; max ||F|/(kn dn) - 1| = %.2e\n", path.size(),
-              kinds[2], kinds[1], kinds[0], worst);
+  std::printf("[rib roll] %zu positions: face %d, edge %d, vertex %d; max ||F|/(kn dn) - 1| = %.2e\n",
+              path.size(), kinds[2], kinds[1], kinds[0], worst);
   EXPECT_EQ(not_one, 0);
   EXPECT_GT(kinds[1], 150);  // the orbit is an edge contact
   EXPECT_GT(kinds[2], 300);  // the two straight runs are face contacts
@@ -167,8 +175,8 @@ TEST(RibContact, ConcaveCornerPushesFromBothWalls) {
   const StepResult res = touch_at(corner, {5e-3 + h, 1.5e-3, 5e-3 + h});
   ASSERT_EQ(res.contacts.size(), 2u);
   const Vec3 want = (kn() * kDn) * Vec3{1, 0, 1};
-  std::printf("[concave] 2 face contacts: F = (%.6e, %.1e, %.6e) N, expected kn dn (1, 0, 1) = %.6e\n", res.force.x,
-              res.force.y, res.force.z, kn() * kDn);
+  std::printf("[concave] 2 face contacts: F = (%.6e, %.1e, %.6e) N, expected kn dn (1, 0, 1) = %.6e\n",
+              res.force.x, res.force.y, res.force.z, kn() * kDn);
   EXPECT_LT(norm(res.force - want), 1e-9 * norm(want));
   EXPECT_LT(norm(total(res.nodal) + res.force), 1e-14 * norm(want));
 }
@@ -187,7 +195,8 @@ TEST(RibContact, GentleConcaveKinkKeepsOneContactOfConstantSize) {
   const Vec3 e{xk, 0.5 * kW, kT}, u{std::cos(phi), 0, std::sin(phi)}, n{-std::sin(phi), 0, std::cos(phi)};
   const double s_switch = h * std::tan(0.5 * phi);
   std::vector<Vec3> path;
-  for (int i = 0; i <= 300; ++i) path.push_back({5e-3 + (xk - s_switch - 5e-3) * i / 300.0, 0.5 * kW, kT + h});
+  for (int i = 0; i <= 300; ++i)
+    path.push_back({5e-3 + (xk - s_switch - 5e-3) * i / 300.0, 0.5 * kW, kT + h});
   for (int i = 0; i <= 300; ++i) path.push_back(e + (s_switch + 5e-3 * i / 300.0) * u + h * n);
   double worst = 0;
   int not_one = 0;
