@@ -180,18 +180,7 @@ inline void select_facet_contacts(const FacetTouch *touch, const FacetVertexIds 
 // -out.force at touch.cp.point.
 inline void sphere_facet_force(const PairMaterial &m, const FacetTouch &touch, Vec3 v, Vec3 w, double r,
                                Vec3 surface_velocity, double dt, Vec3 &ft_history, WallForce &out) {
-  const Vec3 n = touch.n;
-  const double dn = r - touch.dist;
-  // Lever arm to the middle of the overlap, as for particle pairs and walls.
-  const double la = r - 0.5 * dn;
-  const Vec3 vrel = surface_velocity - (v + cross(w, la * n));
-  const double kn = normal_stiffness(m.young_a, r, m.young_b, r);
-  const double kt = m.kt_kn * kn;
-  const double twist = 0.5 * dt * dot(n, w);
-  const FrictionalForce f = frictional_contact(n, dn, vrel, kn, kt, m.friction, dt, twist, ft_history);
-  out.force = -(f.fn * n + f.ft);
-  out.torque = cross(la * n, out.force);
-  out.fn = f.fn;
+  sphere_surface(m, touch.n, r - touch.dist, v, w, r, surface_velocity, dt, ft_history, out);
 }
 
 // The interface material of model.md section 3 (E = 38 MPa, KT/KN = 0.25, friction 0.42); no

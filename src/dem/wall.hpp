@@ -20,20 +20,15 @@ struct WallForce {
   double fn;
 };
 
-// Sphere-wall contact: the particle is A, the wall B; Eq. 5 with the particle's radius on the wall
-// side ([ours], as for facets), no rolling resistance at walls [ours]. False (and history reset)
-// when the sphere does not touch the plane.
-inline bool sphere_wall(const PairMaterial &m, const Wall &wall, Vec3 x, Vec3 v, Vec3 w, double r, double dt,
-                        Vec3 &ft_history, WallForce &out) {
-  const double gap = dot(x - wall.point, wall.normal);
-  const double dn = r - gap;
-  if (dn <= 0.0) {  // few wall candidates: a plain branch
-    ft_history = Vec3{};
-    return false;
-  }
-  const Vec3 n = -wall.normal;  // from the particle towards the wall
+// A sphere against a rigid surface (a wall, an interface facet): n is the unit normal from the
+// particle's centre towards the contact, dn the overlap, surface_velocity the surface's velocity at
+// the contact (m/s). Eq. 4-7 with Eq. 5 using the particle's radius on the surface side ([ours]),
+// no rolling resistance ([ours]); the lever arm reaches the middle of the overlap, as for pairs.
+// Returns the force and torque on the particle; the surface gets -out.force.
+inline void sphere_surface(const PairMaterial &m, Vec3 n, double dn, Vec3 v, Vec3 w, double r,
+                           Vec3 surface_velocity, double dt, Vec3 &ft_history, WallForce &out) {
   const double la = r - 0.5 * dn;
-  const Vec3 vrel = wall.velocity - (v + cross(w, la * n));
+  const Vec3 vrel = surface_velocity - (v + cross(w, la * n));
   const double kn = normal_stiffness(m.young_a, r, m.young_b, r);
   const double kt = m.kt_kn * kn;
   const double twist = 0.5 * dt * dot(n, w);
@@ -41,6 +36,18 @@ inline bool sphere_wall(const PairMaterial &m, const Wall &wall, Vec3 x, Vec3 v,
   out.force = -(f.fn * n + f.ft);
   out.torque = cross(la * n, out.force);
   out.fn = f.fn;
+}
+
+// Sphere-wall contact (the particle is A, the wall B). False (and history reset) when the sphere
+// does not touch the plane.
+inline bool sphere_wall(const PairMaterial &m, const Wall &wall, Vec3 x, Vec3 v, Vec3 w, double r, double dt,
+                        Vec3 &ft_history, WallForce &out) {
+  const double dn = r - dot(x - wall.point, wall.normal);
+  if (dn <= 0.0) {  // few wall candidates: a plain branch
+    ft_history = Vec3{};
+    return false;
+  }
+  sphere_surface(m, -wall.normal, dn, v, w, r, wall.velocity, dt, ft_history, out);
   return true;
 }
 
