@@ -4,7 +4,8 @@
 # np = 1 and 2. Each run is a fixed number of dynamic-relaxation steps of the geogrid_tension
 # study; the cost comes from its summary.json: the PETSc-event timers "FE internal force" + "FE
 # update" (per rank, max over ranks) divided by elements x steps, and the whole relaxation loop
-# (with residual checks every 10 steps) the same way.
+# (with residual checks every 10 steps) the same way. The deck's own mesh (32 per segment, 2 across
+# a rib) is overridden: 1 brick across a rib and through the thickness, as the paper.
 # Usage: tools/bench_fe.sh [steps]     (FEDEM=/path/to/fedem to choose the binary)
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -18,7 +19,7 @@ for seg in 4 44; do
     dir="$out/seg${seg}_np${np}"
     mkdir -p "$dir"
     mpirun --oversubscribe -np "$np" "$fedem" "$here/inputs/geogrid-tension.opts" -out_dir "$dir" \
-      -fe_grid_segment_elements "$seg" -fe_tolerance 1e-300 -fe_max_steps "$steps" -tension_allow_unconverged \
+      -fe_grid_segment_elements "$seg" -fe_grid_width_elements 1 -fe_grid_thickness_elements 1 -fe_tolerance 1e-300 -fe_max_steps "$steps" -tension_allow_unconverged \
       -fe_output 0 > "$dir/log.txt" 2>&1
     python3 - "$dir/summary.json" "$seg" "$np" <<'PY'
 import json, sys

@@ -1,6 +1,7 @@
 // Study "geogrid_tension": one SS-0 sheet pulled in uniaxial tension to -tension_strain, relaxed to
 // equilibrium by the explicit FE solver; reports the secant stiffness per metre of sheet width
-// (the SS-0 index value is 182 kN/m at 2 %).
+// (the SS-0 index value is 182 kN/m at 2 %) by two strain measures, grip to grip (the requirement's)
+// and on a rib gauge; fem/geogrid_tension.hpp and inputs/geogrid-tension.opts say why they differ.
 #include <petscsys.h>
 
 #include <cstdio>
@@ -105,11 +106,23 @@ void run_geogrid_tension_study(const StudyContext &ctx) {
   summary.set("tributary_width_m", grips.tributary_width);
   summary.set("pull_force_N", force);
   summary.set("secant_stiffness_kN_per_m", stiffness / 1e3);
+  summary.set("secant_stiffness_definition",
+              "grip to grip: pull_force_N / (strain x tributary_width_m), strain = grip stretch / "
+              "grip_length_m; the whole sheet, junctions included (the SS-0 index-test measure, the one "
+              "required within 2 % of expected_stiffness_kN_per_m); mesh-dependent, +5.1 % at 4/1/1 "
+              "bricks per segment/width/thickness, +1.9 % at 32/2/1, about +1.2 % converged");
   summary.set("rib_gauge_strain", rib_strain);
   summary.set("rib_secant_stiffness_kN_per_m", rib_stiffness / 1e3);
+  summary.set("rib_secant_stiffness_definition",
+              "rib gauge: pull_force_N / (rib_gauge_strain x tributary_width_m), rib_gauge_strain = mean "
+              "strain of the longitudinal rib segments between junctions; the rib section alone, E A/pitch "
+              "within 1 % at any mesh; below secant_stiffness_kN_per_m by the junctions' stiffening");
   summary.set("expected_stiffness_kN_per_m", expected / 1e3);
   summary.set("stiffness_error", stiffness / expected - 1);
   summary.set("rib_stiffness_error", rib_stiffness / expected - 1);
+  summary.set("segment_elements", fe.grid.segment_elements);
+  summary.set("width_elements", fe.grid.width_elements);
+  summary.set("thickness_elements", fe.grid.thickness_elements);
   summary.set("elements", mesh.global_cells());
   summary.set("nodes", mesh.global_nodes());
   summary.set("dt", dr.dt());
@@ -131,8 +144,9 @@ void run_geogrid_tension_study(const StudyContext &ctx) {
   if (!summary.rank())
     std::printf(
         "[tension] %s after %lld steps (residual %.2e): pull %.3f N at %.2f %% strain, secant stiffness "
-        "%.2f kN/m grip to grip (%+.2f %% from E A/pitch = %.2f kN/m), %.2f kN/m on a rib gauge (%+.2f %%); "
-        "%.3f us per element-step; %s/summary.json\n",
+        "%.2f kN/m grip to grip (secant_stiffness_kN_per_m, %+.2f %% from E A/pitch = %.2f kN/m), "
+        "%.2f kN/m on a rib gauge (rib_secant_stiffness_kN_per_m, %+.2f %%); %.3f us per element-step; "
+        "%s/summary.json\n",
         r.converged ? "converged" : "NOT converged", static_cast<long long>(r.steps), r.residual_ratio, force,
         100 * strain, stiffness / 1e3, 100 * (stiffness / expected - 1), expected / 1e3, rib_stiffness / 1e3,
         100 * (rib_stiffness / expected - 1), us_per_element_step, ctx.out_dir.c_str());

@@ -100,18 +100,30 @@ void FeModel::add_external_force_local(Vec f_local) {
 
 void FeModel::constrain_local_nodes(const std::vector<PetscInt> &local_nodes, std::array<bool, 3> components,
                                     std::array<double, 3> value) {
+  constrain_local_nodes(local_nodes, components,
+                        std::vector<std::array<double, 3>>(local_nodes.size(), value));
+}
+
+void FeModel::constrain_local_nodes(const std::vector<PetscInt> &local_nodes, std::array<bool, 3> components,
+                                    const std::vector<std::array<double, 3>> &values) {
+  std::string bad;
+  if (values.size() != local_nodes.size())
+    bad = "FE constraints: " + std::to_string(values.size()) + " values for " +
+          std::to_string(local_nodes.size()) + " nodes";
+  check_collective(comm(), bad);
   // Each rank marks the nodes it names; the owner sums the marks (count and value) so that a node
-  // named by several ranks is fixed once, at the value they agree on.
+  // named by several ranks is fixed once, at the mean of the values they give (the same value
+  // when they agree).
   Vec count_l = create_local_vec(), value_l = create_local_vec();
   Vec count_g = create_global_vec(), value_g = create_global_vec();
   PetscScalar *cl, *vl;
   FEDEM_PETSC(VecGetArray(count_l, &cl));
   FEDEM_PETSC(VecGetArray(value_l, &vl));
-  for (PetscInt n : local_nodes)
+  for (std::size_t k = 0; k < local_nodes.size(); ++k)
     for (int i = 0; i < 3; ++i)
       if (components[i]) {
-        cl[3 * n + i] = 1;
-        vl[3 * n + i] = value[i];
+        cl[3 * local_nodes[k] + i] = 1;
+        vl[3 * local_nodes[k] + i] = values[k][i];
       }
   FEDEM_PETSC(VecRestoreArray(value_l, &vl));
   FEDEM_PETSC(VecRestoreArray(count_l, &cl));

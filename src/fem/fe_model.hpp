@@ -70,6 +70,10 @@ class FeModel {
   // named by any rank that has it is fixed on its owner.
   void constrain_local_nodes(const std::vector<PetscInt> &local_nodes, std::array<bool, 3> components,
                              std::array<double, 3> value);
+  // The same with a value per node (values[k] for local_nodes[k]); one collective call for any
+  // number of nodes, so a field of prescribed displacements costs O(nodes), not a call per node.
+  void constrain_local_nodes(const std::vector<PetscInt> &local_nodes, std::array<bool, 3> components,
+                             const std::vector<std::array<double, 3>> &values);
   void clear_constraints();
   // Owned-dof flags and values (global Vec array order): constrained = fixed by a boundary
   // condition or frozen because no active element holds the node.

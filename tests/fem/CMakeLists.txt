@@ -4,3 +4,24 @@ fedem_add_mpi_test(NAME fe_mesh SOURCES test_fe_mesh.cpp NP 1 2 3 TIMEOUT 60)
 fedem_add_mpi_test(NAME fe_verification SOURCES test_verification.cpp NP 1 2 TIMEOUT 120)
 fedem_add_mpi_test(NAME fe_solver SOURCES test_solver.cpp NP 1 2 3 TIMEOUT 120)
 fedem_add_mpi_test(NAME fe_geogrid SOURCES test_geogrid.cpp NP 1 2 3 TIMEOUT 120)
+
+# The tension deck through the real program: at np = 1 on the paper's mesh (quick), at np = 2 as
+# it stands (its own 28,444-brick mesh, about 20 s), then its HDF5 + XDMF snapshot read back as
+# ParaView would. "tension. converged" and not "converged": a run that stops short prints
+# "NOT converged".
+set(fe_deck_out ${CMAKE_CURRENT_BINARY_DIR}/deck_geogrid_tension)
+fedem_add_cli_test(NAME fe_deck_geogrid_tension_paper_np1 NP 1 TIMEOUT 120 PASS_REGEX "tension. converged after"
+                   ARGS inputs/geogrid-tension.opts -out_dir ${fe_deck_out}_paper -fe_grid_segment_elements 4
+                        -fe_grid_width_elements 1)
+fedem_add_cli_test(NAME fe_deck_geogrid_tension_np2 NP 2 TIMEOUT 240 PASS_REGEX "tension. converged after"
+                   ARGS inputs/geogrid-tension.opts -out_dir ${fe_deck_out})
+set_tests_properties(fe_deck_geogrid_tension_np2 PROPERTIES FIXTURES_SETUP fe_deck_output)
+# Debian's python3 has h5py (python3-h5py); another python3 first on PATH may not.
+find_program(FEDEM_H5PY_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT FEDEM_H5PY_PYTHON)
+  set(FEDEM_H5PY_PYTHON python3)
+endif()
+add_test(NAME fe_deck_geogrid_tension_output COMMAND ${FEDEM_H5PY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_fe_output.py
+                                                     ${fe_deck_out})
+set_tests_properties(fe_deck_geogrid_tension_output PROPERTIES FIXTURES_REQUIRED fe_deck_output TIMEOUT 60
+                                                               SKIP_RETURN_CODE 77)

@@ -12,6 +12,7 @@
 #include "fem/fe_model.hpp"
 #include "fem/formation_mesh.hpp"
 #include "fem/geogrid_mesh.hpp"
+#include "mpi/error.hpp"
 
 using namespace fedem;
 using namespace fedem::test;
@@ -79,8 +80,8 @@ TEST(FeMesh, DistributionKeepsEveryCellAndNode) {
   PetscInt cStart, cEnd;
   DMPlexGetHeightStratum(mesh.dm(), 0, &cStart, &cEnd);
   for (PetscInt c = cStart; c < cEnd; ++c) {
-    PetscReal v0[3], J[9], invJ[9], detJ;
-    ASSERT_EQ(DMPlexComputeCellGeometryFEM(mesh.dm(), c, nullptr, v0, J, invJ, &detJ), 0);
+    PetscReal v0[3], J[9], invJ[9], detJ = 0;
+    EXPECT_EQ(DMPlexComputeCellGeometryFEM(mesh.dm(), c, nullptr, v0, J, invJ, &detJ), 0);
     EXPECT_GT(detJ, 0) << "cell " << mesh.cell_id(c - cStart);
   }
 }
@@ -117,24 +118,37 @@ TEST(FeModel, LumpedMassesSumToElementMass) {
   mat.density = 910;
   FeModel model(mesh, {mat}, hex8::Kinematics::small_strain);
   const double expected = mat.density * mesh_volume(serial);
-  std::printf("[fe] SS-0 sheet: %lld bricks, %lld nodes, mass %.6f kg (rho V = %.6f kg)\n",
-              (long long)mesh.global_cells(), (long long)mesh.global_nodes(), model.total_physical_mass(),
-              expected);
-  EXPECT_NEAR(model.total_physical_mass(), expected, 1e-12 * expected);
+  const double total = model.total_physical_mass();  // collective: every rank calls it
+  if (rank_of(comm) == 0)
+    std::printf("[fe] SS-0 sheet: %lld bricks, %lld nodes, mass %.6f kg (rho V = %.6f kg)\n",
+                (long long)mesh.global_cells(), (long long)mesh.global_nodes(), total, expected);
+  EXPECT_NEAR(total, expected, 1e-12 * expected);
 }
 
-TEST(FeModel, DeactivatedElementsContributeNothing) {
-  MPI_Comm comm = PETSC_COMM_WORLD;
+namespace {
+
+// A 0.6 x 0.1 x 0.2 m formation block of 5 cm bricks with a 0.2 x 0.1 x 0.1 m cavity at the top
+// of its middle (x in [0.2, 0.4], z in [0.1, 0.2]).
+HexMesh small_formation() {
   FormationParams fp;
   fp.box = {0, 0.6, 0, 0.1, 0, 0.2};
   fp.cavity = {0.2, 0.4, 0, 0.1, 0.1, 0.2};
   fp.element_size = 0.05;
-  const HexMesh serial = build_formation(fp);
+  return build_formation(fp);
+}
+
+const hex8::Material kFormation{30e9, 0.2, 2400};
+
+}  // namespace
+
+TEST(FeModel, DeactivatedElementsContributeNothing) {
+  MPI_Comm comm = PETSC_COMM_WORLD;
+  const HexMesh serial = small_formation();
   ASSERT_EQ(serial.group_names.size(), 2u);
   FeMesh mesh(comm, serial);
   const int cavity = mesh.group_index("formation_cavity");
   ASSERT_GE(cavity, 0);
-  hex8::Material mat{30e9, 0.2, 2400};
+  const hex8::Material mat = kFormation;
   FeModel model(mesh, {mat, mat}, hex8::Kinematics::small_strain);
   const double faces_before = sum_over_ranks(comm, double(model.surface_faces().size()));
   const double mass_before = model.total_physical_mass();
@@ -185,4 +199,34 @@ TEST(FeModel, DeactivatedElementsContributeNothing) {
   for (char c : model.constrained()) frozen_local += c;
   // 3 x 1 interior node columns of the old cavity (x = 0.25, 0.3, 0.35; z = 0.15, 0.2) x 3 y lines.
   EXPECT_DOUBLE_EQ(sum_over_ranks(comm, double(frozen_local)), 3.0 * (3 * 2 * 3));
+}
+
+TEST(FeBoundary, RigidGroupAndNodeSetFixEveryNamedNodeOnce) {
+  MPI_Comm comm = PETSC_COMM_WORLD;
+  const HexMesh serial = small_formation();
+  FeMesh mesh(comm, serial);
+  const hex8::Material mat = kFormation;
+  FeModel model(mesh, {mat, mat}, hex8::Kinematics::small_strain);
+  auto constrained_dofs = [&] {
+    std::int64_t n = 0;
+    for (char c : model.constrained()) n += c;
+    return sum_over_ranks(comm, double(n));
+  };
+  // A node set by id (nodes shared between ranks are named by each and fixed once).
+  std::vector<std::int64_t> ids;
+  for (std::int64_t k = 0; k < serial.num_nodes(); k += 7) ids.push_back(k);
+  fix_node_set(model, ids, {false, true, false});
+  EXPECT_DOUBLE_EQ(constrained_dofs(), double(ids.size()));
+  model.clear_constraints();
+  // The rigid formation: every node of its bricks, all components; the cavity's own nodes stay free.
+  make_rigid(model, mesh.group_index("formation"));
+  std::vector<char> in_solid(static_cast<std::size_t>(serial.num_nodes()), 0);
+  for (std::int64_t c = 0; c < serial.num_cells(); ++c)
+    if (serial.group_names[serial.cell_group[c]] == "formation")
+      for (int a = 0; a < 8; ++a) in_solid[serial.cells[8 * c + a]] = 1;
+  double solid_nodes = 0;
+  for (char s : in_solid) solid_nodes += s;
+  EXPECT_LT(solid_nodes, double(serial.num_nodes()));
+  EXPECT_DOUBLE_EQ(constrained_dofs(), 3 * solid_nodes);
+  EXPECT_THROW(make_rigid(model, 7), Error);  // no such group: a collective error on every rank
 }

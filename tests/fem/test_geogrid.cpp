@@ -1,5 +1,6 @@
-// The SS-0 sheet: uniaxial tension against E A / pitch, and the same loaded sheet giving the same
-// displacements at any number of ranks.
+// The SS-0 sheet: uniaxial tension against E A / pitch (dynamic relaxation against the direct
+// solve on the paper's mesh, the requirement on the deck's finer mesh), and the same loaded sheet
+// giving the same displacements at any number of ranks.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,43 +10,97 @@
 #include "fem/fe_boundary.hpp"
 #include "fem/geogrid_mesh.hpp"
 #include "fem/geogrid_tension.hpp"
+#include "fem/static_solve.hpp"
 
 using namespace fedem;
 using namespace fedem::test;
 
 namespace {
-const hex8::Material kSS0{1.4e9, 0.3, 910};
-}
 
-TEST(Geogrid, UniaxialTensionStiffnessPerMetreWidth) {
-  MPI_Comm comm = PETSC_COMM_WORLD;
-  const GeogridParams p;  // SS-0 defaults: 1951 bricks
+const hex8::Material kSS0{1.4e9, 0.3, 910};
+
+// The mesh of inputs/geogrid-tension.opts (keep the two in step): 32 bricks per rib segment, 2
+// across a rib, 1 through its thickness. Refinement study (direct solve, grip-to-grip secant
+// stiffness against E A/pitch = 182 kN/m): 4/1/1 (the paper's 1,951 bricks) +5.1 %, 16/4/1
+// +2.0 %, 32/2/1 +1.9 %, 32/8/1 +1.6 %, 64/8/1 +1.4 %, extrapolated +1.2 %; the thickness
+// subdivision changes nothing; the rib-gauge value is within 1 % at every resolution.
+constexpr int kDeckSegment = 32, kDeckWidth = 2, kDeckThickness = 1;
+
+struct Tension {
+  double grip_k = 0, rib_k = 0;  // N/m per metre of width
+  std::int64_t steps = 0;        // dynamic-relaxation steps (0: direct solve)
+  bool converged = false;
+};
+
+// One sheet pulled to 2 % strain, by dynamic relaxation (as the deck runs it) or by the direct
+// static solve (the same linear problem, exactly).
+Tension pull(MPI_Comm comm, const GeogridParams &p, bool relaxation) {
   FeMesh mesh(comm, build_geogrid(p, 0.1, "g"));
   FeModel model(mesh, {kSS0}, hex8::Kinematics::small_strain);
   const double strain = 0.02;
   const TensionGrips grips = grip_for_tension(model, p, strain);
-  DrParams dp;
-  dp.tolerance = 1e-7;
-  DynamicRelaxation dr(model, dp);
-  dr.setup();
-  const DrResult r = dr.solve();
-  ASSERT_TRUE(r.converged);
+  Tension t;
+  if (relaxation) {
+    DrParams dp;
+    dp.tolerance = 1e-7;
+    DynamicRelaxation dr(model, dp);
+    dr.setup();
+    const DrResult r = dr.solve();
+    t.steps = r.steps;
+    t.converged = r.converged;
+  } else {
+    solve_static_direct(model, model.displacement());
+    model.refresh_local();
+    t.converged = true;
+  }
   const double force = grip_force(model, grips);
-  const double expected = expected_tension_stiffness(p, kSS0.young);
-  const double grip_k = force / (strain * grips.tributary_width);
-  const double rib_k = force / (rib_gauge_strain(model, p) * grips.tributary_width);
-  if (rank_of(comm) == 0)
-    std::printf(
-        "[tension] %lld DR steps: pull %.3f N; stiffness per metre width %.2f kN/m on a rib gauge (%+.2f "
-        "%%), "
-        "%.2f kN/m grip to grip (%+.2f %%); E A/pitch = %.2f kN/m\n",
-        (long long)r.steps, force, rib_k / 1e3, 100 * (rib_k / expected - 1), grip_k / 1e3,
-        100 * (grip_k / expected - 1), expected / 1e3);
+  t.grip_k = force / (strain * grips.tributary_width);
+  t.rib_k = force / (rib_gauge_strain(model, p) * grips.tributary_width);
+  return t;
+}
+
+}  // namespace
+
+TEST(Geogrid, UniaxialTensionStiffnessPerMetreWidth) {
+  MPI_Comm comm = PETSC_COMM_WORLD;
+  GeogridParams paper;  // SS-0 defaults: 1951 bricks
+  const double expected = expected_tension_stiffness(paper, kSS0.young);
   EXPECT_NEAR(expected, 182e3, 0.5e3);
-  EXPECT_NEAR(rib_k, expected, 0.02 * expected);
-  // Junctions tied to transverse ribs stiffen the sheet: a few per cent above, never below.
-  EXPECT_GT(grip_k, expected);
-  EXPECT_LT(grip_k, 1.06 * expected);
+  GeogridParams deck = paper;
+  deck.segment_elements = kDeckSegment;
+  deck.width_elements = kDeckWidth;
+  deck.thickness_elements = kDeckThickness;
+
+  const Tension dr = pull(comm, paper, true);
+  const Tension direct = pull(comm, paper, false);
+  const Tension fine = pull(comm, deck, false);
+  if (rank_of(comm) == 0) {
+    std::printf(
+        "[tension] E A/pitch = %.2f kN/m; secant stiffness per metre width, grip to grip / rib gauge:\n",
+        expected / 1e3);
+    const std::pair<const char *, const Tension *> rows[3] = {{"1951 bricks, relaxation", &dr},
+                                                              {"1951 bricks, direct    ", &direct},
+                                                              {"deck mesh, direct     ", &fine}};
+    for (const auto &[name, t] : rows)
+      std::printf("[tension]   %s: %.2f kN/m (%+.2f %%) / %.2f kN/m (%+.2f %%), %lld DR steps\n", name,
+                  t->grip_k / 1e3, 100 * (t->grip_k / expected - 1), t->rib_k / 1e3,
+                  100 * (t->rib_k / expected - 1), static_cast<long long>(t->steps));
+  }
+  EXPECT_TRUE(dr.converged);
+  // Dynamic relaxation reaches the static answer on the real sheet.
+  EXPECT_NEAR(dr.grip_k, direct.grip_k, 1e-5 * direct.grip_k);
+  EXPECT_NEAR(dr.rib_k, direct.rib_k, 1e-5 * direct.rib_k);
+  // The requirement, at the deck's resolution: grip to grip within 2 % of E A/pitch.
+  EXPECT_NEAR(fine.grip_k, expected, 0.02 * expected);
+  // Junctions tied to transverse ribs stiffen the sheet (grip to grip above the rib gauge, which
+  // reads the rib section alone); the coarse mesh overstates it, and refinement lowers the
+  // stiffness (a displacement-driven FE solution converges from above).
+  EXPECT_NEAR(direct.rib_k, expected, 0.01 * expected);
+  EXPECT_NEAR(fine.rib_k, expected, 0.005 * expected);
+  EXPECT_GT(fine.grip_k, fine.rib_k);
+  EXPECT_GT(direct.grip_k, 1.04 * expected);
+  EXPECT_LT(direct.grip_k, 1.06 * expected);
+  EXPECT_LT(fine.grip_k, direct.grip_k - 0.02 * expected);
 }
 
 namespace {

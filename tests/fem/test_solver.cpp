@@ -146,6 +146,14 @@ TEST(DynamicRelaxation, MassScalingMakesARequestedStepStable) {
                 scaled.dt(), model.mass_scale(), (long long)r.steps, err);
   EXPECT_TRUE(r.converged);
   EXPECT_LT(err, 1e-5);
+  // A given factor s: masses times s, stable step times sqrt(s).
+  p.mass_scaling = MassScaling::factor;
+  p.mass_factor = 4;
+  DynamicRelaxation factor(model, p);
+  factor.setup();
+  EXPECT_DOUBLE_EQ(model.mass_scale(), 4.0);
+  EXPECT_NEAR(factor.dt_stable(), 2 * dt0, 1e-9 * dt0);
+  EXPECT_NEAR(factor.dt(), p.dt_safety * 2 * dt0, 1e-9 * dt0);
   // Without scaling the same step is refused, collectively.
   p.mass_scaling = MassScaling::none;
   DynamicRelaxation refused(model, p);

@@ -27,15 +27,25 @@ TEST(Verification, PatchTestOnDistortedMesh) {
     for (int i = 0; i < 3; ++i) u[i] = 1e-6 * (i + 1) + A[i][0] * x[0] + A[i][1] * x[1] + A[i][2] * x[2];
     return u;
   };
-  // Boundary nodes take the linear field; the interior is solved for.
+  // Boundary nodes take the linear field (one collective call for all of them: each rank names
+  // its own, a different number per rank); the interior is solved for.
   std::vector<PetscInt> boundary;
+  std::vector<std::array<double, 3>> values;
   for (PetscInt v = 0; v < mesh.num_nodes(); ++v) {
     const double *x = mesh.reference_position(v);
     const bool on = std::fabs(x[0]) < 1e-12 || std::fabs(x[0] - 0.04) < 1e-12 || std::fabs(x[1]) < 1e-12 ||
                     std::fabs(x[1] - 0.03) < 1e-12 || std::fabs(x[2]) < 1e-12 ||
                     std::fabs(x[2] - 0.03) < 1e-12;
-    if (on) model.constrain_local_nodes({v}, kAllComponents, linear(x));
+    if (on) {
+      boundary.push_back(v);
+      values.push_back(linear(x));
+    }
   }
+  model.constrain_local_nodes(boundary, kAllComponents, values);
+  // 4x3x3 bricks: 5 x 4 x 4 nodes, of which 3 x 2 x 2 are interior.
+  std::int64_t fixed_local = 0;
+  for (char c : model.constrained()) fixed_local += c;
+  EXPECT_DOUBLE_EQ(sum_over_ranks(comm, double(fixed_local)), 3.0 * (5 * 4 * 4 - 3 * 2 * 2));
   Vec u = model.create_global_vec();
   solve_static_direct(model, u);
   double err = 0, scale = 0;
