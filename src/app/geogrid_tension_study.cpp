@@ -68,7 +68,7 @@ void run_geogrid_tension_study(const StudyContext &ctx) {
         "dt = %.4e s, mass scale %.4g\n",
         static_cast<long long>(mesh.global_cells()), static_cast<long long>(mesh.global_nodes()), ranks,
         dr.eigen_unscaled().gershgorin, dr.eigen_unscaled().lanczos, dr.dt(), model.mass_scale());
-  Progress progress(ctx.comm, "tension", fe.dr.max_steps, 5.0);
+  Progress progress(ctx.comm, "tension", 0, 5.0);  // runs to convergence: no known end
   PetscLogStage stage;
   FEDEM_PETSC(PetscLogStageRegister("FE relaxation", &stage));
   FEDEM_PETSC(PetscLogStagePush(stage));

@@ -28,10 +28,15 @@ void Progress::print(std::int64_t step, double time, double unbalanced) {
   last_ = now;
   if (rank_ != 0) return;
   const double rate = (step - std::max<std::int64_t>(first_step_, 0)) / std::max(1e-9, now - start_);
-  const double eta = rate > 0 ? (total_ - step) / rate : 0.0;
-  std::printf("[%s] step %lld/%lld  t = %.6e s  unbalanced force = %.3e  %.0f steps/s  ETA %.0f s\n",
-              stage_.c_str(), static_cast<long long>(step), static_cast<long long>(total_), time, unbalanced,
-              rate, eta);
+  if (total_ > 0) {
+    const double eta = rate > 0 ? (total_ - step) / rate : 0.0;
+    std::printf("[%s] step %lld/%lld  t = %.6e s  unbalanced force = %.3e  %.0f steps/s  ETA %.0f s\n",
+                stage_.c_str(), static_cast<long long>(step), static_cast<long long>(total_), time,
+                unbalanced, rate, eta);
+  } else {
+    std::printf("[%s] step %lld  t = %.6e s  residual = %.3e  %.0f steps/s\n", stage_.c_str(),
+                static_cast<long long>(step), time, unbalanced, rate);
+  }
   std::fflush(stdout);
 }
 

@@ -12,6 +12,7 @@ namespace fedem {
 
 class Progress {
  public:
+  // total_steps = 0: the stage ends on a criterion (convergence); no ETA is printed.
   Progress(MPI_Comm comm, std::string stage, std::int64_t total_steps, double interval_seconds);
   // Call every step; `unbalanced` is evaluated (collectively) only when a line is printed.
   void update(std::int64_t step, double time, const std::function<double()> &unbalanced);

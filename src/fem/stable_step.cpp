@@ -92,6 +92,7 @@ EigenEstimate estimate_lambda_max(const FeModel &model, int iterations) {
   FEDEM_PETSC(KSPSetNormType(ksp, KSP_NORM_PRECONDITIONED));
   FEDEM_PETSC(KSPSetComputeEigenvalues(ksp, PETSC_TRUE));
   FEDEM_PETSC(KSPSetErrorIfNotConverged(ksp, PETSC_FALSE));
+  FEDEM_PETSC(KSPSetFromOptions(ksp));  // -fe_eig_ksp_max_it etc. tune the estimate
   FEDEM_PETSC(KSPSolve(ksp, b, x));
   PetscReal emax = 0, emin = 0;
   PetscInt its = 0;

@@ -29,6 +29,7 @@ void solve_static_direct(const FeModel &model, Vec u) {
   FEDEM_PETSC(PCSetType(pc, PCLU));
   FEDEM_PETSC(PCFactorSetMatSolverType(pc, MATSOLVERMUMPS));
   FEDEM_PETSC(KSPSetErrorIfNotConverged(ksp, PETSC_TRUE));
+  FEDEM_PETSC(KSPSetFromOptions(ksp));  // -fe_direct_ksp_* / -fe_direct_pc_* tune it
   FEDEM_PETSC(KSPSolve(ksp, b, u));
   FEDEM_PETSC(KSPDestroy(&ksp));
   FEDEM_PETSC(VecDestroy(&x));
