@@ -18,7 +18,6 @@ struct ContactRecords {
   std::vector<std::int64_t> partner;
   std::vector<ContactHistory> hist;
 
-  std::size_t count(std::size_t i) const { return offset[i + 1] - offset[i]; }
   void clear() {
     offset.assign(1, 0);
     partner.clear();

@@ -24,7 +24,6 @@ struct ParticleStore {
   std::size_t n_owned = 0;
 
   std::size_t size() const { return gid.size(); }
-  std::size_t n_ghost() const { return size() - n_owned; }
 
   void resize(std::size_t n) {
     gid.resize(n);

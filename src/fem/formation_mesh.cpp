@@ -53,16 +53,12 @@ HexMesh build_formation(const FormationParams &p) {
   for (std::int64_t k = 0; k + 1 < n2; ++k)
     for (std::int64_t j = 0; j + 1 < n1; ++j)
       for (std::int64_t i = 0; i + 1 < n0; ++i) {
-        const std::int64_t cell[8] = {
-            node(i, j, k),     node(i + 1, j, k),     node(i + 1, j + 1, k),     node(i, j + 1, k),
-            node(i, j, k + 1), node(i + 1, j, k + 1), node(i + 1, j + 1, k + 1), node(i, j + 1, k + 1)};
-        m.cells.insert(m.cells.end(), cell, cell + 8);
         const double mid[3] = {0.5 * (ax[0][i] + ax[0][i + 1]), 0.5 * (ax[1][j] + ax[1][j + 1]),
                                0.5 * (ax[2][k] + ax[2][k + 1])};
         bool inside = true;
         for (int d = 0; d < 3; ++d) inside = inside && mid[d] > c[2 * d] && mid[d] < c[2 * d + 1];
         if (inside && cavity < 0) cavity = m.add_group("formation_cavity");
-        m.cell_group.push_back(inside ? cavity : solid);
+        m.add_lattice_cell(node, i, j, k, inside ? cavity : solid);
       }
   return m;
 }

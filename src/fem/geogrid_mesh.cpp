@@ -93,11 +93,7 @@ HexMesh build_geogrid(const GeogridParams &p, double z_mid, const std::string &g
     for (std::int64_t j = 0; j + 1 < nyl; ++j)
       for (std::int64_t i = 0; i + 1 < nxl; ++i) {
         if (!lx.band[i] && !ly.band[j]) continue;  // an aperture
-        const std::int64_t c[8] = {
-            node(i, j, k),     node(i + 1, j, k),     node(i + 1, j + 1, k),     node(i, j + 1, k),
-            node(i, j, k + 1), node(i + 1, j, k + 1), node(i + 1, j + 1, k + 1), node(i, j + 1, k + 1)};
-        m.cells.insert(m.cells.end(), c, c + 8);
-        m.cell_group.push_back(g);
+        m.add_lattice_cell(node, i, j, k, g);
       }
   return m;
 }

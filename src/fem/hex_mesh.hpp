@@ -30,6 +30,16 @@ struct HexMesh {
   // Appends another mesh: its nodes and cells get new indices, its groups are added after ours
   // (the two meshes share no node).
   void append(const HexMesh &other);
+  // Appends cell (i, j, k) of a structured lattice whose node (i, j, k) has index node(i, j, k),
+  // in the order above (positive Jacobian when the lattice follows the x, y, z axes).
+  template <class NodeIndex>
+  void add_lattice_cell(NodeIndex node, std::int64_t i, std::int64_t j, std::int64_t k, int group) {
+    const std::int64_t c[8] = {
+        node(i, j, k),     node(i + 1, j, k),     node(i + 1, j + 1, k),     node(i, j + 1, k),
+        node(i, j, k + 1), node(i + 1, j, k + 1), node(i + 1, j + 1, k + 1), node(i, j + 1, k + 1)};
+    cells.insert(cells.end(), c, c + 8);
+    cell_group.push_back(group);
+  }
 };
 
 // For each cell and face (6 per cell, kHexFaceNodes order) the index of the cell sharing that face,

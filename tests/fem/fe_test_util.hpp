@@ -22,8 +22,8 @@ inline HexMesh box_mesh(int nx, int ny, int nz, std::array<double, 3> lo, std::a
   HexMesh m;
   const int g = m.add_group(group);
   const double h[3] = {(hi[0] - lo[0]) / nx, (hi[1] - lo[1]) / ny, (hi[2] - lo[2]) / nz};
-  auto node = [&](int i, int j, int k) {
-    return static_cast<std::int64_t>((k * (ny + 1) + j) * (nx + 1) + i);
+  auto node = [&](std::int64_t i, std::int64_t j, std::int64_t k) {
+    return (k * (ny + 1) + j) * (nx + 1) + i;
   };
   for (int k = 0; k <= nz; ++k)
     for (int j = 0; j <= ny; ++j)
@@ -42,13 +42,7 @@ inline HexMesh box_mesh(int nx, int ny, int nz, std::array<double, 3> lo, std::a
       }
   for (int k = 0; k < nz; ++k)
     for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < nx; ++i) {
-        const std::int64_t c[8] = {
-            node(i, j, k),     node(i + 1, j, k),     node(i + 1, j + 1, k),     node(i, j + 1, k),
-            node(i, j, k + 1), node(i + 1, j, k + 1), node(i + 1, j + 1, k + 1), node(i, j + 1, k + 1)};
-        m.cells.insert(m.cells.end(), c, c + 8);
-        m.cell_group.push_back(g);
-      }
+      for (int i = 0; i < nx; ++i) m.add_lattice_cell(node, i, j, k, g);
   return m;
 }
 
