@@ -1,7 +1,7 @@
 // Contact history carried by particles across neighbour rebuilds and migration (LAMMPS'
 // fix_history idea): at a rebuild every owned particle gets a record of each contact with a
 // non-zero history for which it is the lower-id particle A (and of its wall contacts), keyed by
-// the partner's global id (walls: -(wall index + 1)). The records travel with migrating particles
+// the partner's global id (walls: -(wall index + 1); an ExternalInteraction's keys below those). The records travel with migrating particles
 // and with ghost copies (A's owner computes every pair of A, and a rank that sees a pair sees A,
 // owned or as a ghost); the new neighbour list looks a pair's history up in A's records, so a
 // contact survives any rebuild, re-sort or change of owner. One record per contact: 56 bytes.
@@ -39,6 +39,18 @@ struct ContactRecords {
 
 inline std::int64_t wall_partner_id(int wall) {
   return -static_cast<std::int64_t>(wall) - 1;
+}
+
+// Histories of an ExternalInteraction (key >= 0) sit below every wall id.
+constexpr std::int64_t kExternalPartnerBase = -(std::int64_t{1} << 40);
+inline std::int64_t external_partner_id(std::int64_t key) {
+  return kExternalPartnerBase - key;
+}
+inline bool is_external_partner(std::int64_t partner) {
+  return partner <= kExternalPartnerBase;
+}
+inline std::int64_t external_key(std::int64_t partner) {
+  return kExternalPartnerBase - partner;
 }
 
 }  // namespace fedem

@@ -275,6 +275,14 @@ void DemSystem::build_records() {
     if (pairs_.a[k] < n_owned && pairs_.has_history(k)) ++cnt[pairs_.a[k] + 1];
   for (std::size_t m = 0; m < wl_i_.size(); ++m)
     if (wl_ft_[m].x != 0 || wl_ft_[m].y != 0 || wl_ft_[m].z != 0) ++cnt[wl_i_[m] + 1];
+  ext_hist_.clear();
+  if (external_ != nullptr) external_->save_histories(ext_hist_);
+  for (const ExternalHistory &e : ext_hist_) {
+    if (e.particle >= n_owned || e.key < 0)
+      throw Error("external contact history for particle " + std::to_string(e.particle) + " key " +
+                  std::to_string(e.key) + " (internal error)");
+    ++cnt[e.particle + 1];
+  }
   for (std::size_t i = 0; i < n_owned; ++i) cnt[i + 1] += cnt[i];
   records_.partner.resize(cnt[n_owned]);
   records_.hist.resize(cnt[n_owned]);
@@ -290,6 +298,10 @@ void DemSystem::build_records() {
     const std::uint32_t i = wl_i_[m];
     records_.partner[fill[i]] = wall_partner_id(static_cast<int>(wl_w_[m]));
     records_.hist[fill[i]++] = ContactHistory{wl_ft_[m], Vec3{}};
+  }
+  for (const ExternalHistory &e : ext_hist_) {
+    records_.partner[fill[e.particle]] = external_partner_id(e.key);
+    records_.hist[fill[e.particle]++] = ContactHistory{e.ft, Vec3{}};
   }
   record_row_.resize(n_owned);
   for (std::size_t i = 0; i < n_owned; ++i) record_row_[i] = i;
@@ -549,6 +561,20 @@ void DemSystem::rebuild() {
   ++rebuilds_;
   need_rebuild_ = false;
   ghosts_current_ = true;
+  if (external_ != nullptr) {
+    ext_hist_.clear();
+    for (std::size_t i = 0; i < ps_.n_owned; ++i) {
+      const std::size_t row = record_row_[i];
+      const std::size_t first = ext_hist_.size();
+      for (std::size_t k = records_.offset[row]; k < records_.offset[row + 1]; ++k)
+        if (is_external_partner(records_.partner[k]))
+          ext_hist_.push_back({static_cast<std::uint32_t>(i), external_key(records_.partner[k]),
+                               records_.hist[k].ft});
+      std::sort(ext_hist_.begin() + static_cast<std::ptrdiff_t>(first), ext_hist_.end(),
+                [](const ExternalHistory &a, const ExternalHistory &b) { return a.key < b.key; });
+    }
+    external_->rebuilt(*this, ext_hist_);
+  }
 }
 
 void DemSystem::refresh_ghosts() {
@@ -660,6 +686,7 @@ void DemSystem::compute_forces() {
   }
   n_contacts_ = ncontact;
   n_wall_contacts_ = nwall;
+  if (external_ != nullptr) external_->add_forces(*this, f, t);
 }
 
 void DemSystem::integrate() {
@@ -762,6 +789,7 @@ double DemSystem::unbalanced_force_ratio() {
     const PairMaterial &pm = wall_pair_[wl_w_[m] * mats_.count() + ps_.mat[i]];
     if (dn > 0) fn.push_back(normal_stiffness(pm.young_a, ps_.r[i], pm.young_b, ps_.r[i]) * dn);
   }
+  if (external_ != nullptr) external_->normal_forces(fn);
   double mx_local = 0;
   for (double v : net) mx_local = std::max(mx_local, v);
   for (double v : fn) mx_local = std::max(mx_local, v);

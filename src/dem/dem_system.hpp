@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "dem/contact_records.hpp"
+#include "dem/external_interaction.hpp"
 #include "dem/material.hpp"
 #include "dem/pair_list.hpp"
 #include "dem/particle_store.hpp"
@@ -93,6 +94,12 @@ class DemSystem {
   // The next step rebuilds (migration, ghosts, lists) whatever the displacements; collective
   // in effect: call it on every rank (a restart, a change of walls, or a test).
   void force_rebuild() { need_rebuild_ = true; }
+  // Collective: plugs in forces from outside the DEM (the coupling's interface facets; see
+  // external_interaction.hpp), or removes them (nullptr). The next step rebuilds.
+  void set_external(ExternalInteraction *e) {
+    external_ = e;
+    need_rebuild_ = true;
+  }
   void run(std::int64_t nsteps) {
     for (std::int64_t k = 0; k < nsteps; ++k) step();
   }
@@ -103,6 +110,7 @@ class DemSystem {
   const DemParams &params() const { return p_; }
   double skin() const { return skin_; }
   double ghost_width() const { return ghost_width_; }
+  double max_radius() const { return rmax_; }  // over all particles at set_particles (m)
   MPI_Comm comm() const { return comm_; }
   const ParticleStore &particles() const { return ps_; }
   ParticleStore &particles() { return ps_; }
@@ -196,6 +204,8 @@ class DemSystem {
   // Per-step sums for measurements (this rank's share).
   std::int64_t n_contacts_ = 0, n_wall_contacts_ = 0;
   std::vector<Vec3> wall_force_;
+  ExternalInteraction *external_ = nullptr;
+  std::vector<ExternalHistory> ext_hist_;  // scratch of a rebuild
   std::vector<double> acc2_;  // |net acceleration|^2 of the owned particles in the last step
 
   PhaseTimer t_neigh_{"DEM neighbour"}, t_force_{"DEM forces"}, t_integ_{"DEM integrate"},
