@@ -116,6 +116,13 @@ fedem_add_error_test(NAME particle_jumps_a_slab NP 2 REGEX "particle 1 moved 0.2
 fedem_add_error_test(NAME unwritable_out_dir NP 2 REGEX "cannot create output directory '.*empty.txt/out'"
                      ARGS ${bed} -out_dir ${bad}/empty.txt/out)
 
+# Bad coupling input.
+set(heap_deck ${CMAKE_SOURCE_DIR}/inputs/heap-on-geogrid.opts)
+fedem_add_error_test(NAME facet_motion_choice NP 2 REGEX "option -iface_facet_motion: 'wobbly' is not one of velocity, fixed"
+                     ARGS ${heap_deck} -iface_facet_motion wobbly)
+fedem_add_error_test(NAME fe_step_unstable NP 2 REGEX "multiple time stepping: the FE step n x dt_DE = 10 x .* cannot be stable"
+                     ARGS ${heap_deck} -dem_particles_file ${CMAKE_SOURCE_DIR}/inputs/data/heap_cloud.txt -fe_mass_scaling none)
+
 # The front door works: -help lists the options with their units, the demo deck runs.
 add_test(NAME fedem_help COMMAND $<TARGET_FILE:fedem> -help)
 set_tests_properties(fedem_help PROPERTIES TIMEOUT 30

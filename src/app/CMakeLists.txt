@@ -1,1 +1,1 @@
-target_sources(libfedem PRIVATE app.cpp dem_study.cpp progress.cpp summary.cpp)
+target_sources(libfedem PRIVATE app.cpp dem_study.cpp progress.cpp summary.cpp heap_study.cpp)

@@ -19,7 +19,7 @@ struct AppOptions {
 };
 
 const std::vector<std::string> &study_names() {
-  static const std::vector<std::string> names{"dem", "geogrid_tension"};
+  static const std::vector<std::string> names{"dem", "geogrid_tension", "heap"};
   return names;
 }
 
@@ -58,11 +58,13 @@ int run_fedem(MPI_Comm comm) {
   if (ctx.help) {  // every study lists its options
     run_dem_study(ctx);
     run_geogrid_tension_study(ctx);
+    run_heap_study(ctx);
     return 0;
   }
   make_out_dir(comm, app.out_dir);
   if (app.study == "dem") run_dem_study(ctx);
   if (app.study == "geogrid_tension") run_geogrid_tension_study(ctx);
+  if (app.study == "heap") run_heap_study(ctx);
   return 0;
 }
 

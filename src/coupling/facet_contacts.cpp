@@ -17,14 +17,47 @@ FacetContacts::FacetContacts(FacetContactParams p)
         "FacetContacts: the smoothing angle must be in [0, 90) deg: a right-angle corner has two contacts");
 }
 
-void FacetContacts::rebuild(const FacetGrid &grid, const ParticleSpan &particles) {
+void FacetContacts::rebuild(const FacetGrid &grid, const InterfaceFacets &facets,
+                            const ParticleSpan &particles, double reach) {
   n_particles_ = particles.n;
   cand_start_.assign(particles.n + 1, 0);
   cand_facet_.clear();
+  const bool filter = std::isfinite(reach);
   for (std::size_t i = 0; i < particles.n; ++i) {
-    for (std::uint32_t f : grid.candidates(particles.x[i])) cand_facet_.push_back(f);
+    const Vec3 x = particles.x[i];
+    const double cut = particles.radius[i] + reach;
+    for (std::uint32_t f : grid.candidates(x)) {
+      if (filter) {
+        // The grid's cells are coarse next to small facets (a geogrid rib's bricks are a few
+        // millimetres, a grain about ten): the exact distance keeps the few facets that matter.
+        const Triangle t = facets.triangle(f);
+        const Vec3 nf = cross(t.b - t.a, t.c - t.a);
+        const double area2 = norm(nf);
+        if (area2 > 0 && dot(x - t.a, nf) < -reach * area2) continue;  // well behind the plane
+        if (norm2(closest_point_on_triangle(x, t).point - x) >= cut * cut) continue;
+      }
+      cand_facet_.push_back(f);
+    }
     cand_start_[i + 1] = cand_facet_.size();
   }
+}
+
+void FacetContacts::set_histories(const InterfaceFacets &facets, const std::vector<Carried> &carried) {
+  kept_.clear();
+  for (const Carried &c : carried) {
+    const std::int64_t f = facets.find_facet(c.facet);
+    if (f < 0) continue;
+    FacetContactRecord rec{};
+    rec.particle = c.particle;
+    rec.facet = c.facet;
+    rec.local_facet = static_cast<std::uint32_t>(f);
+    rec.vertices = facets.vertex_ids(static_cast<std::size_t>(f));
+    rec.ft = c.ft;
+    kept_.push_back(rec);
+  }
+  std::sort(kept_.begin(), kept_.end(), [](const FacetContactRecord &a, const FacetContactRecord &b) {
+    return a.particle != b.particle ? a.particle < b.particle : a.facet < b.facet;
+  });
 }
 
 void FacetContacts::compute(const InterfaceFacets &facets, const ParticleSpan &particles, double dt,
@@ -80,6 +113,7 @@ void FacetContacts::compute(const InterfaceFacets &facets, const ParticleSpan &p
     for (int k : order_) {
       FacetContactRecord rec{};
       rec.particle = pid;
+      rec.index = static_cast<std::uint32_t>(i);
       rec.facet = gid_[k];
       rec.local_facet = touch_[k].facet;
       rec.vertices = ids_[k];
@@ -107,7 +141,8 @@ void FacetContacts::compute(const InterfaceFacets &facets, const ParticleSpan &p
       FacetContactRecord &rec = kept_[m];
       const FacetTouch &t = touch_[order_[m - first_new]];
       WallForce out;
-      sphere_facet_force(mat, t, particles.v[i], particles.w[i], r, Vec3{}, dt, rec.ft, out);
+      sphere_facet_force(mat, t, particles.v[i], particles.w[i], r, facets.velocity_at(t.facet, t.cp.w), dt,
+                         rec.ft, out);
       force[i] += out.force;
       torque[i] += out.torque;
       rec.feature = t.cp.feature;

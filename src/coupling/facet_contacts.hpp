@@ -12,8 +12,8 @@
 // rebuilt (element deactivation) and, as for the particle Verlet list, before any particle or facet
 // node has moved more than half the skin since the last rebuild.
 //
-// Facets are held fixed in space between FE steps here (surface velocity 0 at the contact point);
-// the multiple-time-stepping choice of issue 4 will set it.
+// The surface velocity at a contact point is the facets' (InterfaceFacets::velocity_at): zero for
+// facets at rest, the last FE velocity while the coupling moves them between FE steps.
 #pragma once
 #include <cstdint>
 #include <vector>
@@ -46,6 +46,7 @@ struct FacetContactParams {
 // A kept contact of the last step.
 struct FacetContactRecord {
   std::int64_t particle;      // global particle id
+  std::uint32_t index;        // the particle's index in the span of that step
   std::int64_t facet;         // global facet id
   std::uint32_t local_facet;  // index in the InterfaceFacets of that step
   FacetFeature feature;       // where the contact point lies on the facet
@@ -62,14 +63,27 @@ class FacetContacts {
   explicit FacetContacts(FacetContactParams p);
 
   // At a neighbour rebuild: candidate facets of particles [0, n) from the grid (built with a
-  // margin >= largest radius + skin).
-  void rebuild(const FacetGrid &grid, const ParticleSpan &particles);
+  // margin >= largest radius + reach), kept when the particle could touch them before the next
+  // rebuild: the centre closer than r + reach to the triangle and not more than `reach` behind its
+  // plane. reach (m) bounds how far particle and facet may move towards each other in between
+  // (skin/2 each in the coupled cycle); reach = infinity keeps every candidate of the grid.
+  void rebuild(const FacetGrid &grid, const InterfaceFacets &facets, const ParticleSpan &particles,
+               double reach);
 
   // One step: adds the facet forces and torques on the particles into force[i], torque[i] (N, N m)
   // and appends the facets' reactions to `nodal` (Eq. 12). Particle i of the span must be the
   // particle i of the last rebuild.
   void compute(const InterfaceFacets &facets, const ParticleSpan &particles, double dt, Vec3 *force,
                Vec3 *torque, std::vector<NodalForce> &nodal);
+
+  // Contact histories carried from elsewhere (a rebuild, a migration, a restart) replace the kept
+  // contacts: (particle id, facet id, spring). A facet `facets` does not hold is dropped (its
+  // particle cannot touch it). The next compute() continues them.
+  struct Carried {
+    std::int64_t particle, facet;
+    Vec3 ft;
+  };
+  void set_histories(const InterfaceFacets &facets, const std::vector<Carried> &carried);
 
   const std::vector<FacetContactRecord> &contacts() const { return kept_; }  // sorted by (particle, facet)
   std::int64_t candidate_pairs() const { return static_cast<std::int64_t>(cand_facet_.size()); }

@@ -18,8 +18,9 @@ namespace fedem {
 class FeModel;
 
 struct NodalForce {
-  std::int64_t node;  // FE node id (FeMesh::node_id)
-  Vec3 force;         // N
+  std::int64_t node;   // FE node id (FeMesh::node_id)
+  std::uint32_t slot;  // the node's slot in the InterfaceFacets that produced it
+  Vec3 force;          // N
 };
 
 // Appends the four corner contributions of a force on facet f applied at barycentric point w.
@@ -32,7 +33,8 @@ inline void transfer_to_nodes(const InterfaceFacets &facets, std::size_t f, cons
     double s = centre_share;
     if (j == k) s += w[0];
     if (j == (k + 1) % 4) s += w[1];
-    out.push_back({facets.node_id(facets.corner(q, j)), s * force});
+    const std::uint32_t slot = facets.corner(q, j);
+    out.push_back({facets.node_id(slot), slot, s * force});
   }
 }
 

@@ -29,6 +29,10 @@ InterfaceFacets::InterfaceFacets(std::vector<std::int64_t> quad_ids,
       if (s >= nn)
         throw Error("InterfaceFacets: corner slot " + std::to_string(s) + " beyond the node table");
   update_centres();
+  by_id_.resize(quad_id_.size());
+  for (std::size_t q = 0; q < quad_id_.size(); ++q) by_id_[q] = static_cast<std::uint32_t>(q);
+  std::sort(by_id_.begin(), by_id_.end(),
+            [this](std::uint32_t a, std::uint32_t b) { return quad_id_[a] < quad_id_[b]; });
 }
 
 InterfaceFacets InterfaceFacets::from_fe_model(const FeModel &model) {
@@ -77,6 +81,28 @@ void InterfaceFacets::set_node_positions(const std::vector<Vec3> &x) {
   if (x.size() != x_.size()) throw Error("InterfaceFacets::set_node_positions: wrong number of nodes");
   x_ = x;
   update_centres();
+}
+
+void InterfaceFacets::set_node_velocities(const std::vector<Vec3> &v) {
+  if (!v.empty() && v.size() != x_.size())
+    throw Error("InterfaceFacets::set_node_velocities: wrong number of nodes");
+  v_ = v;
+}
+
+Vec3 InterfaceFacets::velocity_at(std::size_t f, const double w[3]) const {
+  if (v_.empty()) return Vec3{};
+  const auto &c = corners_[f / 4];
+  const Vec3 centre = 0.25 * (((v_[c[0]] + v_[c[1]]) + v_[c[2]]) + v_[c[3]]);
+  return (w[0] * v_[facet_corner_a(f)] + w[1] * v_[facet_corner_b(f)]) + w[2] * centre;
+}
+
+std::int64_t InterfaceFacets::find_facet(std::int64_t facet_id) const {
+  if (facet_id < 0) return -1;
+  const std::int64_t quad = facet_id / 4;
+  const auto it = std::lower_bound(by_id_.begin(), by_id_.end(), quad,
+                                   [this](std::uint32_t q, std::int64_t id) { return quad_id_[q] < id; });
+  if (it == by_id_.end() || quad_id_[*it] != quad) return -1;
+  return 4 * static_cast<std::int64_t>(*it) + facet_id % 4;
 }
 
 void InterfaceFacets::update_centres() {

@@ -55,6 +55,13 @@ class InterfaceFacets {
   void update_positions(const FeModel &model);
   // Sets node positions (3 per node slot, m) and recomputes the centre nodes.
   void set_node_positions(const std::vector<Vec3> &x);
+  // Node velocities per slot (m/s); empty (the default): the surface is at rest.
+  void set_node_velocities(const std::vector<Vec3> &v);
+  // Velocity of facet f's surface at barycentric point w (the centre node moves with the mean of
+  // its corners, Eq. 11).
+  Vec3 velocity_at(std::size_t f, const double w[3]) const;
+  // Local index of the facet with global id `facet_id`, or -1 if this table does not hold it.
+  std::int64_t find_facet(std::int64_t facet_id) const;
 
   std::size_t num_quads() const { return quad_id_.size(); }
   std::size_t num_facets() const { return 4 * quad_id_.size(); }
@@ -93,7 +100,8 @@ class InterfaceFacets {
   std::vector<Vec3> centre_;
   std::vector<std::int64_t> node_id_;
   std::vector<PetscInt> node_petsc_, node_fe_local_;
-  std::vector<Vec3> x_;
+  std::vector<Vec3> x_, v_;
+  std::vector<std::uint32_t> by_id_;  // quads in ascending quad id
 };
 
 }  // namespace fedem

@@ -11,7 +11,11 @@
 // contact j is dropped when another touching contact i has a smaller key and either
 //   (a) j's closest point lies on an edge or vertex that facet i also has, or
 //   (b) facets i and j share a vertex and their outward normals differ by less than the smoothing
-//       angle (default 30 deg): they are one smooth patch.
+//       angle (default 30 deg): they are one smooth patch; unless j's closest point lies on a sharp
+//       edge or corner (a touching facet with that feature meets j at more than the smoothing
+//       angle): then it is a contact of its own. A grain sitting in a geogrid aperture rests on the
+//       top edges of the four ribs around it; their top facets are coplanar and share the
+//       junction corners, but each rib's edge carries its own contact.
 // Why it gives one continuous contact:
 //   - On a flat or gently bent patch, rule (b) keeps only the point of the patch nearest to the
 //     centre: any other touching facet has a smooth neighbour nearer to the centre (the one across
@@ -162,12 +166,20 @@ inline void select_facet_contacts(const FacetTouch *touch, const FacetVertexIds 
     return gid[i] < gid[j];
   };
   for (int j = 0; j < n; ++j) {
+    // A point on a sharp edge or corner (another touching facet meets j there at an angle beyond
+    // the smoothing angle) is a genuine contact with that feature, not an echo of a nearer point of
+    // the same smooth patch: rule (b) does not apply to it, only rule (a).
+    bool sharp = false;
+    if (feature_dimension(touch[j].cp.feature) < 2)
+      for (int k = 0; k < n && !sharp; ++k)
+        sharp = k != j && dot(touch[k].facet_normal, touch[j].facet_normal) < cos_smooth &&
+                facet_has_feature(ids[k], ids[j], touch[j].cp.feature);
     keep[j] = 1;
     for (int i = 0; i < n && keep[j] != 0; ++i) {
       if (i == j || !precedes(i, j)) continue;
       const bool on_shared_feature = facet_has_feature(ids[i], ids[j], touch[j].cp.feature);
-      const bool smooth_neighbours =
-          share_vertex(ids[i], ids[j]) && dot(touch[i].facet_normal, touch[j].facet_normal) >= cos_smooth;
+      const bool smooth_neighbours = !sharp && share_vertex(ids[i], ids[j]) &&
+                                     dot(touch[i].facet_normal, touch[j].facet_normal) >= cos_smooth;
       if (on_shared_feature || smooth_neighbours) keep[j] = 0;
     }
   }

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <vector>
 
@@ -77,7 +78,7 @@ struct StepResult {
 inline StepResult press(FacetContacts &fc, const InterfaceFacets &facets, const FacetGrid &grid,
                         const OneParticle &p, double dt, bool rebuild = true) {
   StepResult r;
-  if (rebuild) fc.rebuild(grid, p.span());
+  if (rebuild) fc.rebuild(grid, facets, p.span(), std::numeric_limits<double>::infinity());
   fc.compute(facets, p.span(), dt, &r.force, &r.torque, r.nodal);
   r.contacts = fc.contacts();
   return r;

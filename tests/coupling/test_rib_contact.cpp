@@ -8,6 +8,7 @@
 #include <cstdio>
 
 #include "coupling_test_util.hpp"
+#include "fem/geogrid_mesh.hpp"
 
 using namespace fedem;
 using namespace fedem::test;
@@ -23,11 +24,11 @@ struct Rib {
   FeModel model;
   InterfaceFacets facets;
   FacetGrid grid;
-  explicit Rib(HexMesh m)
+  explicit Rib(HexMesh m, double margin = 2.1e-3)
       : mesh(PETSC_COMM_WORLD, m),
         model(mesh, {kRib}, hex8::Kinematics::small_strain),
         facets(InterfaceFacets::from_fe_model(model)) {
-    grid.build(facets, 2.1e-3, 2.5e-3);
+    grid.build(facets, margin, 2.5e-3);
   }
   std::int64_t node_at(Vec3 x) const {
     for (std::uint32_t s = 0; s < facets.num_nodes(); ++s)
@@ -212,4 +213,37 @@ TEST(RibContact, GentleConcaveKinkKeepsOneContactOfConstantSize) {
               path.size(), worst, not_one);
   EXPECT_EQ(not_one, 0);
   EXPECT_LT(worst, 1e-9);
+}
+
+// A grain seated in a geogrid aperture rests on the top edges of the four ribs around it: four
+// contacts, one per rib, the same overlap on each by symmetry, and their vertical sum carries it.
+// (The four ribs' top facets are coplanar and meet at the junction corners: the smooth-patch rule
+// must not merge the four edges into one contact.)
+TEST(RibContact, GrainInAnApertureRestsOnAllFourRibs) {
+  GeogridParams g;
+  g.length = 0.016;
+  g.width = 0.016;
+  g.transverse_ribs = 3;
+  g.longitudinal_ribs = 3;
+  g.rib_width = 3e-3;
+  g.rib_thickness = 4e-3;
+  g.center_x = 0.0;
+  g.center_y = 0.0;
+  for (int seg : {1, 2, 3}) {
+    g.segment_elements = seg;
+    Rib rib(build_geogrid(g, -2e-3, "geogrid0"), 4.5e-3);  // top face at z = 0
+    // Aperture centred at (4 mm, 4 mm), side 8 - 3 = 5 mm: the rib edges are 2.5 mm from the centre.
+    const double r = 4e-3, half = 2.5e-3;
+    const double z = std::sqrt((r - kDn) * (r - kDn) - half * half);  // overlap kDn on each edge midpoint
+    FacetContacts fc(interface_params());
+    OneParticle p;
+    p.radius = r;
+    p.x = {4e-3, 4e-3, z};
+    const StepResult res = press(fc, rib.facets, rib.grid, p, 1e-6);
+    EXPECT_EQ(res.contacts.size(), 4u) << seg << " bricks per segment";
+    const double kn4 = normal_stiffness(38e6, r, 38e6, r);
+    EXPECT_NEAR(res.force.z, 4 * kn4 * kDn * z / (r - kDn), 1e-6 * kn4 * kDn) << seg << " bricks per segment";
+    EXPECT_NEAR(res.force.x, 0.0, 1e-9 * kn4 * kDn);
+    EXPECT_NEAR(res.force.y, 0.0, 1e-9 * kn4 * kDn);
+  }
 }

@@ -1,0 +1,186 @@
+// A heap of particles on a geogrid strip clamped at its two ends (issue 4's example deck): the DEM
+// particles fall onto the FE geogrid, the coupling carries their weight through the interface
+// facets into the grid, and the clamps carry it to the ground. At equilibrium the vertical clamp
+// reaction equals the particles' weight plus the grid's own.
+#include <petscsys.h>
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "app/progress.hpp"
+#include "app/study.hpp"
+#include "app/summary.hpp"
+#include "coupling/coupled_tools.hpp"
+#include "coupling/coupling.hpp"
+#include "dem/dem_options.hpp"
+#include "dem/particle_io.hpp"
+#include "dem/particle_snapshot.hpp"
+#include "fem/fe_options.hpp"
+#include "fem/fe_output.hpp"
+#include "mpi/error.hpp"
+#include "mpi/options.hpp"
+#include "mpi/reduce.hpp"
+
+namespace fedem {
+
+namespace {
+
+struct HeapOptions {
+  double clamp_length = 0.0;  // m clamped at each x end of the grid; 0: the end faces only
+  bool grid_gravity = true;
+  long long hold_steps = 0;
+  std::string facet_motion = "velocity";
+  double smoothing_deg = 30;
+  Material iface = interface_material();
+};
+
+PetscErrorCode read_heap_options(MPI_Comm comm, HeapOptions &o) {
+  PetscFunctionBeginUser;
+  PetscOptionsBegin(comm, "", "Interface facets (-iface_) and the heap-on-geogrid study (-heap_)", "");
+  PetscCall(opt_real(PetscOptionsObject, "-iface_young", "Interface contact modulus E of Eq. 5 (Pa)",
+                     &o.iface.young));
+  PetscCall(opt_real(PetscOptionsObject, "-iface_kt_kn", "Interface KT/KN ratio (-)", &o.iface.kt_kn));
+  PetscCall(opt_real(PetscOptionsObject, "-iface_friction", "Interface friction coefficient (-)",
+                     &o.iface.friction));
+  PetscCall(opt_real(PetscOptionsObject, "-iface_smoothing_angle",
+                     "Facets sharing a vertex whose normals differ by less than this are one surface (deg)",
+                     &o.smoothing_deg));
+  PetscCall(
+      opt_choice(PetscOptionsObject, "-iface_facet_motion",
+                 "Facets between FE steps: move with the last FE velocity, or stay at the FE's new positions",
+                 {"velocity", "fixed"}, &o.facet_motion));
+  PetscCall(opt_int(PetscOptionsObject, "-iface_hold_steps",
+                    "DE steps during which the FE bodies are held rigid, then released (-)", &o.hold_steps));
+  PetscCall(opt_real(PetscOptionsObject, "-heap_clamp_length",
+                     "Length of grid clamped (all components fixed) at each x end (m); 0: the end faces",
+                     &o.clamp_length));
+  PetscCall(opt_bool(PetscOptionsObject, "-heap_grid_gravity", "Load the grid with its own weight",
+                     &o.grid_gravity));
+  PetscOptionsEnd();
+  PetscFunctionReturn(0);
+}
+
+}  // namespace
+
+void run_heap_study(const StudyContext &ctx) {
+  const DemOptions o = read_dem_options(ctx.comm);
+  const FeOptions fe = read_fe_options(ctx.comm);
+  HeapOptions h;
+  FEDEM_PETSC_ALL(read_heap_options(ctx.comm, h));
+  if (ctx.help) return;
+  check_leftover_options(ctx.comm);
+  OptionErrors e;
+  e.require(h.clamp_length >= 0, "-heap_clamp_length must be >= 0");
+  e.require(h.hold_steps >= 0, "-iface_hold_steps must be >= 0");
+  e.require(h.smoothing_deg >= 0 && h.smoothing_deg < 90, "-iface_smoothing_angle must be in [0, 90) deg");
+  e.require(h.iface.young > 0, "-iface_young must be > 0");
+  e.require(h.iface.kt_kn >= 0, "-iface_kt_kn must be >= 0");
+  e.require(h.iface.friction >= 0, "-iface_friction must be >= 0");
+  e.require(fe.grid_layers >= 1 || fe.formation, "the heap needs an FE body: -fe_grid_layers >= 1");
+  e.throw_if_any();
+  if (o.particles_file.empty())
+    throw Error("no particles: give -dem_particles_file FILE (text 'x y z r' per line)", true);
+
+  // 1. Particles and FE bodies.
+  RunSummary summary(ctx.comm, ctx.out_dir);
+  double t0 = MPI_Wtime();
+  DemSystem dem(ctx.comm, o.params, MaterialTable(o.materials), o.wall_materials, o.walls);
+  dem.set_particles(read_particles_text(ctx.comm, o.particles_file, o.particles_max));
+  const HexMesh serial = build_fe_mesh(fe);
+  FeMesh mesh(ctx.comm, serial);
+  FeModel model(mesh, group_materials(fe, serial), fe.kinematics);
+  clamp_x_ends(model, h.clamp_length);
+  const Vec3 g = o.params.gravity;
+  if (h.grid_gravity) model.add_body_force({g.x, g.y, g.z});
+  DynamicRelaxation dr(model, fe.dr);
+  CouplingParams cp;
+  cp.substeps = fe.substeps;
+  cp.motion = parse_facet_motion(h.facet_motion);
+  cp.interface = h.iface;
+  cp.smoothing_angle = h.smoothing_deg * 3.14159265358979323846 / 180.0;
+  Coupling coupling(dem, model, dr, cp);
+  summary.phase("setup", MPI_Wtime() - t0);
+  const DemCounts c0 = dem.counts();
+  if (!summary.rank())
+    std::printf(
+        "[heap] %lld particles, %lld FE bricks, %d rank(s); dt_DE = %.4e s, dt_FE = %d x dt_DE, FE mass "
+        "scale "
+        "%.4g, FE stable step %.4e s\n",
+        static_cast<long long>(c0.particles), static_cast<long long>(mesh.global_cells()), dem.slabs().size(),
+        dem.dt(), coupling.substeps(), model.mass_scale(), dr.dt_stable());
+
+  // 2. The run.
+  ParticleSnapshots snapshots(ctx.out_dir);
+  FeOutput fe_out(ctx.out_dir, "geogrid");
+  Progress progress(ctx.comm, "heap", o.steps, 5.0);
+  double output_seconds = 0;
+  PetscLogStage stage;
+  FEDEM_PETSC(PetscLogStageRegister("Coupled run", &stage));
+  FEDEM_PETSC(PetscLogStagePush(stage));
+  const double loop_start = MPI_Wtime();
+  for (std::int64_t k = 0; k < o.steps; ++k) {
+    coupling.hold(dem.step_count() < h.hold_steps);
+    dem.step();
+    coupling.after_dem_step();
+    if (o.output_every > 0 && dem.step_count() % o.output_every == 0 && dem.step_count() < o.steps) {
+      const double s = MPI_Wtime();
+      snapshots.write(dem);
+      if (fe.output) fe_out.write(model, dem.time(), dem.step_count());
+      output_seconds += MPI_Wtime() - s;
+    }
+    progress.update(dem.step_count(), dem.time(), [&] { return dem.unbalanced_force_ratio(); });
+  }
+  const double loop_seconds = MPI_Wtime() - loop_start - output_seconds;
+  FEDEM_PETSC(PetscLogStagePop());
+  const double unbalanced = dem.unbalanced_force_ratio();
+  progress.finish(dem.step_count(), dem.time(), unbalanced);
+
+  // 3. Measurements and output.
+  const double reaction = support_reaction(model, 2);
+  const double weight = particle_weight(dem);
+  const double grid_weight = h.grid_gravity ? -g.z * model.total_physical_mass() : 0.0;
+  const Vec3 iface = coupling.last_interval_force();
+  t0 = MPI_Wtime();
+  snapshots.write(dem);
+  if (fe.output) fe_out.write(model, dem.time(), dem.step_count());
+  if (!o.export_file.empty()) export_particles_text(dem, o.export_file);
+  output_seconds += MPI_Wtime() - t0;
+
+  const DemCounts c = dem.counts();
+  summary.phase("stepping", loop_seconds);
+  summary.phase("output", output_seconds);
+  for (const PhaseTimer *t : dem.timers()) summary.phase(t->name(), t->seconds(), true);
+  for (const PhaseTimer *t : coupling.timers()) summary.phase(t->name(), t->seconds(), true);
+  summary.set("study", "heap");
+  summary.set("dt", dem.dt());
+  summary.set("fe_dt", coupling.fe_dt());
+  summary.set("fe_substeps", static_cast<std::int64_t>(coupling.substeps()));
+  summary.set("fe_steps", coupling.fe_steps());
+  summary.set("fe_mass_scale", model.mass_scale());
+  summary.set("steps", static_cast<std::int64_t>(o.steps));
+  summary.set("simulated_time", dem.time());
+  summary.set("particles", c.particles);
+  summary.set("contacts", c.contacts);
+  summary.set("wall_contacts", c.wall_contacts);
+  summary.set("facet_contacts", coupling.contact_count());
+  summary.set("facets_held", coupling.held_facets_total());
+  summary.set("fe_cells", static_cast<std::int64_t>(mesh.global_cells()));
+  summary.set("unbalanced_force_ratio", unbalanced);
+  summary.set("kinetic_energy", dem.kinetic_energy());
+  summary.set("clamp_reaction_N", reaction);
+  summary.set("particle_weight_N", weight);
+  summary.set("grid_weight_N", grid_weight);
+  summary.set("interface_force_N", -iface.z);
+  summary.set("clamp_reaction_over_weight", reaction / (weight + grid_weight));
+  summary.set("neighbor_rebuilds", dem.rebuild_count());
+  summary.write();
+  if (!summary.rank())
+    std::printf(
+        "[heap] done: clamps carry %.6g N; particles weigh %.6g N, the grid %.6g N (ratio %.6f); interface "
+        "%.6g N; unbalanced force %.3e; %s/summary.json\n",
+        reaction, weight, grid_weight, reaction / (weight + grid_weight), -iface.z, unbalanced,
+        ctx.out_dir.c_str());
+}
+
+}  // namespace fedem

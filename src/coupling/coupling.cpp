@@ -1,0 +1,306 @@
+#include "coupling/coupling.hpp"
+
+#include <mpi.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "mpi/error.hpp"
+#include "mpi/reduce.hpp"
+
+namespace fedem {
+
+namespace {
+
+FacetContactParams contact_params(const DemSystem &dem, const CouplingParams &p) {
+  FacetContactParams c;
+  for (int m = 0; m < dem.materials().count(); ++m)
+    c.material.push_back(mix(dem.materials()[m], p.interface));
+  c.smoothing_angle = p.smoothing_angle;
+  return c;
+}
+
+Vec3 global_exact(MPI_Comm comm, const ExactSum s[3]) {
+  std::int64_t local[6], g[6];
+  for (int d = 0; d < 3; ++d) local[2 * d] = s[d].hi, local[2 * d + 1] = s[d].lo;
+  MPI_Allreduce(local, g, 6, MPI_INT64_T, MPI_SUM, comm);
+  ExactSum t[3];
+  for (int d = 0; d < 3; ++d) t[d].hi = g[2 * d], t[d].lo = g[2 * d + 1];
+  return {t[0].value(), t[1].value(), t[2].value()};
+}
+
+void add_exact(ExactSum s[3], Vec3 f) {
+  s[0].add(f.x);
+  s[1].add(f.y);
+  s[2].add(f.z);
+}
+
+}  // namespace
+
+FacetMotion parse_facet_motion(const std::string &s) {
+  if (s == "velocity") return FacetMotion::velocity;
+  if (s == "fixed") return FacetMotion::fixed;
+  throw Error("unknown facet motion '" + s + "' (velocity or fixed)", true);
+}
+
+Coupling::Coupling(DemSystem &dem, FeModel &model, DynamicRelaxation &dr, const CouplingParams &p)
+    : dem_(dem), model_(model), dr_(dr), p_(p), exchange_(model), contacts_(contact_params(dem, p)) {
+  if (p_.substeps < 1)
+    throw Error("-fe_substeps must be >= 1 (DE steps per FE step); it is " + std::to_string(p_.substeps),
+                true);
+  fe_dt_ = p_.substeps * dem.dt();
+  try {
+    dr_.setup(fe_dt_);
+  } catch (const Error &e) {
+    throw Error("multiple time stepping: the FE step n x dt_DE = " + std::to_string(p_.substeps) + " x " +
+                    std::to_string(dem.dt()) + " s cannot be stable (" + e.what() +
+                    "); lower -fe_substeps or use -fe_mass_scaling auto",
+                e.collective());
+  }
+  margin_ = dem.max_radius() + dem.skin();
+  FEDEM_PETSC(VecDuplicate(model.external_force(), &p_base_));
+  FEDEM_PETSC(VecCopy(model.external_force(), p_base_));
+  x_global_ = model.create_global_vec();
+  x_local_ = model.create_local_vec();
+  owned_positions(root_start_);
+  root_vel_.assign(root_start_.size(), Vec3{});
+  root_dist_ = root_start_;
+  root_sum_.assign(3 * root_start_.size(), ExactSum{});
+  dem.set_external(this);
+}
+
+Coupling::~Coupling() {
+  dem_.set_external(nullptr);
+  VecDestroy(&p_base_);
+  VecDestroy(&x_global_);
+  VecDestroy(&x_local_);
+}
+
+void Coupling::owned_positions(std::vector<Vec3> &x) const {
+  const FeMesh &mesh = model_.mesh();
+  x.resize(exchange_.num_roots());
+  const PetscScalar *u;
+  FEDEM_PETSC(VecGetArrayRead(model_.displacement(), &u));
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    const PetscInt v = exchange_.root_vertex(k), d = mesh.owned_dof(v);
+    const double *X = mesh.reference_position(v);
+    x[k] = {X[0] + PetscRealPart(u[d]), X[1] + PetscRealPart(u[d + 1]), X[2] + PetscRealPart(u[d + 2])};
+  }
+  FEDEM_PETSC(VecRestoreArrayRead(model_.displacement(), &u));
+}
+
+void Coupling::owned_velocities(std::vector<Vec3> &v) const {
+  const FeMesh &mesh = model_.mesh();
+  v.resize(exchange_.num_roots());
+  const PetscScalar *a;
+  FEDEM_PETSC(VecGetArrayRead(model_.velocity(), &a));
+  for (std::size_t k = 0; k < v.size(); ++k) {
+    const PetscInt d = mesh.owned_dof(exchange_.root_vertex(k));
+    v[k] = {PetscRealPart(a[d]), PetscRealPart(a[d + 1]), PetscRealPart(a[d + 2])};
+  }
+  FEDEM_PETSC(VecRestoreArrayRead(model_.velocity(), &a));
+}
+
+ParticleSpan Coupling::span(const DemSystem &dem) const {
+  const ParticleStore &ps = dem.particles();
+  ParticleSpan s;
+  s.n = ps.n_owned;
+  s.id = ps.gid.data();
+  s.x = ps.x.data();
+  s.v = ps.v.data();
+  s.w = ps.w.data();
+  s.radius = ps.r.data();
+  s.material = ps.mat.data();
+  return s;
+}
+
+void Coupling::flush_leaf_sums() {
+  if (!distributed_) return;  // the same on every rank: the first rebuild distributes everywhere
+  exchange_.reduce(leaf_sum_, root_sum_);
+  std::fill(leaf_sum_.begin(), leaf_sum_.end(), ExactSum{});
+}
+
+void Coupling::save_histories(std::vector<ExternalHistory> &out) const {
+  for (const FacetContactRecord &r : contacts_.contacts()) out.push_back({r.index, r.facet, r.ft});
+}
+
+void Coupling::rebuilt(const DemSystem &dem, const std::vector<ExternalHistory> &carried) {
+  PhaseScope s(t_exchange_);
+  // 1. This interval's sums so far go to the FE owners before the holder tables change (exact
+  //    sums: reducing early gives the same bits as reducing at the FE step).
+  flush_leaf_sums();
+  // 2. Distribution positions: the middle of the interval's straight path, so that every
+  //    position the facets take until the next FE step is within half of it.
+  const double half = p_.motion == FacetMotion::velocity ? 0.5 * fe_dt_ : 0.0;
+  for (std::size_t k = 0; k < root_start_.size(); ++k) root_dist_[k] = root_start_[k] + half * root_vel_[k];
+  const FeMesh &mesh = model_.mesh();
+  {
+    PetscScalar *g;
+    FEDEM_PETSC(VecGetArray(x_global_, &g));
+    for (std::size_t k = 0; k < root_dist_.size(); ++k) {
+      const PetscInt d = mesh.owned_dof(exchange_.root_vertex(k));
+      g[d] = root_dist_[k].x, g[d + 1] = root_dist_[k].y, g[d + 2] = root_dist_[k].z;
+    }
+    FEDEM_PETSC(VecRestoreArray(x_global_, &g));
+    FEDEM_PETSC(DMGlobalToLocalBegin(mesh.dm(), x_global_, INSERT_VALUES, x_local_));
+    FEDEM_PETSC(DMGlobalToLocalEnd(mesh.dm(), x_global_, INSERT_VALUES, x_local_));
+    const PetscScalar *l;
+    PetscInt n = 0;
+    FEDEM_PETSC(VecGetLocalSize(x_local_, &n));
+    FEDEM_PETSC(VecGetArrayRead(x_local_, &l));
+    x_local_copy_.assign(l, l + n);
+    FEDEM_PETSC(VecRestoreArrayRead(x_local_, &l));
+  }
+  exchange_.distribute(model_, x_local_copy_, dem.slabs().bounds(), margin_);
+  distributed_ = true;
+  InterfaceFacets &facets = exchange_.facets();
+  leaf_sum_.assign(3 * facets.num_nodes(), ExactSum{});
+  // 3. Candidates at the distribution positions (particles are at their rebuild positions now).
+  exchange_.broadcast(root_dist_, leaf_x_);
+  facets.set_node_positions(leaf_x_);
+  grid_.build(facets, margin_, margin_);
+  contacts_.rebuild(grid_, facets, span(dem), dem.skin());
+  // 4. The interval's path on the holders, and the carried contact springs.
+  exchange_.broadcast(root_start_, leaf_start_);
+  exchange_.broadcast(root_vel_, leaf_vel_);
+  facets.set_node_velocities(p_.motion == FacetMotion::velocity ? leaf_vel_ : std::vector<Vec3>{});
+  std::vector<FacetContacts::Carried> c;
+  c.reserve(carried.size());
+  const ParticleStore &ps = dem.particles();
+  for (const ExternalHistory &h : carried) c.push_back({ps.gid[h.particle], h.key, h.ft});
+  contacts_.set_histories(facets, c);
+}
+
+void Coupling::add_forces(const DemSystem &dem, Vec3 *f, Vec3 *t) {
+  PhaseScope s(t_contact_);
+  InterfaceFacets &facets = exchange_.facets();
+  // Facet positions of this DE step on the interval's path (computed from the start, not
+  // accumulated: the same bits on every holder and no drift).
+  const double tau = p_.motion == FacetMotion::velocity ? j_ * dem.dt() : 0.0;
+  leaf_x_.resize(leaf_start_.size());
+  for (std::size_t k = 0; k < leaf_start_.size(); ++k) leaf_x_[k] = leaf_start_[k] + tau * leaf_vel_[k];
+  facets.set_node_positions(leaf_x_);
+  nodal_.clear();
+  contacts_.compute(facets, span(dem), dem.dt(), f, t, nodal_);
+  for (int d = 0; d < 3; ++d) step_particles_[d] = step_nodes_[d] = ExactSum{};
+  for (const FacetContactRecord &r : contacts_.contacts()) add_exact(step_particles_, r.force);
+  for (const NodalForce &n : nodal_) {
+    if (!(exact_sum_accepts(n.force.x) && exact_sum_accepts(n.force.y) && exact_sum_accepts(n.force.z)))
+      throw Error("interface force " + std::to_string(norm(n.force)) + " N at FE node " +
+                  std::to_string(n.node) +
+                  ": not finite or beyond 4e12 N (the DE step is too large for the contact stiffness)");
+    ExactSum *a = &leaf_sum_[3 * static_cast<std::size_t>(n.slot)];
+    add_exact(a, n.force);
+    add_exact(step_nodes_, n.force);
+  }
+}
+
+void Coupling::normal_forces(std::vector<double> &fn) const {
+  for (const FacetContactRecord &r : contacts_.contacts()) fn.push_back(std::fabs(r.fn));
+}
+
+void Coupling::after_dem_step() {
+  if (++j_ < p_.substeps) return;
+  j_ = 0;
+  fe_step();
+}
+
+void Coupling::apply_interface_force() {
+  const FeMesh &mesh = model_.mesh();
+  const double inv_n = 1.0 / p_.substeps;
+  FEDEM_PETSC(VecCopy(p_base_, model_.external_force()));
+  PetscScalar *a;
+  FEDEM_PETSC(VecGetArray(model_.external_force(), &a));
+  for (std::size_t k = 0; k < exchange_.num_roots(); ++k) {
+    const PetscInt d = mesh.owned_dof(exchange_.root_vertex(k));
+    for (int c = 0; c < 3; ++c) a[d + c] += root_sum_[3 * k + c].value() * inv_n;
+  }
+  FEDEM_PETSC(VecRestoreArray(model_.external_force(), &a));
+}
+
+void Coupling::fe_step() {
+  {
+    PhaseScope s(t_exchange_);
+    flush_leaf_sums();
+  }
+  // The interval's total, for reports (exact).
+  ExactSum total[3];
+  for (std::size_t k = 0; k < exchange_.num_roots(); ++k)
+    for (int c = 0; c < 3; ++c) total[c].add(root_sum_[3 * k + c]);
+  last_interval_force_ = (1.0 / p_.substeps) * global_exact(model_.comm(), total);
+  if (held_) {
+    std::fill(root_sum_.begin(), root_sum_.end(), ExactSum{});
+    std::fill(root_vel_.begin(), root_vel_.end(), Vec3{});
+  } else {
+    PhaseScope s(t_fe_);
+    apply_interface_force();
+    std::fill(root_sum_.begin(), root_sum_.end(), ExactSum{});
+    std::vector<Vec3> &before = scratch_;
+    owned_positions(before);
+    dr_.step();
+    ++fe_steps_;
+    if (p_.motion == FacetMotion::velocity) {
+      root_start_ = before;
+      owned_velocities(root_vel_);
+    } else {
+      owned_positions(root_start_);
+    }
+  }
+  // Facet motion since the distribution: the interval's path from root_start_ to its end must stay
+  // within skin/2 of the distribution positions, or the candidates may miss a contact.
+  const double reach = p_.motion == FacetMotion::velocity ? fe_dt_ : 0.0;
+  double d_far = 0, d_step = 0;
+  for (std::size_t k = 0; k < root_start_.size(); ++k) {
+    const Vec3 end = root_start_[k] + reach * root_vel_[k];
+    d_far = std::max(d_far, norm(end - root_dist_[k]));
+    d_step = std::max(d_step, norm(reach * root_vel_[k]));
+  }
+  d_far = global_max(model_.comm(), d_far);
+  d_step = global_max(model_.comm(), d_step);
+  const double skin = dem_.skin();
+  if (d_step > skin)
+    throw Error("the FE surface moved " + std::to_string(d_step) +
+                    " m in one FE step, more than the Verlet skin (" + std::to_string(skin) +
+                    " m): lower -fe_substeps or raise -dem_skin",
+                true);
+  if (d_far > 0.5 * skin) dem_.force_rebuild();
+  PhaseScope s(t_exchange_);
+  exchange_.broadcast(root_start_, leaf_start_);
+  exchange_.broadcast(root_vel_, leaf_vel_);
+  exchange_.facets().set_node_velocities(p_.motion == FacetMotion::velocity ? leaf_vel_
+                                                                            : std::vector<Vec3>{});
+}
+
+std::vector<Coupling::NodeSums> Coupling::interval_sums() {
+  flush_leaf_sums();
+  std::vector<NodeSums> out(exchange_.num_roots());
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    out[k].node = model_.mesh().node_id(exchange_.root_vertex(k));
+    for (int c = 0; c < 3; ++c) out[k].f[c] = root_sum_[3 * k + c];
+  }
+  std::sort(out.begin(), out.end(), [](const NodeSums &a, const NodeSums &b) { return a.node < b.node; });
+  return out;
+}
+
+Vec3 Coupling::step_force_on_particles() const {
+  return global_exact(model_.comm(), step_particles_);
+}
+
+Vec3 Coupling::step_force_on_nodes() const {
+  return global_exact(model_.comm(), step_nodes_);
+}
+
+Vec3 Coupling::last_interval_force() const {
+  return last_interval_force_;
+}
+
+std::int64_t Coupling::contact_count() const {
+  return global_sum(model_.comm(), static_cast<std::int64_t>(contacts_.contacts().size()));
+}
+
+std::int64_t Coupling::held_facets_total() const {
+  return global_sum(model_.comm(), static_cast<std::int64_t>(exchange_.facets().num_facets()));
+}
+
+}  // namespace fedem

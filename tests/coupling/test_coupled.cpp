@@ -1,0 +1,313 @@
+// The coupled cycle across ranks (issue 4): particles in DEM slabs on a geogrid strip in METIS
+// parts, facets distributed to the slabs, reactions reduced into the FE owners, multiple time
+// stepping. Run at np = 1, 2 and 3; the parallel results are compared with a serial run of the
+// same problem made on rank 0 (MPI_COMM_SELF) inside the same test.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <vector>
+
+#include "coupling/coupled_tools.hpp"
+#include "coupling/coupling.hpp"
+#include "dem/particle_io.hpp"
+#include "fem/fe_mesh.hpp"
+#include "fem/geogrid_mesh.hpp"
+
+namespace fedem {
+namespace {
+
+// An 80 x 32 mm strip, 8 mm pitch (5 mm apertures), ribs 3 mm wide and 4 mm thick, two bricks per
+// segment, mid-plane at z = 20 mm (top at 22 mm); spans the DEM box in x and y.
+GeogridParams strip() {
+  GeogridParams g;
+  g.length = 0.08;
+  g.width = 0.032;
+  g.transverse_ribs = 11;
+  g.longitudinal_ribs = 5;
+  g.rib_width = 3e-3;
+  g.rib_thickness = 4e-3;
+  g.center_x = 0.0415;
+  g.center_y = 0.0175;
+  g.segment_elements = 2;
+  return g;
+}
+constexpr double kGridTop = 0.022;
+
+// Layers of particles (r 3.6-4.4 mm, larger than the apertures) over the strip, jittered so that
+// they pack instead of standing in columns; the lowest layer just touches the grid.
+std::vector<ParticleInit> heap_particles(int layers) {
+  std::vector<ParticleInit> p;
+  std::int64_t id = 0;
+  for (int k = 0; k < layers; ++k)
+    for (int j = 0; j < 3; ++j)
+      for (int i = 0; i < 8; ++i) {
+        ParticleInit q;
+        q.gid = id++;
+        q.r = 0.004 + 0.0004 * std::sin(1.3 * static_cast<double>(q.gid));
+        q.x = {0.0055 + 0.0102 * i + 0.0008 * std::sin(2.1 * q.gid),
+               0.0065 + 0.0107 * j + 0.0008 * std::cos(1.7 * q.gid), kGridTop + 0.0044 + 0.0095 * k};
+        if (k == 0) q.x.z = kGridTop + q.r - 1e-6;
+        p.push_back(q);
+      }
+  return p;
+}
+
+// A heap that starts near rest: a 4 mm grain seated in each of the strip's 40 apertures (on the
+// four rib edges, 10 nm overlap), and a second layer of 3.9 mm grains in the hollows between them,
+// over the junctions.
+std::vector<ParticleInit> seated_heap() {
+  std::vector<ParticleInit> p;
+  const double r = 0.004, half = 0.0025, seat = std::sqrt((r - 1e-8) * (r - 1e-8) - half * half);
+  for (int j = 0; j < 4; ++j)
+    for (int i = 0; i < 10; ++i) {
+      ParticleInit q;
+      q.gid = static_cast<std::int64_t>(p.size());
+      q.r = r;
+      q.x = {0.0055 + 0.008 * i, 0.0055 + 0.008 * j, kGridTop + seat};
+      p.push_back(q);
+    }
+  for (int j = 0; j < 3; ++j)
+    for (int i = 0; i < 9; ++i) {
+      ParticleInit q;
+      q.gid = static_cast<std::int64_t>(p.size());
+      q.r = 0.0039;
+      q.x = {0.0095 + 0.008 * i, 0.0095 + 0.008 * j, kGridTop + seat + 0.0056};
+      p.push_back(q);
+    }
+  return p;
+}
+
+struct Coupled {
+  std::unique_ptr<FeMesh> mesh;
+  std::unique_ptr<FeModel> model;
+  std::unique_ptr<DynamicRelaxation> dr;
+  std::unique_ptr<DemSystem> dem;
+  std::unique_ptr<Coupling> coupling;
+
+  // layers > 0: heap_particles(layers); 0: seated_heap().
+  Coupled(MPI_Comm comm, int layers, int substeps, FacetMotion motion = FacetMotion::velocity) {
+    DemParams p;
+    p.dt = 8e-6;
+    p.domain = {{0, 0, 0}, {0.083, 0.035, 0.2}};
+    Material soil;  // Table 1 sand: E = 38 MPa, friction 0.68, rolling resistance
+    Material wall;
+    wall.friction = 0;  // frictionless walls carry no vertical load
+    std::vector<Wall> walls = {{"x0", {0, 0, 0}, {1, 0, 0}, {}, 0},
+                               {"x1", {0.083, 0, 0}, {-1, 0, 0}, {}, 0},
+                               {"y0", {0, 0, 0}, {0, 1, 0}, {}, 0},
+                               {"y1", {0, 0.035, 0}, {0, -1, 0}, {}, 0}};
+    dem = std::make_unique<DemSystem>(comm, p, MaterialTable({soil}), std::vector<Material>{wall}, walls);
+    int rank = 0;
+    MPI_Comm_rank(comm, &rank);
+    dem->set_particles(rank == 0 ? (layers > 0 ? heap_particles(layers) : seated_heap())
+                                 : std::vector<ParticleInit>{});
+    const HexMesh hm = build_geogrid(strip(), kGridTop - 0.002, "geogrid0");
+    mesh = std::make_unique<FeMesh>(comm, hm);
+    model = std::make_unique<FeModel>(*mesh, std::vector<hex8::Material>{{1.4e9, 0.3, 910}},
+                                      hex8::Kinematics::small_strain);
+    clamp_x_ends(*model, 1.5e-3);
+    model->add_body_force({0, 0, -9.81});
+    DrParams d;
+    d.mass_scaling = MassScaling::automatic;
+    d.damping_mode = DampingMode::fixed;  // Underwood's adaptive estimate follows the grains' rattle
+    d.damping = 300;                      // 1/s: about critical for the strip's first mode
+    dr = std::make_unique<DynamicRelaxation>(*model, d);
+    CouplingParams cp;
+    cp.substeps = substeps;
+    cp.motion = motion;
+    coupling = std::make_unique<Coupling>(*dem, *model, *dr, cp);
+  }
+  void step() {
+    dem->step();
+    coupling->after_dem_step();
+  }
+};
+
+int rank_of(MPI_Comm c) {
+  int r = 0;
+  MPI_Comm_rank(c, &r);
+  return r;
+}
+
+// Particles and nodal sums of a run, gathered on rank 0.
+struct Result {
+  std::vector<ParticleRow> particles;
+  std::vector<std::int64_t> nodes;
+  std::vector<double> sums;  // 3 per node
+};
+
+Result gather(Coupled &c) {
+  Result r;
+  r.particles = gather_particles(*c.dem);
+  const auto sums = c.coupling->interval_sums();
+  std::vector<std::int64_t> ids;
+  std::vector<double> f;
+  for (const auto &s : sums) {
+    ids.push_back(s.node);
+    for (int d = 0; d < 3; ++d) f.push_back(s.f[d].value());
+  }
+  int n = static_cast<int>(ids.size()), size = 1;
+  MPI_Comm comm = c.dem->comm();
+  MPI_Comm_size(comm, &size);
+  std::vector<int> counts(size), disp(size), counts3(size), disp3(size);
+  MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm);
+  int total = 0;
+  for (int k = 0; k < size; ++k) {
+    disp[k] = total, total += counts[k];
+    counts3[k] = 3 * counts[k], disp3[k] = 3 * disp[k];
+  }
+  std::vector<std::int64_t> all_ids(total);
+  std::vector<double> all_f(3 * static_cast<std::size_t>(total));
+  MPI_Gatherv(ids.data(), n, MPI_INT64_T, all_ids.data(), counts.data(), disp.data(), MPI_INT64_T, 0, comm);
+  MPI_Gatherv(f.data(), 3 * n, MPI_DOUBLE, all_f.data(), counts3.data(), disp3.data(), MPI_DOUBLE, 0, comm);
+  // By node id.
+  std::vector<std::size_t> order(all_ids.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return all_ids[a] < all_ids[b]; });
+  for (std::size_t k : order) {
+    r.nodes.push_back(all_ids[k]);
+    for (int d = 0; d < 3; ++d) r.sums.push_back(all_f[3 * k + d]);
+  }
+  return r;
+}
+
+// Bitwise comparison of two gathered results (rank 0).
+void expect_identical(const Result &a, const Result &b) {
+  ASSERT_EQ(a.particles.size(), b.particles.size());
+  for (std::size_t i = 0; i < a.particles.size(); ++i) {
+    const ParticleRow &p = a.particles[i], &q = b.particles[i];
+    ASSERT_EQ(p.id, q.id);
+    EXPECT_EQ(p.x, q.x) << "particle " << p.id;
+    EXPECT_EQ(p.y, q.y) << "particle " << p.id;
+    EXPECT_EQ(p.z, q.z) << "particle " << p.id;
+    EXPECT_EQ(p.vz, q.vz) << "particle " << p.id;
+  }
+  ASSERT_EQ(a.nodes, b.nodes);
+  ASSERT_EQ(a.sums.size(), b.sums.size());
+  for (std::size_t k = 0; k < a.sums.size(); ++k)
+    EXPECT_EQ(a.sums[k], b.sums[k]) << "node " << a.nodes[k / 3];
+}
+
+TEST(Coupled, FacetsAreHeldNearEverySlabAndNowhereElse) {
+  Coupled c(MPI_COMM_WORLD, 2, 10);
+  c.step();  // the first step distributes the facets
+  const InterfaceFacets &f = c.coupling->exchange().facets();
+  const SlabDecomposition &s = c.dem->slabs();
+  const double margin = c.dem->max_radius() + c.dem->skin();
+  Vec3 lo, hi;
+  f.bounds(lo, hi);
+  int size = 1;
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  if (size > 1) {
+    // Every held facet is within the margin of this slab, and the slab's neighbourhood is covered.
+    if (s.rank() > 0) {
+      EXPECT_GE(hi.x, s.lo() - margin);
+    }
+    if (s.rank() + 1 < size) {
+      EXPECT_LE(lo.x, s.hi() + margin);
+    }
+    for (std::size_t q = 0; q < f.num_quads(); ++q) {
+      double qlo = 1e300, qhi = -1e300;
+      for (int k = 0; k < 4; ++k) {
+        qlo = std::min(qlo, f.node_position(f.corner(q, k)).x);
+        qhi = std::max(qhi, f.node_position(f.corner(q, k)).x);
+      }
+      if (s.rank() > 0) {
+        EXPECT_GE(qhi, s.lo() - margin - 1e-12);
+      }
+      if (s.rank() + 1 < size) {
+        EXPECT_LE(qlo, s.hi() + margin + 1e-12);
+      }
+    }
+  }
+  // The union of the held facets is the whole surface (a quad near a slab face is held twice).
+  const std::int64_t held = c.coupling->held_facets_total();
+  std::int64_t surface = static_cast<std::int64_t>(c.model->surface_faces().size());
+  MPI_Allreduce(MPI_IN_PLACE, &surface, 1, MPI_INT64_T, MPI_SUM, MPI_COMM_WORLD);
+  EXPECT_GE(held, 4 * surface);
+  if (size == 1) {
+    EXPECT_EQ(held, 4 * surface);
+  }
+}
+
+TEST(Coupled, ActionEqualsReactionAtEveryStep) {
+  Coupled c(MPI_COMM_WORLD, 3, 5);
+  double largest = 0;
+  for (int k = 0; k < 600; ++k) {
+    c.step();
+    const Vec3 fp = c.coupling->step_force_on_particles(), fnode = c.coupling->step_force_on_nodes();
+    const double scale = std::max(norm(fp), 1e-300);
+    largest = std::max(largest, norm(fp));
+    // Round-off of the Eq. 12 split (1e-16 relative) plus the exact sums' resolution (2^-60 N
+    // per contribution).
+    ASSERT_LE(norm(fp + fnode), 1e-13 * scale + 1e-16)
+        << "step " << k << ": particles " << fp.z << " N, nodes " << fnode.z;
+  }
+  EXPECT_GT(largest, 0.0);  // the particles did load the grid
+  EXPECT_GT(c.coupling->fe_steps(), 100);
+}
+
+TEST(Coupled, SameFacetForcesWhicheverRankOwnsTheParticles) {
+  // Held grid: the FE does not move, so this isolates the facet distribution, the particle-facet
+  // contacts of particles near slab faces and the reduction into the FE owners. 1,500 steps (214 FE
+  // intervals and 2 steps): the sums of an unfinished interval are compared too.
+  auto run = [](MPI_Comm comm) {
+    Coupled c(comm, 3, 7);
+    c.coupling->hold(true);
+    for (int k = 0; k < 1500; ++k) c.step();
+    return gather(c);
+  };
+  const Result par = run(MPI_COMM_WORLD);
+  if (rank_of(MPI_COMM_WORLD) == 0) {
+    const Result ser = run(MPI_COMM_SELF);
+    double total = 0;
+    for (std::size_t k = 2; k < ser.sums.size(); k += 3) total += ser.sums[k];
+    EXPECT_LT(total, 0.0);  // the interval's facet reactions push the grid down
+    expect_identical(par, ser);
+  }
+}
+
+TEST(Coupled, HeapOnClampedStripIsCarriedByTheClamps) {
+  // The seated heap settles on the strip held rigid for 4,000 steps, then the strip is released
+  // and sags for 20,000 steps until grains and grid are at rest (an FE step every 5 DE steps, fictitious FE
+  // masses, mass-proportional damping 300/s). At equilibrium the facets carry the grains' weight and the
+  // clamps carry it plus the grid's own.
+  auto run = [](MPI_Comm comm, double &reaction, double &weight, double &grid, double &iface) {
+    Coupled c(comm, 0, 5);
+    for (int k = 0; k < 24000; ++k) {
+      c.coupling->hold(k < 4000);
+      c.step();
+    }
+    EXPECT_GT(c.coupling->fe_steps(), 3000);
+    reaction = support_reaction(*c.model, 2);
+    weight = particle_weight(*c.dem);
+    grid = 9.81 * c.model->total_physical_mass();
+    iface = c.coupling->step_force_on_particles().z;
+    EXPECT_LT(c.dem->kinetic_energy(), 1e-12);  // J: at rest
+    return gather(c);
+  };
+  double reaction = 0, weight = 0, grid = 0, iface = 0;
+  const Result par = run(MPI_COMM_WORLD, reaction, weight, grid, iface);
+  if (rank_of(MPI_COMM_WORLD) == 0)
+    std::printf(
+        "[heap] clamps %.9g N, grains %.9g N, grid %.9g N: clamps / (grains + grid) = %.7f, facets / grains "
+        "= %.7f\n",
+        reaction, weight, grid, reaction / (weight + grid), iface / weight);
+  EXPECT_NEAR(reaction / (weight + grid), 1.0, 1e-4);
+  EXPECT_NEAR(iface / weight, 1.0, 1e-4);
+  if (rank_of(MPI_COMM_WORLD) == 0) {
+    double r1 = 0, w1 = 0, g1 = 0, i1 = 0;
+    const Result ser = run(MPI_COMM_SELF, r1, w1, g1, i1);
+    EXPECT_EQ(w1, weight);
+    std::printf("[heap] np 1 vs this np: clamp reaction differs by %.3e N\n", r1 - reaction);
+    // Grains and grid take slightly different paths to rest at another np while the FE assembly
+    // sums shared nodes in partition order (round-off, amplified by the grains' contacts); the
+    // equilibrium they reach is the same to the equilibrium tolerance.
+    EXPECT_NEAR(r1, reaction, 2e-4 * (weight + grid)) << "np 1 vs this np";
+  }
+}
+
+}  // namespace
+}  // namespace fedem
