@@ -132,8 +132,12 @@ void Coupling::rebuilt(const DemSystem &dem, const std::vector<ExternalHistory> 
   flush_leaf_sums();
   // 2. Distribution positions: the middle of the interval's straight path, so that every
   //    position the facets take until the next FE step is within half of it.
+  //    (A restart keeps the positions of the run's last distribution: they decide when the next
+  //    rebuild comes.)
   const double half = p_.motion == FacetMotion::velocity ? 0.5 * fe_dt_ : 0.0;
-  for (std::size_t k = 0; k < root_start_.size(); ++k) root_dist_[k] = root_start_[k] + half * root_vel_[k];
+  if (!keep_distribution_)
+    for (std::size_t k = 0; k < root_start_.size(); ++k) root_dist_[k] = root_start_[k] + half * root_vel_[k];
+  keep_distribution_ = false;
   const FeMesh &mesh = model_.mesh();
   {
     PetscScalar *g;
@@ -156,11 +160,14 @@ void Coupling::rebuilt(const DemSystem &dem, const std::vector<ExternalHistory> 
   distributed_ = true;
   InterfaceFacets &facets = exchange_.facets();
   leaf_sum_.assign(3 * facets.num_nodes(), ExactSum{});
-  // 3. Candidates at the distribution positions (particles are at their rebuild positions now).
+  // 3. Candidates at the distribution positions, for the particles at their rebuild positions
+  //    (where they are now, except in a restart's reconstruction of the lists).
   exchange_.broadcast(root_dist_, leaf_x_);
   facets.set_node_positions(leaf_x_);
   grid_.build(facets, margin_, margin_);
-  contacts_.rebuild(grid_, facets, span(dem), dem.skin());
+  ParticleSpan at_build = span(dem);
+  at_build.x = dem.particles().x_build.data();
+  contacts_.rebuild(grid_, facets, at_build, dem.skin());
   // 4. The interval's path on the holders, and the carried contact springs.
   exchange_.broadcast(root_start_, leaf_start_);
   exchange_.broadcast(root_vel_, leaf_vel_);
@@ -281,6 +288,64 @@ std::vector<Coupling::NodeSums> Coupling::interval_sums() {
   }
   std::sort(out.begin(), out.end(), [](const NodeSums &a, const NodeSums &b) { return a.node < b.node; });
   return out;
+}
+
+Coupling::State Coupling::state() {
+  State s;
+  s.fe_steps = fe_steps_;
+  s.steps_in_interval = j_;
+  s.held = held_;
+  s.last_interval_force = last_interval_force_;
+  flush_leaf_sums();
+  const std::size_t n = exchange_.num_roots();
+  std::vector<std::size_t> order(n);
+  for (std::size_t k = 0; k < n; ++k) order[k] = k;
+  const FeMesh &mesh = model_.mesh();
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return mesh.node_id(exchange_.root_vertex(a)) < mesh.node_id(exchange_.root_vertex(b));
+  });
+  for (std::size_t k : order) {
+    s.node.push_back(mesh.node_id(exchange_.root_vertex(k)));
+    s.start.push_back(root_start_[k]);
+    s.velocity.push_back(root_vel_[k]);
+    s.distributed.push_back(root_dist_[k]);
+    for (int c = 0; c < 3; ++c) s.sums.push_back(root_sum_[3 * k + c]);
+  }
+  return s;
+}
+
+void Coupling::restore(const State &s) {
+  std::string bad;
+  const std::size_t n = s.node.size();
+  if (s.start.size() != n || s.velocity.size() != n || s.distributed.size() != n || s.sums.size() != 3 * n)
+    bad = "coupling state: inconsistent table sizes";
+  if (s.steps_in_interval < 0 || s.steps_in_interval >= p_.substeps)
+    bad = "coupling state: step " + std::to_string(s.steps_in_interval) + " of an interval of " +
+          std::to_string(p_.substeps) + " DE steps (was -fe_substeps changed?)";
+  const FeMesh &mesh = model_.mesh();
+  for (std::size_t k = 0; k < exchange_.num_roots() && bad.empty(); ++k) {
+    const std::int64_t id = mesh.node_id(exchange_.root_vertex(k));
+    const auto it = std::lower_bound(s.node.begin(), s.node.end(), id);
+    if (it == s.node.end() || *it != id) {
+      bad = "coupling state: no entry for FE node " + std::to_string(id) + " (a different mesh?)";
+      break;
+    }
+    const std::size_t m = static_cast<std::size_t>(it - s.node.begin());
+    root_start_[k] = s.start[m];
+    root_vel_[k] = s.velocity[m];
+    root_dist_[k] = s.distributed[m];
+    for (int c = 0; c < 3; ++c) root_sum_[3 * k + c] = s.sums[3 * m + c];
+  }
+  check_collective(model_.comm(), bad);
+  fe_steps_ = s.fe_steps;
+  j_ = s.steps_in_interval;
+  held_ = s.held;
+  last_interval_force_ = s.last_interval_force;
+  // The holders' tables are rebuilt by the DEM's next rebuild (a restart's reconstruction of the
+  // neighbour lists) at the restored distribution positions.
+  distributed_ = false;
+  leaf_sum_.clear();
+  keep_distribution_ = true;
 }
 
 Vec3 Coupling::step_force_on_particles() const {

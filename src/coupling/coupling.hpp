@@ -100,6 +100,28 @@ class Coupling : public ExternalInteraction {
   };
   std::vector<NodeSums> interval_sums();
 
+  // Everything of the cycle a restart needs besides the DEM and FE states (the facet contact
+  // springs travel with the particles in the DEM's records): where in the multiple-time-stepping
+  // interval the run is, the hold flag, and per FE node (ascending node id) the interval's path
+  // (start, velocity), the positions the facets were distributed at (they decide when the DEM
+  // rebuilds, so a restart must keep them) and the reaction sums gathered so far.
+  struct State {
+    std::int64_t fe_steps = 0;
+    int steps_in_interval = 0;
+    bool held = false;
+    Vec3 last_interval_force;
+    std::vector<std::int64_t> node;
+    std::vector<Vec3> start, velocity, distributed;
+    std::vector<ExactSum> sums;  // 3 per node
+  };
+  // Collective: this rank's owned nodes.
+  State state();
+  // Collective: `s` holds (at least) every node this rank owns, in ascending node id (for example
+  // all nodes, read by every rank: the FE mesh is small next to the particles). The DEM's next
+  // rebuild (a restart's reconstruction of its lists) redistributes the facets at the restored
+  // distribution positions.
+  void restore(const State &s);
+
   const FacetExchange &exchange() const { return exchange_; }
   const FacetContacts &contacts() const { return contacts_; }
   const std::vector<PhaseTimer *> &timers() const { return timers_; }
@@ -128,7 +150,7 @@ class Coupling : public ExternalInteraction {
   FacetContacts contacts_;
   Vec p_base_ = nullptr, x_global_ = nullptr, x_local_ = nullptr;
   std::vector<double> x_local_copy_;
-  bool held_ = false, distributed_ = false;
+  bool held_ = false, distributed_ = false, keep_distribution_ = false;
   int j_ = 0;  // DE steps since the last FE step
   std::int64_t fe_steps_ = 0;
 
