@@ -10,6 +10,7 @@
 
 #include "coupling/coupled_tools.hpp"
 #include "coupling/coupling.hpp"
+#include "coupling_test_util.hpp"
 #include "dem/particle_io.hpp"
 #include "fem/fe_mesh.hpp"
 #include "fem/geogrid_mesh.hpp"
@@ -85,8 +86,10 @@ struct Coupled {
   std::unique_ptr<DemSystem> dem;
   std::unique_ptr<Coupling> coupling;
 
-  // layers > 0: heap_particles(layers); 0: seated_heap().
-  Coupled(MPI_Comm comm, int layers, int substeps, FacetMotion motion = FacetMotion::velocity) {
+  // layers > 0: heap_particles(layers); 0: seated_heap(); or the given particles. The FE body is
+  // the geogrid strip, or `body` if given.
+  Coupled(MPI_Comm comm, int layers, int substeps, FacetMotion motion = FacetMotion::velocity,
+          const std::vector<ParticleInit> *given = nullptr, const HexMesh *body = nullptr) {
     DemParams p;
     p.dt = 8e-6;
     p.domain = {{0, 0, 0}, {0.083, 0.035, 0.2}};
@@ -100,9 +103,11 @@ struct Coupled {
     dem = std::make_unique<DemSystem>(comm, p, MaterialTable({soil}), std::vector<Material>{wall}, walls);
     int rank = 0;
     MPI_Comm_rank(comm, &rank);
-    dem->set_particles(rank == 0 ? (layers > 0 ? heap_particles(layers) : seated_heap())
-                                 : std::vector<ParticleInit>{});
-    const HexMesh hm = build_geogrid(strip(), kGridTop - 0.002, "geogrid0");
+    if (rank != 0)
+      dem->set_particles({});
+    else
+      dem->set_particles(given ? *given : (layers > 0 ? heap_particles(layers) : seated_heap()));
+    const HexMesh hm = body ? *body : build_geogrid(strip(), kGridTop - 0.002, "geogrid0");
     mesh = std::make_unique<FeMesh>(comm, hm);
     model = std::make_unique<FeModel>(*mesh, std::vector<hex8::Material>{{1.4e9, 0.3, 910}},
                                       hex8::Kinematics::small_strain);
@@ -229,6 +234,46 @@ TEST(Coupled, FacetsAreHeldNearEverySlabAndNowhereElse) {
   EXPECT_GE(held, 4 * surface);
   if (size == 1) {
     EXPECT_EQ(held, 4 * surface);
+  }
+}
+
+TEST(Coupled, GrainsRestingOnAPlateLoadItWithTheirWeightAtAnyNp) {
+  // 24 separate grains, each at the overlap where the interface spring carries its weight, on a
+  // held plate of 10 x 4 distorted bricks (top at z = kGridTop): grains sit anywhere relative to
+  // facet edges and centre nodes, several near the slab faces at np = 2, 3. After 7 DE steps
+  // (no FE step) the reaction sums on the FE owners total 7 weights, and match the serial run
+  // node by node, bitwise.
+  HexMesh plate = test::brick_plate(10, 4, 0.083, 0.035, 0.004, 0.3);
+  for (std::size_t k = 2; k < plate.coords.size(); k += 3) plate.coords[k] += kGridTop;
+  std::vector<ParticleInit> grains;
+  const PairMaterial pm = mix(Material{}, interface_material());
+  for (int j = 0; j < 3; ++j)
+    for (int i = 0; i < 8; ++i) {
+      ParticleInit q;
+      q.gid = 100 + 8 * j + i;
+      q.r = 0.0030 + 0.0003 * std::sin(1.1 * q.gid);
+      const double weight = 9.81 * sphere_mass(q.r, Material{}.density);
+      const double dn = weight / normal_stiffness(pm.young_a, q.r, pm.young_b, q.r);
+      q.x = {0.005 + 0.0103 * i + 0.0011 * std::sin(3.3 * q.gid), 0.006 + 0.0112 * j, kGridTop + q.r - dn};
+      grains.push_back(q);
+    }
+  auto run = [&](MPI_Comm comm, double &weight) {
+    Coupled c(comm, 0, 1000, FacetMotion::velocity, &grains, &plate);
+    c.coupling->hold(true);
+    for (int k = 0; k < 7; ++k) c.step();
+    weight = particle_weight(*c.dem);
+    EXPECT_EQ(c.coupling->contact_count(), 24);
+    return gather(c);
+  };
+  double weight = 0;
+  const Result par = run(MPI_COMM_WORLD, weight);
+  if (rank_of(MPI_COMM_WORLD) == 0) {
+    double total = 0;
+    for (std::size_t k = 2; k < par.sums.size(); k += 3) total += par.sums[k];
+    EXPECT_NEAR(-total / 7, weight, 1e-10 * weight);
+    double w1 = 0;
+    const Result ser = run(MPI_COMM_SELF, w1);
+    expect_identical(par, ser);
   }
 }
 
