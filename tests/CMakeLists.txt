@@ -46,6 +46,7 @@ endfunction()
 add_subdirectory(dem)
 add_subdirectory(fem)
 add_subdirectory(coupling)
+add_subdirectory(checkpoint)
 
 add_test(NAME dem_bed_rank_invariance
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/rank_invariance.sh $<TARGET_FILE:fedem> ${FEDEM_MPIEXEC}

@@ -1,10 +1,11 @@
-// The plain DEM study: read a packing, run -dem_steps steps, write snapshots, the export file and
-// summary.json.
+// The plain DEM study: read a packing (or resume a checkpoint), run to step -dem_steps, write
+// snapshots, checkpoints, the export file and summary.json.
 #include <malloc.h>
 #include <petscsys.h>
 
 #include <cstdio>
 
+#include "app/checkpointing.hpp"
 #include "app/progress.hpp"
 #include "app/study.hpp"
 #include "app/summary.hpp"
@@ -18,26 +19,42 @@ namespace fedem {
 
 void run_dem_study(const StudyContext &ctx) {
   const DemOptions o = read_dem_options(ctx.comm);
+  const CheckpointOptions co = read_checkpoint_options(ctx.comm);
   if (ctx.help) return;
   check_leftover_options(ctx.comm);
-  if (o.particles_file.empty())
+  if (o.particles_file.empty() && co.restart.empty())
     throw Error("no particles: give -dem_particles_file FILE (text 'x y z r' per line)", true);
 
   RunSummary summary(ctx.comm, ctx.out_dir);
   const std::size_t rss_before = current_rss_bytes();
   double t0 = MPI_Wtime();
-  auto particles = read_particles_text(ctx.comm, o.particles_file, o.particles_max);
+  Checkpointing checkpoints(ctx.comm, co, ctx.out_dir, o.steps);
   DemSystem dem(ctx.comm, o.params, MaterialTable(o.materials), o.wall_materials, o.walls);
-  dem.set_particles(particles);
-  particles.clear();
-  particles.shrink_to_fit();
+  if (checkpoints.restarting()) {
+    const double r0 = MPI_Wtime();
+    read_dem_checkpoint(checkpoints.restart_file(), dem);
+    const double read_seconds = MPI_Wtime() - r0;
+    summary.phase("restart_read", read_seconds);
+    if (!summary.rank())
+      std::printf("[checkpoint] resuming %s at step %lld (t = %.6e s), read and restored in %.3f s\n",
+                  checkpoints.restart_file().path().c_str(), static_cast<long long>(dem.step_count()),
+                  dem.time(), read_seconds);
+    checkpoints.close_restart_file();
+  } else {
+    auto particles = read_particles_text(ctx.comm, o.particles_file, o.particles_max);
+    dem.set_particles(particles);
+    particles.clear();
+    particles.shrink_to_fit();
+  }
   malloc_trim(0);  // give the reading's transient buffers back to the system
   summary.phase("setup", MPI_Wtime() - t0);
+  const std::int64_t first_step = dem.step_count();
   const DemCounts c0 = dem.counts();
   if (!summary.rank())
     std::printf("[dem] %lld particles, %lld neighbour pairs, dt = %.6e s (%s), skin = %.3e m, %d rank(s)\n",
                 static_cast<long long>(c0.particles), static_cast<long long>(c0.list_pairs), dem.dt(),
                 o.params.dt > 0 ? "fixed" : "P-wave", dem.skin(), dem.slabs().size());
+  std::fflush(stdout);  // the stepping starts: a pipe (mpirun, a batch log) shows it now
 
   ParticleSnapshots snapshots(ctx.out_dir);
   Progress progress(ctx.comm, "dem", o.steps, 5.0);
@@ -47,7 +64,8 @@ void run_dem_study(const StudyContext &ctx) {
   FEDEM_PETSC(PetscLogStagePush(stage));
   MPI_Barrier(ctx.comm);
   const double loop_start = MPI_Wtime();
-  for (std::int64_t k = 0; k < o.steps; ++k) {
+  const CheckpointSections dem_section = [&](CheckpointWriter &w) { return write_dem_checkpoint(w, dem); };
+  while (dem.step_count() < o.steps) {
     dem.step();
     if (o.output_every > 0 && dem.step_count() % o.output_every == 0 && dem.step_count() < o.steps) {
       const double s = MPI_Wtime();
@@ -55,9 +73,10 @@ void run_dem_study(const StudyContext &ctx) {
       output_seconds += MPI_Wtime() - s;
     }
     progress.update(dem.step_count(), dem.time(), [&] { return dem.unbalanced_force_ratio(); });
+    checkpoints.after_step(dem.step_count(), dem.time(), dem_section);
   }
   MPI_Barrier(ctx.comm);
-  const double loop_seconds = MPI_Wtime() - loop_start - output_seconds;
+  const double loop_seconds = MPI_Wtime() - loop_start - output_seconds - checkpoints.seconds();
   const std::size_t rss_stepping = current_rss_bytes();
   FEDEM_PETSC(PetscLogStagePop());
   const double unbalanced = dem.unbalanced_force_ratio();
@@ -69,13 +88,16 @@ void run_dem_study(const StudyContext &ctx) {
   output_seconds += MPI_Wtime() - t0;
 
   const DemCounts c = dem.counts();
-  const double psps = o.steps > 0 ? static_cast<double>(c.particles) * o.steps / loop_seconds : 0.0;
+  const std::int64_t steps_run = o.steps - first_step;
+  const double psps = steps_run > 0 ? static_cast<double>(c.particles) * steps_run / loop_seconds : 0.0;
   summary.phase("stepping", loop_seconds);
   summary.phase("output", output_seconds);
+  checkpoints.summarize(summary);
   for (const PhaseTimer *t : dem.timers()) summary.phase(t->name(), t->seconds(), true);
   summary.set("study", "dem");
   summary.set("dt", dem.dt());
   summary.set("steps", static_cast<std::int64_t>(o.steps));
+  summary.set("steps_run", steps_run);
   summary.set("simulated_time", dem.time());
   summary.set("particles", c.particles);
   summary.set("contacts", c.contacts);
@@ -96,7 +118,7 @@ void run_dem_study(const StudyContext &ctx) {
   if (!summary.rank())
     std::printf(
         "[dem] done: %.3e particle-steps/s over %lld steps, %.2f contacts per particle; %s/summary.json\n",
-        psps, static_cast<long long>(o.steps), c.particles ? 2.0 * c.contacts / c.particles : 0.0,
+        psps, static_cast<long long>(steps_run), c.particles ? 2.0 * c.contacts / c.particles : 0.0,
         ctx.out_dir.c_str());
 }
 

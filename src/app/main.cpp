@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "app/checkpointing.hpp"
 #include "app/study.hpp"
 #include "mpi/error.hpp"
 
@@ -21,6 +22,7 @@ int main(int argc, char **argv) {
   MPI_Init(&argc, &argv);
   int rank = 0;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  fedem::set_command_line(argc, argv);  // as typed: a run stopped by a signal prints how to resume it
   // The first argument, if it is not an option, is the options file.
   std::string file;
   std::vector<char *> args(argv, argv + argc);

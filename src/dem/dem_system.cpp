@@ -6,6 +6,7 @@
 #include <limits>
 #include <sstream>
 
+#include "io/checkpoint_sort.hpp"
 #include "mpi/error.hpp"
 #include "mpi/reduce.hpp"
 
@@ -13,16 +14,6 @@ namespace fedem {
 
 namespace {
 
-double bits_of(std::int64_t v) {
-  double d;
-  std::memcpy(&d, &v, sizeof d);
-  return d;
-}
-std::int64_t int_of(double d) {
-  std::int64_t v;
-  std::memcpy(&v, &d, sizeof v);
-  return v;
-}
 void put(std::vector<double> &out, Vec3 a) {
   out.push_back(a.x);
   out.push_back(a.y);
@@ -38,6 +29,21 @@ std::string vec_str(Vec3 a) {
   s.precision(6);
   s << "(" << a.x << ", " << a.y << ", " << a.z << ")";
   return s.str();
+}
+
+// What is wrong with a particle given to set_particles or restore_state ("" if nothing).
+std::string particle_problem(std::int64_t gid, int mat, double r, Vec3 x, int nmat, const Box &d,
+                             double margin) {
+  if (!(r > 0) || !std::isfinite(r))
+    return "particle " + std::to_string(gid) + " has radius " + std::to_string(r) + " (must be > 0)";
+  if (mat < 0 || mat >= nmat)
+    return "particle " + std::to_string(gid) + " has material " + std::to_string(mat) + " but only " +
+           std::to_string(nmat) + " are defined (-dem_material_count)";
+  if (!(x.x >= d.lo.x - margin && x.x <= d.hi.x + margin && x.y >= d.lo.y - margin &&
+        x.y <= d.hi.y + margin && x.z >= d.lo.z - margin && x.z <= d.hi.z + margin))
+    return "particle " + std::to_string(gid) + " at " + vec_str(x) + " is outside the box " + vec_str(d.lo) +
+           " - " + vec_str(d.hi) + " (-dem_box)";
+  return "";
 }
 
 // -dem_rolling 0: the rolling kernel runs with beta_r = 0 (no moment), keeping the loop branch-free.
@@ -101,7 +107,7 @@ void DemSystem::set_mass(std::size_t i) {
 
 void DemSystem::pack_particle(std::size_t i, std::vector<double> &out, bool with_ref,
                               bool with_wall_records) const {
-  out.push_back(bits_of(ps_.gid[i]));
+  out.push_back(bits_as_double(ps_.gid[i]));
   out.push_back(ps_.mat[i]);
   out.push_back(ps_.r[i]);
   put(out, ps_.x[i]);
@@ -117,7 +123,7 @@ void DemSystem::pack_particle(std::size_t i, std::vector<double> &out, bool with
   std::size_t n = 0;
   for (std::size_t k = records_.offset[row]; k < records_.offset[row + 1]; ++k) {
     if (!with_wall_records && records_.partner[k] < 0) continue;
-    out.push_back(bits_of(records_.partner[k]));
+    out.push_back(bits_as_double(records_.partner[k]));
     put(out, records_.hist[k].ft);
     put(out, records_.hist[k].roll);
     ++n;
@@ -128,7 +134,7 @@ void DemSystem::pack_particle(std::size_t i, std::vector<double> &out, bool with
 void DemSystem::append_particle(const double *&in, bool with_ref) {
   const std::size_t i = ps_.size();
   ps_.resize(i + 1);
-  ps_.gid[i] = int_of(*in++);
+  ps_.gid[i] = bits_as_int64(*in++);
   ps_.mat[i] = static_cast<int>(*in++);
   ps_.r[i] = *in++;
   ps_.x[i] = get3(in);
@@ -144,7 +150,7 @@ void DemSystem::append_particle(const double *&in, bool with_ref) {
   set_mass(i);
   const auto n = static_cast<std::size_t>(*in++);
   for (std::size_t k = 0; k < n; ++k) {
-    const std::int64_t partner = int_of(*in++);
+    const std::int64_t partner = bits_as_int64(*in++);
     ContactHistory h;
     h.ft = get3(in);
     h.roll = get3(in);
@@ -163,6 +169,16 @@ double DemSystem::pwave_dt() const {
   return p_.dt_safety * global_min(comm_, local);
 }
 
+void DemSystem::set_grid() {
+  const Box &d = p_.domain;
+  ghost_width_ = 2.0 * rmax_ + skin_;
+  cell_ = ghost_width_;
+  nx_ = std::max(1, static_cast<int>(std::ceil((d.hi.x - d.lo.x) / cell_)));
+  ny_ = std::max(1, static_cast<int>(std::ceil((d.hi.y - d.lo.y) / cell_)));
+  nz_ = std::max(1, static_cast<int>(std::ceil((d.hi.z - d.lo.z) / cell_)));
+  slabs_ = std::make_unique<SlabDecomposition>(comm_, d.lo.x, d.hi.x, ghost_width_);
+}
+
 void DemSystem::set_particles(const std::vector<ParticleInit> &mine) {
   // Validate and gather the global facts the grid and the decomposition need.
   std::string bad;
@@ -170,15 +186,7 @@ void DemSystem::set_particles(const std::vector<ParticleInit> &mine) {
   const Box &d = p_.domain;
   for (const auto &q : mine) {
     if (!bad.empty()) break;
-    if (!(q.r > 0) || !std::isfinite(q.r))
-      bad = "particle " + std::to_string(q.gid) + " has radius " + std::to_string(q.r) + " (must be > 0)";
-    else if (q.mat < 0 || q.mat >= mats_.count())
-      bad = "particle " + std::to_string(q.gid) + " has material " + std::to_string(q.mat) + " but only " +
-            std::to_string(mats_.count()) + " are defined (-dem_material_count)";
-    else if (!(q.x.x >= d.lo.x && q.x.x <= d.hi.x && q.x.y >= d.lo.y && q.x.y <= d.hi.y && q.x.z >= d.lo.z &&
-               q.x.z <= d.hi.z))
-      bad = "particle " + std::to_string(q.gid) + " at " + vec_str(q.x) + " is outside the box " +
-            vec_str(d.lo) + " - " + vec_str(d.hi) + " (-dem_box)";
+    bad = particle_problem(q.gid, q.mat, q.r, q.x, mats_.count(), d, 0.0);
     rmax = std::max(rmax, q.r);
     rsum += q.r;
   }
@@ -189,12 +197,7 @@ void DemSystem::set_particles(const std::vector<ParticleInit> &mine) {
   double rsum_g = 0;
   MPI_Allreduce(&rsum, &rsum_g, 1, MPI_DOUBLE, MPI_SUM, comm_);
   skin_ = p_.skin > 0 ? p_.skin : 0.2 * rsum_g / n_total;
-  ghost_width_ = 2.0 * rmax_ + skin_;
-  cell_ = ghost_width_;
-  nx_ = std::max(1, static_cast<int>(std::ceil((d.hi.x - d.lo.x) / cell_)));
-  ny_ = std::max(1, static_cast<int>(std::ceil((d.hi.y - d.lo.y) / cell_)));
-  nz_ = std::max(1, static_cast<int>(std::ceil((d.hi.z - d.lo.z) / cell_)));
-  slabs_ = std::make_unique<SlabDecomposition>(comm_, d.lo.x, d.hi.x, ghost_width_);
+  set_grid();
 
   // Initial slabs: balanced by particle count.
   const int nbins = std::max(64, 8 * nx_);
@@ -204,44 +207,43 @@ void DemSystem::set_particles(const std::vector<ParticleInit> &mine) {
     hist[std::min(nbins - 1, std::max(0, static_cast<int>((q.x.x - d.lo.x) / bw)))] += 1;
   slabs_->balance(hist);
 
-  // Send every particle to its owner (once, all-to-all of the initial data only).
-  std::vector<std::vector<double>> out(nranks_);
-  for (const auto &q : mine) {
-    auto &o = out[slabs_->owner(q.x.x)];
-    o.push_back(bits_of(q.gid));
-    o.push_back(q.mat);
-    o.push_back(q.r);
-    put(o, q.x);
-    put(o, q.v);
-    put(o, q.w);
+  // Send every particle to its owner (once, all-to-all of the initial data only), 12 values each.
+  constexpr int per = 12;
+  std::vector<int> dest(mine.size()), counts(nranks_, 0), at(nranks_, 0);
+  for (std::size_t k = 0; k < mine.size(); ++k) counts[dest[k] = slabs_->owner(mine[k].x.x)] += per;
+  for (int r = 1; r < nranks_; ++r) at[r] = at[r - 1] + counts[r - 1];
+  std::vector<double> send(mine.size() * per);
+  for (std::size_t k = 0; k < mine.size(); ++k) {
+    const ParticleInit &q = mine[k];
+    double *o = &send[at[dest[k]]];
+    at[dest[k]] += per;
+    const double row[per] = {bits_as_double(q.gid),
+                             static_cast<double>(q.mat),
+                             q.r,
+                             q.x.x,
+                             q.x.y,
+                             q.x.z,
+                             q.v.x,
+                             q.v.y,
+                             q.v.z,
+                             q.w.x,
+                             q.w.y,
+                             q.w.z};
+    std::copy(row, row + per, o);
   }
-  std::vector<int> scount(nranks_), rcount(nranks_), sdisp(nranks_), rdisp(nranks_);
-  for (int k = 0; k < nranks_; ++k) scount[k] = static_cast<int>(out[k].size());
-  MPI_Alltoall(scount.data(), 1, MPI_INT, rcount.data(), 1, MPI_INT, comm_);
-  std::vector<double> sbuf, rbuf;
-  for (int k = 0; k < nranks_; ++k) {
-    sdisp[k] = static_cast<int>(sbuf.size());
-    sbuf.insert(sbuf.end(), out[k].begin(), out[k].end());
-  }
-  int rtotal = 0;
-  for (int k = 0; k < nranks_; ++k) {
-    rdisp[k] = rtotal;
-    rtotal += rcount[k];
-  }
-  rbuf.resize(rtotal);
-  MPI_Alltoallv(sbuf.data(), scount.data(), sdisp.data(), MPI_DOUBLE, rbuf.data(), rcount.data(),
-                rdisp.data(), MPI_DOUBLE, comm_);
+  const std::vector<double> rbuf = exchange_all(comm_, send, counts);
+  send = std::vector<double>();
+  const int rtotal = static_cast<int>(rbuf.size());
   ps_.resize(0);
   records_.clear();
   record_row_.clear();
-  constexpr int per = 12;
   // Room for the owned particles and a ghost layer of about a tenth: no growth slack later.
   ps_.reserve(static_cast<std::size_t>(rtotal / per) * 11 / 10 + 64);
   for (int k = 0; k < rtotal; k += per) {
     const std::size_t i = ps_.size();
     ps_.resize(i + 1);
     const double *in = &rbuf[k];
-    ps_.gid[i] = int_of(in[0]);
+    ps_.gid[i] = bits_as_int64(in[0]);
     ps_.mat[i] = static_cast<int>(in[1]);
     ps_.r[i] = in[2];
     in += 3;
@@ -264,9 +266,169 @@ void DemSystem::set_particles(const std::vector<ParticleInit> &mine) {
   rebuild();
 }
 
-void DemSystem::build_records() {
+void DemState::clear() {
+  id.clear();
+  mat.clear();
+  r.clear();
+  for (auto *a : {&x, &v, &w, &x_ref, &x_build}) a->clear();
+  records.clear();
+}
+
+double *DemState::pack(std::size_t k, double *o) const {
+  *o++ = bits_as_double(id[k]);
+  *o++ = mat[k];
+  *o++ = r[k];
+  for (const Vec3 &a : {x[k], v[k], w[k], x_ref[k], x_build[k]}) {
+    *o++ = a.x;
+    *o++ = a.y;
+    *o++ = a.z;
+  }
+  const std::size_t first = records.offset[k], last = records.offset[k + 1];
+  *o++ = static_cast<double>(last - first);
+  for (std::size_t q = first; q < last; ++q) {
+    const ContactHistory &h = records.hist[q];
+    const double rec[kPackedRecord] = {
+        bits_as_double(records.partner[q]), h.ft.x, h.ft.y, h.ft.z, h.roll.x, h.roll.y, h.roll.z};
+    o = std::copy(rec, rec + kPackedRecord, o);
+  }
+  return o;
+}
+
+const double *DemState::unpack(const double *in) {
+  id.push_back(bits_as_int64(*in++));
+  mat.push_back(static_cast<int>(*in++));
+  r.push_back(*in++);
+  for (auto *col : {&x, &v, &w, &x_ref, &x_build}) col->push_back(get3(in));
+  const auto n = static_cast<std::size_t>(*in++);
+  for (std::size_t q = 0; q < n; ++q) {
+    const std::int64_t partner = bits_as_int64(*in++);
+    ContactHistory h;
+    h.ft = get3(in);
+    h.roll = get3(in);
+    records.add(partner, h);
+  }
+  records.close_particle();
+  return in;
+}
+
+void DemSystem::export_state(DemState &s) const {
+  s.step = step_;
+  s.time = time_;
+  s.dt = dt_;
+  s.skin = skin_;
+  s.max_radius = rmax_;
+  s.rebuilds = rebuilds_;
+  s.last_rebuild_step = last_rebuild_step_;
+  s.need_rebuild = need_rebuild_;
+  s.max_imbalance = max_imbalance_;
+  s.slab_bounds = slabs_->bounds();
+  const std::size_t n = ps_.n_owned;
+  s.id.assign(ps_.gid.begin(), ps_.gid.begin() + n);
+  s.mat.assign(ps_.mat.begin(), ps_.mat.begin() + n);
+  s.r.assign(ps_.r.begin(), ps_.r.begin() + n);
+  s.x.assign(ps_.x.begin(), ps_.x.begin() + n);
+  s.v.assign(ps_.v.begin(), ps_.v.begin() + n);
+  s.w.assign(ps_.w.begin(), ps_.w.begin() + n);
+  s.x_ref.assign(ps_.x_ref.begin(), ps_.x_ref.begin() + n);
+  s.x_build.assign(ps_.x_build.begin(), ps_.x_build.begin() + n);
+  // The records a rebuild now would carry: the pairs' histories live in the list between rebuilds.
+  std::vector<ExternalHistory> ext;
+  collect_records(s.records, ext);
+}
+
+void DemSystem::restore_state(const DemState &mine) {
+  const Box &d = p_.domain;
+  std::string bad;
+  for (std::size_t k = 0; k < mine.size() && bad.empty(); ++k)
+    bad = particle_problem(mine.id[k], mine.mat[k], mine.r[k], mine.x_build[k], mats_.count(), d,
+                           p_.domain_margin);
+  check_collective(comm_, bad);
+  if (global_sum(comm_, static_cast<std::int64_t>(mine.size())) == 0)
+    throw Error("no particles to restore", true);
+  step_ = mine.step;
+  time_ = mine.time;
+  dt_ = p_.dt > 0 ? p_.dt : mine.dt;
+  skin_ = mine.skin;
+  rmax_ = mine.max_radius;
+  rebuilds_ = mine.rebuilds;
+  last_rebuild_step_ = mine.last_rebuild_step;
+  max_imbalance_ = mine.max_imbalance;
+  set_grid();
+  if (mine.slab_bounds.size() == static_cast<std::size_t>(nranks_) + 1) {
+    slabs_->set_bounds(mine.slab_bounds);
+  } else {  // another rank count: slabs balanced by particle count, as set_particles does
+    const int nbins = std::max(64, 8 * nx_);
+    std::vector<std::int64_t> hist(nbins, 0);
+    const double bw = (d.hi.x - d.lo.x) / nbins;
+    for (const Vec3 &xb : mine.x_build)
+      hist[std::min(nbins - 1, std::max(0, static_cast<int>((xb.x - d.lo.x) / bw)))] += 1;
+    slabs_->balance(hist);
+  }
+
+  // Every particle to the owner of its position at the last rebuild, where the interrupted run
+  // had it until its next rebuild, with all its records (DemState::pack writes the layout
+  // append_particle reads). Those that stay here skip the exchange buffers (at np = 1, all).
+  std::vector<int> dest(mine.size()), counts(nranks_, 0), at(nranks_, 0);
+  std::size_t staying = 0;
+  for (std::size_t k = 0; k < mine.size(); ++k) {
+    dest[k] = slabs_->owner(mine.x_build[k].x);
+    if (dest[k] == rank_)
+      ++staying;
+    else
+      counts[dest[k]] += static_cast<int>(mine.packed_size(k));
+  }
+  for (int r = 1; r < nranks_; ++r) at[r] = at[r - 1] + counts[r - 1];
+  std::vector<double> send(static_cast<std::size_t>(at[nranks_ - 1] + counts[nranks_ - 1]));
+  for (std::size_t k = 0; k < mine.size(); ++k) {
+    if (dest[k] == rank_) continue;
+    mine.pack(k, &send[at[dest[k]]]);
+    at[dest[k]] += static_cast<int>(mine.packed_size(k));
+  }
+  const std::vector<double> rbuf = exchange_all(comm_, send, counts);
+  send = std::vector<double>();
+  ps_.resize(0);
+  records_.clear();
+  record_row_.clear();
+  constexpr std::size_t head = DemState::kPackedHead, per_record = DemState::kPackedRecord;
+  std::size_t received = staying;  // room for them and a ghost layer of about a tenth, as set_particles
+  for (std::size_t p = 0; p < rbuf.size();
+       p += head + per_record * static_cast<std::size_t>(rbuf[p + head - 1]))
+    ++received;
+  ps_.reserve(received * 11 / 10 + 64);
+  std::vector<double> one;
+  for (std::size_t k = 0; k < mine.size(); ++k) {
+    if (dest[k] != rank_) continue;
+    one.resize(mine.packed_size(k));
+    mine.pack(k, one.data());
+    const double *in = one.data();
+    append_particle(in, true);
+  }
+  for (const double *in = rbuf.data(), *end = in + rbuf.size(); in < end;) append_particle(in, true);
+  ps_.n_owned = ps_.size();
+
+  pairs_.clear();
+  wl_i_.clear();
+  wl_w_.clear();
+  wl_ft_.clear();
+  order_.clear();
+  {
+    PhaseScope s(t_ghost_);
+    exchange_ghosts(true);
+  }
+  {
+    PhaseScope s(t_neigh_);
+    sort_and_build_lists(true);
+  }
+  need_rebuild_ = mine.need_rebuild;
+  ghosts_current_ = true;  // the ghosts were sent with their current positions and velocities
+  restoring_ = true;
+  hand_histories_to_external();
+  restoring_ = false;
+}
+
+void DemSystem::collect_records(ContactRecords &out, std::vector<ExternalHistory> &ext) const {
   const std::size_t n_owned = ps_.n_owned;
-  std::vector<std::size_t> &cnt = records_.offset;
+  std::vector<std::size_t> &cnt = out.offset;
   cnt.assign(n_owned + 1, 0);
   const std::size_t npairs = pairs_.size();
   // A pair's history goes with its lower-id particle A: A's owner computes every pair of A, and
@@ -275,36 +437,40 @@ void DemSystem::build_records() {
     if (pairs_.a[k] < n_owned && pairs_.has_history(k)) ++cnt[pairs_.a[k] + 1];
   for (std::size_t m = 0; m < wl_i_.size(); ++m)
     if (wl_ft_[m].x != 0 || wl_ft_[m].y != 0 || wl_ft_[m].z != 0) ++cnt[wl_i_[m] + 1];
-  ext_hist_.clear();
-  if (external_ != nullptr) external_->save_histories(ext_hist_);
-  for (const ExternalHistory &e : ext_hist_) {
+  ext.clear();
+  if (external_ != nullptr) external_->save_histories(ext);
+  for (const ExternalHistory &e : ext) {
     if (e.particle >= n_owned || e.key < 0)
       throw Error("external contact history for particle " + std::to_string(e.particle) + " key " +
                   std::to_string(e.key) + " (internal error)");
     ++cnt[e.particle + 1];
   }
   for (std::size_t i = 0; i < n_owned; ++i) cnt[i + 1] += cnt[i];
-  records_.partner.resize(cnt[n_owned]);
-  records_.hist.resize(cnt[n_owned]);
+  out.partner.resize(cnt[n_owned]);
+  out.hist.resize(cnt[n_owned]);
   std::vector<std::size_t> fill(cnt.begin(), cnt.end() - 1);
   for (std::size_t k = 0; k < npairs; ++k) {
     const std::uint32_t a = pairs_.a[k];
     if (a >= n_owned || !pairs_.has_history(k)) continue;
-    records_.partner[fill[a]] = ps_.gid[pairs_.b[k]];
-    records_.hist[fill[a]++] = pairs_.history(k);
+    out.partner[fill[a]] = ps_.gid[pairs_.b[k]];
+    out.hist[fill[a]++] = pairs_.history(k);
   }
   for (std::size_t m = 0; m < wl_i_.size(); ++m) {
     if (!(wl_ft_[m].x != 0 || wl_ft_[m].y != 0 || wl_ft_[m].z != 0)) continue;
     const std::uint32_t i = wl_i_[m];
-    records_.partner[fill[i]] = wall_partner_id(static_cast<int>(wl_w_[m]));
-    records_.hist[fill[i]++] = ContactHistory{wl_ft_[m], Vec3{}};
+    out.partner[fill[i]] = wall_partner_id(static_cast<int>(wl_w_[m]));
+    out.hist[fill[i]++] = ContactHistory{wl_ft_[m], Vec3{}};
   }
-  for (const ExternalHistory &e : ext_hist_) {
-    records_.partner[fill[e.particle]] = external_partner_id(e.key);
-    records_.hist[fill[e.particle]++] = ContactHistory{e.ft, Vec3{}};
+  for (const ExternalHistory &e : ext) {
+    out.partner[fill[e.particle]] = external_partner_id(e.key);
+    out.hist[fill[e.particle]++] = ContactHistory{e.ft, Vec3{}};
   }
-  record_row_.resize(n_owned);
-  for (std::size_t i = 0; i < n_owned; ++i) record_row_[i] = i;
+}
+
+void DemSystem::build_records() {
+  collect_records(records_, ext_hist_);
+  record_row_.resize(ps_.n_owned);
+  for (std::size_t i = 0; i < ps_.n_owned; ++i) record_row_[i] = i;
 }
 
 void DemSystem::check_domain() const {
@@ -387,25 +553,28 @@ void DemSystem::balance() {
   if (imb > p_.balance_tolerance) slabs_->balance(hist);
 }
 
-void DemSystem::exchange_ghosts() {
+void DemSystem::exchange_ghosts(bool at_build) {
   const double lo = slabs_->lo(), hi = slabs_->hi();
+  // A restore selects with the positions of the last rebuild and sends them along, so that the
+  // receiver bins and tests its ghosts with them too.
+  const std::vector<Vec3> &pos = at_build ? ps_.x_build : ps_.x;
   for (int s = 0; s < 2; ++s) {
     ghost_send_[s].clear();
     buf_.send[s].clear();
   }
   const bool has[2] = {slabs_->left() != MPI_PROC_NULL, slabs_->right() != MPI_PROC_NULL};
   for (std::size_t i = 0; i < ps_.n_owned; ++i) {
-    const double x = ps_.x[i].x;
+    const double x = pos[i].x;
     if (has[0] && x < lo + ghost_width_) ghost_send_[0].push_back(static_cast<std::uint32_t>(i));
     if (has[1] && x >= hi - ghost_width_) ghost_send_[1].push_back(static_cast<std::uint32_t>(i));
   }
   for (int s = 0; s < 2; ++s)
-    for (auto i : ghost_send_[s]) pack_particle(i, buf_.send[s], false, false);
+    for (auto i : ghost_send_[s]) pack_particle(i, buf_.send[s], at_build, false);
   exchange_with_neighbors(comm_, slabs_->left(), slabs_->right(), buf_, false);
   for (int s = 0; s < 2; ++s) {
     const std::size_t before = ps_.size();
     const double *in = buf_.recv[s].data(), *end = in + buf_.recv[s].size();
-    while (in < end) append_particle(in, false);
+    while (in < end) append_particle(in, at_build);
     ghost_recv_count_[s] = ps_.size() - before;
   }
 }
@@ -420,15 +589,19 @@ std::int64_t DemSystem::cell_key(Vec3 x, int &ix, int &iy, int &iz) const {
   return (static_cast<std::int64_t>(ix) * ny_ + iy) * nz_ + iz;
 }
 
-void DemSystem::sort_and_build_lists() {
+void DemSystem::sort_and_build_lists(bool at_build) {
   const std::size_t n = ps_.size(), n_owned = ps_.n_owned;
+  // The positions binned and tested: the current ones at a rebuild (they become x_build), those
+  // of the last rebuild when a restore rebuilds the interrupted run's lists. A reference to the
+  // member: permute() below reorders the arrays in place.
+  const std::vector<Vec3> &pos = at_build ? ps_.x_build : ps_.x;
   // 1. Bin everything held here into the local part of the global grid.
   int ixmin = nx_, ixmax = -1;
   std::vector<int> ixs(n);
   cell_of_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     int ix, iy, iz;
-    cell_key(ps_.x[i], ix, iy, iz);
+    cell_key(pos[i], ix, iy, iz);
     ixs[i] = ix;
     ixmin = std::min(ixmin, ix);
     ixmax = std::max(ixmax, ix);
@@ -494,7 +667,7 @@ void DemSystem::sort_and_build_lists() {
     const std::uint32_t c = cell_of_[i];
     const int cx = static_cast<int>(c / nyz), cy = static_cast<int>((c / nz_) % ny_),
               cz = static_cast<int>(c % nz_);
-    const Vec3 xi = ps_.x[i];
+    const Vec3 xi = pos[i];
     const double ri = ps_.r[i];
     const bool i_ghost = i >= n_owned;
     const std::int64_t gi = ps_.gid[i];
@@ -503,7 +676,7 @@ void DemSystem::sort_and_build_lists() {
         const std::uint32_t j = order_[q];
         if (i_ghost && j >= n_owned) continue;
         const double cut = ri + ps_.r[j] + skin;
-        if (norm2(ps_.x[j] - xi) >= cut * cut) continue;
+        if (norm2(pos[j] - xi) >= cut * cut) continue;
         const bool i_is_a = gi < ps_.gid[j];
         const std::uint32_t a = i_is_a ? i : j, b = i_is_a ? j : i;
         const int ma = ps_.mat[a], mb = ps_.mat[b];
@@ -530,7 +703,7 @@ void DemSystem::sort_and_build_lists() {
   wl_ft_.clear();
   for (std::size_t i = 0; i < n_owned; ++i) {
     for (std::size_t w = 0; w < walls_.size(); ++w) {
-      const double gap = dot(ps_.x[i] - walls_[w].point, walls_[w].normal);
+      const double gap = dot(pos[i] - walls_[w].point, walls_[w].normal);
       if (gap >= ps_.r[i] + skin) continue;
       wl_i_.push_back(static_cast<std::uint32_t>(i));
       wl_w_.push_back(static_cast<std::uint32_t>(w));
@@ -538,7 +711,8 @@ void DemSystem::sort_and_build_lists() {
       wl_ft_.push_back(h ? h->ft : Vec3{});
     }
   }
-  for (std::size_t i = 0; i < n_owned; ++i) ps_.x_build[i] = ps_.x[i];
+  if (!at_build)
+    for (std::size_t i = 0; i < n_owned; ++i) ps_.x_build[i] = ps_.x[i];
 }
 
 void DemSystem::rebuild() {
@@ -552,29 +726,33 @@ void DemSystem::rebuild() {
   }
   {
     PhaseScope s(t_ghost_);
-    exchange_ghosts();
+    exchange_ghosts(false);
   }
   {
     PhaseScope s(t_neigh_);
-    sort_and_build_lists();
+    sort_and_build_lists(false);
   }
   ++rebuilds_;
+  last_rebuild_step_ = step_;
   need_rebuild_ = false;
   ghosts_current_ = true;
-  if (external_ != nullptr) {
-    ext_hist_.clear();
-    for (std::size_t i = 0; i < ps_.n_owned; ++i) {
-      const std::size_t row = record_row_[i];
-      const std::size_t first = ext_hist_.size();
-      for (std::size_t k = records_.offset[row]; k < records_.offset[row + 1]; ++k)
-        if (is_external_partner(records_.partner[k]))
-          ext_hist_.push_back({static_cast<std::uint32_t>(i), external_key(records_.partner[k]),
-                               records_.hist[k].ft});
-      std::sort(ext_hist_.begin() + static_cast<std::ptrdiff_t>(first), ext_hist_.end(),
-                [](const ExternalHistory &a, const ExternalHistory &b) { return a.key < b.key; });
-    }
-    external_->rebuilt(*this, ext_hist_);
+  hand_histories_to_external();
+}
+
+void DemSystem::hand_histories_to_external() {
+  if (external_ == nullptr) return;
+  ext_hist_.clear();
+  for (std::size_t i = 0; i < ps_.n_owned; ++i) {
+    const std::size_t row = record_row_[i];
+    const std::size_t first = ext_hist_.size();
+    for (std::size_t k = records_.offset[row]; k < records_.offset[row + 1]; ++k)
+      if (is_external_partner(records_.partner[k]))
+        ext_hist_.push_back(
+            {static_cast<std::uint32_t>(i), external_key(records_.partner[k]), records_.hist[k].ft});
+    std::sort(ext_hist_.begin() + static_cast<std::ptrdiff_t>(first), ext_hist_.end(),
+              [](const ExternalHistory &a, const ExternalHistory &b) { return a.key < b.key; });
   }
+  external_->rebuilt(*this, ext_hist_);
 }
 
 void DemSystem::refresh_ghosts() {
@@ -796,7 +974,8 @@ double DemSystem::unbalanced_force_ratio() {
   const double mx = global_max(comm_, mx_local);
   const std::int64_t n = global_sum(comm_, static_cast<std::int64_t>(net.size()));
   const std::int64_t nc = global_sum(comm_, static_cast<std::int64_t>(fn.size()));
-  if (nc == 0 || mx == 0) return std::numeric_limits<double>::infinity();
+  // No step since set_particles or restore_state (no net forces yet), or nothing in contact.
+  if (n == 0 || nc == 0 || mx == 0) return std::numeric_limits<double>::infinity();
   FixedPointSum s_net(mx * static_cast<double>(n)), s_fn(mx * static_cast<double>(nc));
   for (double v : net) s_net.add(v);
   for (double v : fn) s_fn.add(v);

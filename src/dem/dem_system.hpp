@@ -66,6 +66,42 @@ struct ParticleInit {
   Vec3 x, v, w;
 };
 
+// The complete state of a DemSystem between two steps, as plain data: what a checkpoint holds.
+// Everything else the engine keeps (masses, cell grid, neighbour lists, ghost plan) is derived
+// from it. Scalars are the same on every rank; particles are columns of one rank's share.
+struct DemState {
+  std::int64_t step = 0;
+  double time = 0;                     // s
+  double dt = 0;                       // s
+  double skin = 0;                     // Verlet skin the lists were built with, m
+  double max_radius = 0;               // the cell size and ghost width follow from it, m
+  std::int64_t rebuilds = 0;           // the load-balance schedule counts them
+  std::int64_t last_rebuild_step = 0;  // step count at the last rebuild (information)
+  bool need_rebuild = false;           // the next step rebuilds
+  double max_imbalance = 1.0;
+  std::vector<double> slab_bounds;  // ranks + 1 entries (the ends infinite)
+
+  std::vector<std::int64_t> id;
+  std::vector<int> mat;
+  std::vector<double> r;
+  std::vector<Vec3> x, v, w, x_ref, x_build;
+  // Contact histories carried by particle k: [records.offset[k], records.offset[k + 1]), keyed by
+  // partner (contact_records.hpp: particle ids, walls, the ExternalInteraction's keys).
+  ContactRecords records;
+
+  std::size_t size() const { return id.size(); }
+  void clear();  // the particles and records (the scalars stay)
+
+  // Particle k with its records as doubles, for moving particles between ranks (ids as raw bits;
+  // the layout DemSystem's migration uses): packed_size(k) values.
+  static constexpr std::size_t kPackedHead = 3 + 5 * 3 + 1, kPackedRecord = 7;
+  std::size_t packed_size(std::size_t k) const {
+    return kPackedHead + kPackedRecord * (records.offset[k + 1] - records.offset[k]);
+  }
+  double *pack(std::size_t k, double *out) const;  // returns the end of what it wrote
+  const double *unpack(const double *in);          // appends one particle; returns the end
+};
+
 struct DemCounts {
   std::int64_t particles = 0;
   std::int64_t contacts = 0;  // particle-particle contacts (each once)
@@ -81,6 +117,26 @@ class DemSystem {
   // Collective: every rank gives any subset of the particles (for example rank 0 all of them);
   // they are sent to their owners, the slabs are balanced and the first neighbour list built.
   void set_particles(const std::vector<ParticleInit> &mine);
+
+  // This rank's share of the state (its owned particles, in storage order, with the records of
+  // their current contact histories: pairs in list order, then walls, then the ExternalInteraction's
+  // save_histories()) and the global scalars. Not collective. Changes nothing: a run that exports
+  // its state goes on bitwise as if it had not.
+  void export_state(DemState &s) const;
+  // Collective: replaces everything by `mine`, each rank giving any subset of the particles (each
+  // particle on one rank, for example an even split of an id-sorted checkpoint). Call it instead
+  // of set_particles() on a system constructed with the run's options; set_external() first, if
+  // any. The slab bounds are the state's if it has this rank count, otherwise balanced anew.
+  //
+  // Bitwise restart: every pair is evaluated in a canonical order that follows the particles'
+  // cells at the last rebuild. So ownership, ghost selection, cell binning and the pair and wall
+  // candidate tests are all done with x_build (the positions at the last rebuild), and x_build is
+  // kept: the lists are those the interrupted run had, at any rank count, with the histories
+  // from the records. need_rebuild is the state's (if set, the next step rebuilds normally; the
+  // old lists are rebuilt all the same, because that rebuild's load balance weighs each particle
+  // by its pairs in them), and so is the rebuild counter (the load-balance schedule). The time step is
+  // -dem_dt if set (DemParams::dt > 0), else the state's; the skin and maximum radius are the state's.
+  void restore_state(const DemState &mine);
 
   void step();
   // Collective: copies the owners' current positions and velocities into the ghosts (a step
@@ -129,6 +185,12 @@ class DemSystem {
   // Total force exerted by the particles on wall k during the last step, N.
   Vec3 wall_force(int k) const;
   std::int64_t rebuild_count() const { return rebuilds_; }
+  std::int64_t last_rebuild_step() const { return last_rebuild_step_; }
+  bool rebuild_pending() const { return need_rebuild_; }
+  // True while restore_state() hands the histories to the ExternalInteraction (its rebuilt()):
+  // the lists are then those of the last rebuild, and a bitwise restart needs the interaction's
+  // candidates from x_build too (equal to x at an ordinary rebuild) and its own checkpointed state.
+  bool restoring() const { return restoring_; }
   double max_imbalance_seen() const { return max_imbalance_; }
 
   // Owned particles' contacts for output: pairs with the lower-id particle owned here (each pair
@@ -149,11 +211,15 @@ class DemSystem {
 
  private:
   void rebuild();
+  void collect_records(ContactRecords &out, std::vector<ExternalHistory> &ext_scratch) const;
   void build_records();
   void migrate();
   void balance();
-  void exchange_ghosts();
-  void sort_and_build_lists();
+  // `at_build`: select, bin and test with x_build instead of x (restore_state).
+  void exchange_ghosts(bool at_build);
+  void sort_and_build_lists(bool at_build);
+  void hand_histories_to_external();
+  void set_grid();
   void refresh_ghosts();
   void compute_forces();
   void integrate();
@@ -177,9 +243,10 @@ class DemSystem {
   std::unique_ptr<SlabDecomposition> slabs_;
 
   double dt_ = 0, time_ = 0, skin_ = 0, ghost_width_ = 0, rmax_ = 0;
-  std::int64_t step_ = 0, rebuilds_ = 0;
+  std::int64_t step_ = 0, rebuilds_ = 0, last_rebuild_step_ = 0;
   bool need_rebuild_ = true;
   bool ghosts_current_ = false;
+  bool restoring_ = false;
   double max_imbalance_ = 1.0;
 
   // Global cell grid (same origin and size on every rank; local x range only).
@@ -206,7 +273,7 @@ class DemSystem {
   std::vector<Vec3> wall_force_;
   ExternalInteraction *external_ = nullptr;
   std::vector<ExternalHistory> ext_hist_;  // scratch of a rebuild
-  std::vector<double> acc2_;  // |net acceleration|^2 of the owned particles in the last step
+  std::vector<double> acc2_;               // |net acceleration|^2 of the owned particles in the last step
 
   PhaseTimer t_neigh_{"DEM neighbour"}, t_force_{"DEM forces"}, t_integ_{"DEM integrate"},
       t_migrate_{"DEM migrate"}, t_ghost_{"DEM ghosts"}, t_sync_{"DEM sync"};

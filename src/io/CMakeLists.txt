@@ -1,1 +1,2 @@
 target_sources(libfedem PRIVATE json.cpp hdf5_file.cpp)
+target_sources(libfedem PRIVATE checkpoint.cpp checkpoint_sort.cpp)
