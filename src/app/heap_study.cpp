@@ -8,6 +8,8 @@
 #include <cstdio>
 #include <limits>
 
+#include "app/checkpointing.hpp"
+#include "app/coupled_checkpoint.hpp"
 #include "app/progress.hpp"
 #include "app/study.hpp"
 #include "app/summary.hpp"
@@ -68,6 +70,7 @@ void run_heap_study(const StudyContext &ctx) {
   const FeOptions fe = read_fe_options(ctx.comm);
   HeapOptions h;
   FEDEM_PETSC_ALL(read_heap_options(ctx.comm, h));
+  const CheckpointOptions co = read_checkpoint_options(ctx.comm);
   if (ctx.help) return;
   check_leftover_options(ctx.comm);
   OptionErrors e;
@@ -79,14 +82,18 @@ void run_heap_study(const StudyContext &ctx) {
   e.require(h.iface.friction >= 0, "-iface_friction must be >= 0");
   e.require(fe.grid_layers >= 1 || fe.formation, "the heap needs an FE body: -fe_grid_layers >= 1");
   e.throw_if_any();
-  if (o.particles_file.empty())
+  if (o.particles_file.empty() && co.restart.empty())
     throw Error("no particles: give -dem_particles_file FILE (text 'x y z r' per line)", true);
 
-  // 1. Particles and FE bodies.
+  // 1. Particles and FE bodies (or a checkpoint of them).
   RunSummary summary(ctx.comm, ctx.out_dir);
   double t0 = MPI_Wtime();
+  Checkpointing checkpoints(ctx.comm, co, ctx.out_dir, o.steps);
   DemSystem dem(ctx.comm, o.params, MaterialTable(o.materials), o.wall_materials, o.walls);
-  dem.set_particles(read_particles_text(ctx.comm, o.particles_file, o.particles_max));
+  if (checkpoints.restarting())
+    read_dem_checkpoint(checkpoints.restart_file(), dem);
+  else
+    dem.set_particles(read_particles_text(ctx.comm, o.particles_file, o.particles_max));
   const HexMesh serial = build_fe_mesh(fe);
   FeMesh mesh(ctx.comm, serial);
   FeModel model(mesh, group_materials(fe, serial), fe.kinematics);
@@ -99,7 +106,15 @@ void run_heap_study(const StudyContext &ctx) {
   cp.motion = parse_facet_motion(h.facet_motion);
   cp.interface = h.iface;
   cp.smoothing_angle = h.smoothing_deg * 3.14159265358979323846 / 180.0;
-  Coupling coupling(dem, model, dr, cp);
+  Coupling coupling(dem, model, dr, cp, !checkpoints.restarting());
+  if (checkpoints.restarting()) {
+    read_coupled_checkpoint(checkpoints.restart_file(), model, coupling);
+    if (!summary.rank())
+      std::printf("[checkpoint] resuming %s at step %lld (t = %.6e s), DE step %d of an FE interval\n",
+                  checkpoints.restart_file().path().c_str(), static_cast<long long>(dem.step_count()),
+                  dem.time(), coupling.steps_in_interval());
+    checkpoints.close_restart_file();
+  }
   summary.phase("setup", MPI_Wtime() - t0);
   const DemCounts c0 = dem.counts();
   if (!summary.rank())
@@ -119,7 +134,11 @@ void run_heap_study(const StudyContext &ctx) {
   FEDEM_PETSC(PetscLogStageRegister("Coupled run", &stage));
   FEDEM_PETSC(PetscLogStagePush(stage));
   const double loop_start = MPI_Wtime();
-  for (std::int64_t k = 0; k < o.steps; ++k) {
+  const CheckpointSections sections = [&](CheckpointWriter &w) {
+    const std::string d = write_dem_checkpoint(w, dem);
+    return d + "; " + write_coupled_checkpoint(w, model, coupling);
+  };
+  while (dem.step_count() < o.steps) {
     coupling.hold(dem.step_count() < h.hold_steps);
     dem.step();
     coupling.after_dem_step();
@@ -130,8 +149,9 @@ void run_heap_study(const StudyContext &ctx) {
       output_seconds += MPI_Wtime() - s;
     }
     progress.update(dem.step_count(), dem.time(), [&] { return dem.unbalanced_force_ratio(); });
+    checkpoints.after_step(dem.step_count(), dem.time(), sections);
   }
-  const double loop_seconds = MPI_Wtime() - loop_start - output_seconds;
+  const double loop_seconds = MPI_Wtime() - loop_start - output_seconds - checkpoints.seconds();
   FEDEM_PETSC(PetscLogStagePop());
   const double unbalanced = dem.unbalanced_force_ratio();
   progress.finish(dem.step_count(), dem.time(), unbalanced);
@@ -174,6 +194,7 @@ void run_heap_study(const StudyContext &ctx) {
   summary.set("interface_force_N", -iface.z);
   summary.set("clamp_reaction_over_weight", reaction / (weight + grid_weight));
   summary.set("neighbor_rebuilds", dem.rebuild_count());
+  checkpoints.summarize(summary);
   summary.write();
   if (!summary.rank())
     std::printf(

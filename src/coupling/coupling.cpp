@@ -44,7 +44,8 @@ FacetMotion parse_facet_motion(const std::string &s) {
   throw Error("unknown facet motion '" + s + "' (velocity or fixed)", true);
 }
 
-Coupling::Coupling(DemSystem &dem, FeModel &model, DynamicRelaxation &dr, const CouplingParams &p)
+Coupling::Coupling(DemSystem &dem, FeModel &model, DynamicRelaxation &dr, const CouplingParams &p,
+                   bool attach)
     : dem_(dem), model_(model), dr_(dr), p_(p), exchange_(model), contacts_(contact_params(dem, p)) {
   if (p_.substeps < 1)
     throw Error("-fe_substeps must be >= 1 (DE steps per FE step); it is " + std::to_string(p_.substeps),
@@ -67,7 +68,7 @@ Coupling::Coupling(DemSystem &dem, FeModel &model, DynamicRelaxation &dr, const 
   root_vel_.assign(root_start_.size(), Vec3{});
   root_dist_ = root_start_;
   root_sum_.assign(3 * root_start_.size(), ExactSum{});
-  dem.set_external(this);
+  if (attach) dem.set_external(this);
 }
 
 Coupling::~Coupling() {
@@ -341,11 +342,11 @@ void Coupling::restore(const State &s) {
   j_ = s.steps_in_interval;
   held_ = s.held;
   last_interval_force_ = s.last_interval_force;
-  // The holders' tables are rebuilt by the DEM's next rebuild (a restart's reconstruction of the
-  // neighbour lists) at the restored distribution positions.
+  // The holders' tables at the restored distribution positions, the springs from the records.
   distributed_ = false;
   leaf_sum_.clear();
   keep_distribution_ = true;
+  dem_.attach_external(this);
 }
 
 Vec3 Coupling::step_force_on_particles() const {

@@ -62,8 +62,10 @@ class Coupling : public ExternalInteraction {
  public:
   // Collective. `dr` is set up here for dt_FE = n dt_DE (a collective error if that cannot be
   // stable with the mass scaling chosen). The model's current external force (body forces, loads)
-  // is kept as P_base. Plugs itself into `dem`; the next DE step distributes the facets.
-  Coupling(DemSystem &dem, FeModel &model, DynamicRelaxation &dr, const CouplingParams &p);
+  // is kept as P_base. Plugs itself into `dem` (the next DE step distributes the facets), unless
+  // `attach` is false: a restart then calls restore(), which attaches it to the restored lists.
+  Coupling(DemSystem &dem, FeModel &model, DynamicRelaxation &dr, const CouplingParams &p,
+           bool attach = true);
   ~Coupling() override;
   Coupling(const Coupling &) = delete;
   Coupling &operator=(const Coupling &) = delete;
@@ -117,9 +119,9 @@ class Coupling : public ExternalInteraction {
   // Collective: this rank's owned nodes.
   State state();
   // Collective: `s` holds (at least) every node this rank owns, in ascending node id (for example
-  // all nodes, read by every rank: the FE mesh is small next to the particles). The DEM's next
-  // rebuild (a restart's reconstruction of its lists) redistributes the facets at the restored
-  // distribution positions.
+  // all nodes, read by every rank: the FE mesh is small next to the particles). Then attaches to
+  // the DEM as it is (DemSystem::attach_external, after its restore_state()), which distributes
+  // the facets at the restored distribution positions and hands over the carried springs.
   void restore(const State &s);
 
   const FacetExchange &exchange() const { return exchange_; }

@@ -156,6 +156,13 @@ class DemSystem {
     external_ = e;
     need_rebuild_ = true;
   }
+  // Collective: plugs in an interaction that joins the lists as they are (a restart: the lists
+  // were just rebuilt by restore_state() and the interaction's histories are in the records):
+  // it is handed the carried histories at once, and nothing else changes.
+  void attach_external(ExternalInteraction *e) {
+    external_ = e;
+    hand_histories_to_external();
+  }
   void run(std::int64_t nsteps) {
     for (std::int64_t k = 0; k < nsteps; ++k) step();
   }

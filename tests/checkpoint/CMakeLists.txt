@@ -95,3 +95,15 @@ add_test(NAME checkpoint_restart_allow_changes
                  -restart_allow_changes -dem_steps 1020)
 set_tests_properties(checkpoint_restart_allow_changes PROPERTIES TIMEOUT 60 PROCESSORS 2 ENVIRONMENT "${ck_env}"
                      FIXTURES_REQUIRED ck_np2)
+
+# A coupled run (issue 5 with issue 4): the heap deck's grains landing on the strip, checkpointed
+# half-way through an FE interval and resumed at the same rank count: bitwise the same run.
+set(coupled_deck ${CMAKE_SOURCE_DIR}/inputs/heap-on-geogrid.opts -dem_particles_file
+                 ${CMAKE_SOURCE_DIR}/tests/data/heap_landing.txt -dem_steps 2000 -dem_output_every 0 -fe_output 0)
+foreach(pair 1:1 2:2)
+  string(REPLACE ":" ";" p ${pair})
+  list(GET p 0 from)
+  list(GET p 1 to)
+  ck_test(NAME checkpoint_coupled_np${to}_from_np${from} SCRIPT coupled_restart.sh PROCESSORS 2
+          ARGS $<TARGET_FILE:fedem> ${FEDEM_MPIEXEC} ${ck_work} ${from} ${to} -- ${coupled_deck})
+endforeach()
