@@ -43,6 +43,7 @@ function(fedem_add_cli_test)
   endif()
 endfunction()
 
+add_subdirectory(mpi)
 add_subdirectory(dem)
 add_subdirectory(fem)
 add_subdirectory(coupling)

@@ -1,10 +1,10 @@
 // Contact history carried by particles across neighbour rebuilds and migration (LAMMPS'
 // fix_history idea): at a rebuild every owned particle gets a record of each contact with a
 // non-zero history for which it is the lower-id particle A (and of its wall contacts), keyed by
-// the partner's global id (walls: -(wall index + 1); an ExternalInteraction's keys below those). The records travel with migrating particles
-// and with ghost copies (A's owner computes every pair of A, and a rank that sees a pair sees A,
-// owned or as a ghost); the new neighbour list looks a pair's history up in A's records, so a
-// contact survives any rebuild, re-sort or change of owner. One record per contact: 56 bytes.
+// the partner's global id (walls: -(wall index + 1); an ExternalInteraction's keys below those). The records
+// travel with migrating particles and with ghost copies (A's owner computes every pair of A, and a rank that
+// sees a pair sees A, owned or as a ghost); the new neighbour list looks a pair's history up in A's records,
+// so a contact survives any rebuild, re-sort or change of owner. One record per contact: 56 bytes.
 #pragma once
 #include <cstdint>
 #include <vector>

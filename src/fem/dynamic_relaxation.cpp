@@ -1,9 +1,12 @@
 #include "fem/dynamic_relaxation.hpp"
 
 #include <algorithm>
+#include <cfloat>
 #include <cmath>
 #include <cstdio>
+#include <string>
 
+#include "fem/exact_assembly.hpp"
 #include "mpi/error.hpp"
 
 namespace fedem {
@@ -33,6 +36,10 @@ DynamicRelaxation::~DynamicRelaxation() {
 void DynamicRelaxation::setup(double dt_target) {
   model_.set_mass_scale(1);
   eig_ = estimate_lambda_max(model_, p_.lanczos_iterations);
+  // Rounded to 30 bits (stable_step.hpp), so everything below, the automatic mass scale included,
+  // is computed from the same numbers on every rank and at any rank count. The scale itself is not
+  // rounded again: that could only lower it below what the requested step needs, or raise it for
+  // nothing.
   const double lambda = eig_.lanczos;
   const double dt_physical = lambda > 0 ? 2 / std::sqrt(lambda) : HUGE_VAL;
   const double requested = dt_target > 0 ? dt_target : p_.dt;
@@ -129,28 +136,85 @@ void DynamicRelaxation::update(bool check, bool advance) {
   FEDEM_PETSC(VecRestoreArray(model_.displacement(), &u));
 }
 
+namespace {
+
+// 2^-e for the global max |x| of a vector in [2^(e-1), 2^e): scaled entries are below 1 in
+// magnitude, so their squares and products are too, and an exact sum of them holds any number of
+// dofs below 2^42. 1 for a zero vector.
+double inverse_scale(double top) {
+  if (!(top > 0)) return 1;
+  int e = 0;
+  std::frexp(top, &e);
+  return std::ldexp(1.0, -e);
+}
+
+}  // namespace
+
 double DynamicRelaxation::finish_check(bool adapt) {
-  // One global reduction for all five numbers (PETSc's split-phase reductions are merged).
-  PetscReal rn = 0, qn = 0, pn = 0;
-  PetscScalar num = 0, den = 0;
+  // The norms and the Rayleigh quotient decide when the run stops and how it is damped, so they are
+  // exact sums (of squares and products of the owners' values, scaled by powers of two from the
+  // global maxima): the same bits at any rank count. Two reductions: the maxima (and whether any
+  // rank met a value that cannot be summed), then the five sums.
   adapt = adapt && have_previous_ && p_.damping_mode == DampingMode::adaptive;
-  FEDEM_PETSC(VecNormBegin(residual_, NORM_2, &rn));
-  FEDEM_PETSC(VecNormBegin(reaction_, NORM_2, &qn));
-  FEDEM_PETSC(VecNormBegin(model_.external_force(), NORM_2, &pn));
-  if (adapt) {
-    FEDEM_PETSC(VecDotBegin(v_old_, df_, &num));
-    FEDEM_PETSC(VecDotBegin(v_old_, mv_, &den));
+  enum { kRes, kReac, kLoad, kV, kDf, kMv, kBad, kTops };
+  const PetscInt nd = model_.owned_dofs();
+  const PetscScalar *arr[6];
+  Vec vecs[6] = {residual_, reaction_, model_.external_force(), v_old_, df_, mv_};
+  for (int k = 0; k < 6; ++k) FEDEM_PETSC(VecGetArrayRead(vecs[k], &arr[k]));
+  double top[kTops] = {0, 0, 0, 0, 0, 0, model_.summed_out_of_range() ? 1.0 : 0.0};
+  const int scanned = adapt ? 6 : 3;  // the damping terms only when they are used
+  for (int k = 0; k < scanned; ++k) {
+    // Local accumulators (top[] would be stored and reloaded every iteration: it may alias the
+    // arrays, as far as the compiler knows); std::max, not std::fmax (a libm call), NaN and inf
+    // being caught by the flag.
+    const PetscScalar *a = arr[k];
+    double m = 0;
+    int bad = 0;
+    for (PetscInt d = 0; d < nd; ++d) {
+      const double x = std::fabs(PetscRealPart(a[d]));
+      m = std::max(m, x);
+      bad |= !(x <= DBL_MAX);
+    }
+    top[k] = m;
+    if (bad) top[kBad] = 1;
   }
-  FEDEM_PETSC(VecNormEnd(residual_, NORM_2, &rn));
-  FEDEM_PETSC(VecNormEnd(reaction_, NORM_2, &qn));
-  FEDEM_PETSC(VecNormEnd(model_.external_force(), NORM_2, &pn));
-  if (adapt) {
-    FEDEM_PETSC(VecDotEnd(v_old_, df_, &num));
-    FEDEM_PETSC(VecDotEnd(v_old_, mv_, &den));
-    const double omega2 = PetscRealPart(num) / (dt_ * PetscRealPart(den));
-    if (PetscRealPart(den) > 0 && omega2 > 0 && std::isfinite(omega2)) c_ = 2 * std::sqrt(omega2);
+  max_over_ranks(model_.comm(), top, kTops);
+  if (top[kBad] > 0) {
+    for (int k = 0; k < 6; ++k) FEDEM_PETSC(VecRestoreArrayRead(vecs[k], &arr[k]));
+    throw Error("FE dynamic relaxation diverged at step " + std::to_string(steps_) +
+                    ": nodal forces are not finite or beyond 4e12 N (lower -fe_dt_safety, or check the loads "
+                    "and the mass scaling)",
+                true);
   }
-  const double load = std::max(static_cast<double>(pn), static_cast<double>(qn));
+  double inv[6];
+  for (int k = 0; k < 6; ++k) inv[k] = inverse_scale(top[k]);
+  enum { kResSq, kReacSq, kLoadSq, kNum, kDen, kSums };
+  ExactSum sum[kSums];
+  for (PetscInt d = 0; d < nd; ++d) {
+    const double r = PetscRealPart(arr[kRes][d]) * inv[kRes], q = PetscRealPart(arr[kReac][d]) * inv[kReac],
+                 p = PetscRealPart(arr[kLoad][d]) * inv[kLoad];
+    sum[kResSq].add(r * r);
+    sum[kReacSq].add(q * q);
+    sum[kLoadSq].add(p * p);
+  }
+  if (adapt)
+    for (PetscInt d = 0; d < nd; ++d) {
+      const double v = PetscRealPart(arr[kV][d]) * inv[kV];
+      sum[kNum].add(v * (PetscRealPart(arr[kDf][d]) * inv[kDf]));
+      sum[kDen].add(v * (PetscRealPart(arr[kMv][d]) * inv[kMv]));
+    }
+  for (int k = 0; k < 6; ++k) FEDEM_PETSC(VecRestoreArrayRead(vecs[k], &arr[k]));
+  sum_over_ranks(model_.comm(), sum, kSums);
+  const double rn = std::sqrt(to_double(sum[kResSq])) / inv[kRes];
+  const double qn = std::sqrt(to_double(sum[kReacSq])) / inv[kReac];
+  const double pn = std::sqrt(to_double(sum[kLoadSq])) / inv[kLoad];
+  if (adapt) {
+    const double num = to_double(sum[kNum]) / (inv[kV] * inv[kDf]);
+    const double den = to_double(sum[kDen]) / (inv[kV] * inv[kMv]);
+    const double omega2 = num / (dt_ * den);
+    if (den > 0 && omega2 > 0 && std::isfinite(omega2)) c_ = 2 * std::sqrt(omega2);
+  }
+  const double load = std::max(pn, qn);
   return load > 0 ? rn / load : (rn > 0 ? HUGE_VAL : 0.0);
 }
 

@@ -12,6 +12,13 @@
 // Mass scaling (fictitious masses; model.md section 2): `none`; `factor` (M times a given number);
 // `auto`: the smallest factor >= 1 that makes a requested dt (n DE steps, dt_FE = n dt_DE) stable.
 // Convergence: |P - f_int| on the free dofs over the applied load, max(|P|, |reactions|).
+//
+// Rank-count independence (a run gives the same bits at any np, so a checkpoint can be resumed on
+// another rank count): the forces are FeModel's exact sums, the update is per dof on its owner,
+// the norms and the Rayleigh quotient of a check are exact sums, and dt, the mass scale and the
+// initial damping derive from the 30-bit-rounded Lanczos estimate (stable_step.hpp) by per-rank
+// arithmetic on equal inputs. A check throws a collective Error if a force could not be summed
+// (not finite, or beyond 4e12 N: the run diverged).
 #pragma once
 #include <cstdint>
 #include <functional>

@@ -8,19 +8,6 @@
 
 namespace fedem {
 
-namespace {
-// Sum of one real per rank, through a PETSc Vec with one entry per rank (src/fem's
-// communication goes through PETSc).
-double sum_over_ranks(MPI_Comm comm, double x) {
-  Vec one;
-  FEDEM_PETSC(VecCreateMPIWithArray(comm, 1, 1, PETSC_DECIDE, &x, &one));
-  PetscScalar s;
-  FEDEM_PETSC(VecSum(one, &s));
-  FEDEM_PETSC(VecDestroy(&one));
-  return PetscRealPart(s);
-}
-}  // namespace
-
 bool Box::contains(const double x[3]) const {
   const double ext = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2], 0.0});
   const double tol = 1e-9 * std::max(ext, 1e-12);
@@ -88,13 +75,15 @@ std::int64_t add_load_box(FeModel &model, const Box &box, const std::array<doubl
 }
 
 double add_traction_box(FeModel &model, const Box &box, const std::array<double, 3> &traction) {
+  // The nodal loads of a face, and the areas, go into exact sums: the same bits whatever order
+  // this rank's faces come in and however the faces are split over the ranks. Areas (m^2) are
+  // small numbers, summed in a unit from the largest face (a global max) times the face count.
   const FeMesh &mesh = model.mesh();
-  Vec fl = model.create_local_vec();
-  PetscScalar *f;
-  FEDEM_PETSC(VecGetArray(fl, &f));
+  std::vector<ExactSum> f(3 * static_cast<std::size_t>(mesh.num_nodes()));
   const double q = 1 / std::sqrt(3.0);
   const double gp[4][2] = {{-q, -q}, {q, -q}, {q, q}, {-q, q}};
-  double area = 0;
+  std::vector<double> face_area;
+  bool in_range = true;
   for (const SurfaceFace &s : model.surface_faces()) {
     double x[4][3], mid[3] = {0, 0, 0};
     for (int a = 0; a < 4; ++a)
@@ -103,6 +92,7 @@ double add_traction_box(FeModel &model, const Box &box, const std::array<double,
         mid[i] += 0.25 * x[a][i];
       }
     if (!box.contains(mid)) continue;
+    double area = 0;
     for (const auto &g : gp) {
       const double r = g[0], t = g[1];
       const double N[4] = {0.25 * (1 - r) * (1 - t), 0.25 * (1 + r) * (1 - t), 0.25 * (1 + r) * (1 + t),
@@ -120,14 +110,26 @@ double add_traction_box(FeModel &model, const Box &box, const std::array<double,
       const double dA = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
       area += dA;
       for (int a = 0; a < 4; ++a)
-        for (int i = 0; i < 3; ++i) f[3 * s.nodes[a] + i] += N[a] * dA * traction[i];
+        for (int i = 0; i < 3; ++i) {
+          const double load = N[a] * dA * traction[i];
+          in_range = in_range && exact_sum_accepts(load);
+          f[3 * s.nodes[a] + i].add(load);
+        }
     }
+    face_area.push_back(area);
   }
-  FEDEM_PETSC(VecRestoreArray(fl, &f));
-  model.add_external_force_local(fl);
-  FEDEM_PETSC(VecDestroy(&fl));
+  check_collective(model.comm(), in_range ? "" : "FE traction: a nodal load is not finite or beyond 4e12 N");
+  model.add_external_force_local(f);
   // Each face belongs to one cell on one rank, so the local areas add up.
-  return sum_over_ranks(model.comm(), area);
+  double top = 0;
+  for (double a : face_area) top = std::fmax(top, a);
+  const double faces =
+      static_cast<double>(global_sum(model.comm(), static_cast<std::int64_t>(face_area.size())));
+  const double unit = exact_unit(global_max(model.comm(), top) * faces);
+  ExactSum total;
+  for (double a : face_area) total.add(a * unit);
+  sum_over_ranks(model.comm(), &total, 1);
+  return to_double(total) / unit;
 }
 
 }  // namespace fedem

@@ -2,7 +2,9 @@
 // fixed nodes (a box, a list of node ids, or every node of a group: a rigid, non-deformable
 // body), prescribed nodal loads and surface tractions. Element deactivation is
 // FeModel::deactivate_group. Every function is collective; each rank selects among its local
-// nodes and the owners combine the selections, so the result does not depend on the partition.
+// nodes and the owners combine the selections, so the result does not depend on the partition:
+// tractions and loaded areas are exact sums (FeModel's assembly), a box load is split by a global
+// node count, a prescribed value is taken exactly as given.
 #pragma once
 #include <array>
 #include <cstdint>
@@ -36,7 +38,8 @@ void make_rigid(FeModel &model, int group);
 // A total force (N) shared equally by the nodes in the box; returns how many nodes share it.
 std::int64_t add_load_box(FeModel &model, const Box &box, const std::array<double, 3> &total);
 // A uniform traction (Pa) on the exposed faces whose centroid is in the box, as consistent nodal
-// loads (2x2 Gauss on the bilinear face); returns the loaded area (m^2).
+// loads (2x2 Gauss on the bilinear face, summed exactly); returns the loaded area (m^2, an exact
+// sum too).
 double add_traction_box(FeModel &model, const Box &box, const std::array<double, 3> &traction);
 
 }  // namespace fedem

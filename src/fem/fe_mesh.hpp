@@ -2,8 +2,11 @@
 // rank 0, on the cell dual graph; Debian's PETSc has no ParMETIS) and handed to DMPlexDistribute
 // through a shell partitioner, with no cell overlap. Three displacement dofs per vertex through a
 // PetscSection, so nodal fields are PETSc Vecs: a global Vec holds the dofs of the vertices this
-// rank owns, a local Vec also those of the shared vertices owned by neighbours
-// (DMGlobalToLocal / DMLocalToGlobal with ADD_VALUES move between them).
+// rank owns, a local Vec also those of the shared vertices owned by neighbours. DMGlobalToLocal
+// copies the owners' values out; sums into the owners go through ExactAssembly
+// (fem/exact_assembly.hpp) rather than DMLocalToGlobal with ADD_VALUES, whose floating-point sums
+// depend on the partition. The partition itself (METIS) depends on the rank count; nothing computed
+// on the mesh may.
 //
 // Ownership: every cell lives on exactly one rank. A vertex is stored on every rank that has one
 // of its cells and owned by exactly one of them (the DM's point SF decides). Local vertex v has its

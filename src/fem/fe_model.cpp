@@ -1,14 +1,16 @@
 #include "fem/fe_model.hpp"
 
+#include <cmath>
 #include <string>
 
 #include "mpi/error.hpp"
+#include "mpi/reduce.hpp"
 
 namespace fedem {
 
 FeModel::FeModel(FeMesh &mesh, const std::vector<hex8::Material> &group_materials,
                  hex8::Kinematics kinematics)
-    : mesh_(mesh), kinematics_(kinematics), materials_(group_materials) {
+    : mesh_(mesh), assembly_(mesh), kinematics_(kinematics), materials_(group_materials) {
   std::string bad;
   if (materials_.size() != mesh_.group_names().size())
     bad = "FE model: " + std::to_string(materials_.size()) + " materials for " +
@@ -33,8 +35,7 @@ FeModel::FeModel(FeMesh &mesh, const std::vector<hex8::Material> &group_material
   FEDEM_PETSC(DMCreateGlobalVector(dm, &u_));
   for (Vec *w : {&v_, &m_, &m_phys_, &f_ext_, &f_int_}) FEDEM_PETSC(VecDuplicate(u_, w));
   FEDEM_PETSC(DMCreateLocalVector(dm, &u_local_));
-  FEDEM_PETSC(VecDuplicate(u_local_, &f_local_));
-  for (Vec w : {u_, v_, f_ext_, f_int_, u_local_, f_local_}) FEDEM_PETSC(VecZeroEntries(w));
+  for (Vec w : {u_, v_, f_ext_, f_int_, u_local_}) FEDEM_PETSC(VecZeroEntries(w));
   const std::size_t nd = static_cast<std::size_t>(owned_dofs());
   fixed_.assign(nd, 0);
   frozen_.assign(nd, 0);
@@ -46,7 +47,7 @@ FeModel::FeModel(FeMesh &mesh, const std::vector<hex8::Material> &group_material
 }
 
 FeModel::~FeModel() {
-  for (Vec *w : {&u_, &v_, &m_, &m_phys_, &f_ext_, &f_int_, &u_local_, &f_local_}) VecDestroy(w);
+  for (Vec *w : {&u_, &v_, &m_, &m_phys_, &f_ext_, &f_int_, &u_local_}) VecDestroy(w);
 }
 
 Vec FeModel::create_local_vec() const {
@@ -68,13 +69,19 @@ void FeModel::refresh_local() {
   FEDEM_PETSC(DMGlobalToLocalEnd(mesh_.dm(), u_, INSERT_VALUES, u_local_));
 }
 
+void FeModel::finish_assembly(Vec g, InsertMode mode, double inv_unit) {
+  PetscScalar *a;
+  FEDEM_PETSC(VecGetArray(g, &a));
+  assembly_.finish(a, mode == ADD_VALUES, inv_unit);
+  FEDEM_PETSC(VecRestoreArray(g, &a));
+}
+
 void FeModel::compute_internal_force() {
   PhaseScope scope(force_timer_);
-  FEDEM_PETSC(VecZeroEntries(f_local_));
+  std::vector<ExactSum> &acc = assembly_.begin();
   const PetscScalar *u;
-  PetscScalar *f;
   FEDEM_PETSC(VecGetArrayRead(u_local_, &u));
-  FEDEM_PETSC(VecGetArray(f_local_, &f));
+  bool in_range = true;
   const PetscInt nc = mesh_.num_cells();
   for (PetscInt c = 0; c < nc; ++c) {
     if (!group_active_[mesh_.cell_group(c)]) continue;
@@ -83,19 +90,45 @@ void FeModel::compute_internal_force() {
     for (int a = 0; a < 8; ++a)
       for (int i = 0; i < 3; ++i) ue[a][i] = PetscRealPart(u[3 * n[a] + i]);
     hex8::internal_force(geometry_[c], lame_[mesh_.cell_group(c)], kinematics_, ue, fe);
-    for (int a = 0; a < 8; ++a)
-      for (int i = 0; i < 3; ++i) f[3 * n[a] + i] += fe[a][i];
+    double size = 0;
+    for (int a = 0; a < 8; ++a) {
+      ExactSum *s = &acc[assembly_.slot(n[a])];
+      for (int i = 0; i < 3; ++i) {
+        s[i].add(fe[a][i]);
+        size += std::fabs(fe[a][i]);
+      }
+    }
+    in_range = in_range && size <= ExactSum::kMaxTerm;  // false for NaN
   }
-  FEDEM_PETSC(VecRestoreArray(f_local_, &f));
   FEDEM_PETSC(VecRestoreArrayRead(u_local_, &u));
-  FEDEM_PETSC(VecZeroEntries(f_int_));
-  FEDEM_PETSC(DMLocalToGlobalBegin(mesh_.dm(), f_local_, ADD_VALUES, f_int_));
-  FEDEM_PETSC(DMLocalToGlobalEnd(mesh_.dm(), f_local_, ADD_VALUES, f_int_));
+  out_of_range_ = out_of_range_ || !in_range;
+  finish_assembly(f_int_, INSERT_VALUES);
 }
 
 void FeModel::add_external_force_local(Vec f_local) {
-  FEDEM_PETSC(DMLocalToGlobalBegin(mesh_.dm(), f_local, ADD_VALUES, f_ext_));
-  FEDEM_PETSC(DMLocalToGlobalEnd(mesh_.dm(), f_local, ADD_VALUES, f_ext_));
+  std::vector<ExactSum> &acc = assembly_.begin();
+  const PetscScalar *f;
+  FEDEM_PETSC(VecGetArrayRead(f_local, &f));
+  bool in_range = true;
+  for (PetscInt v = 0; v < mesh_.num_nodes(); ++v)
+    for (int i = 0; i < 3; ++i) {
+      const double x = PetscRealPart(f[3 * v + i]);
+      acc[assembly_.slot(v) + i].add(x);
+      in_range = in_range && exact_sum_accepts(x);
+    }
+  FEDEM_PETSC(VecRestoreArrayRead(f_local, &f));
+  out_of_range_ = out_of_range_ || !in_range;
+  finish_assembly(f_ext_, ADD_VALUES);
+}
+
+void FeModel::add_external_force_local(const std::vector<ExactSum> &f_local) {
+  if (f_local.size() != 3 * static_cast<std::size_t>(mesh_.num_nodes()))
+    throw Error("add_external_force_local: " + std::to_string(f_local.size()) + " sums for " +
+                std::to_string(mesh_.num_nodes()) + " local nodes (3 per node)");
+  std::vector<ExactSum> &acc = assembly_.begin();
+  for (PetscInt v = 0; v < mesh_.num_nodes(); ++v)
+    for (int i = 0; i < 3; ++i) acc[assembly_.slot(v) + i] = f_local[3 * v + i];
+  finish_assembly(f_ext_, ADD_VALUES);
 }
 
 void FeModel::constrain_local_nodes(const std::vector<PetscInt> &local_nodes, std::array<bool, 3> components,
@@ -111,37 +144,26 @@ void FeModel::constrain_local_nodes(const std::vector<PetscInt> &local_nodes, st
     bad = "FE constraints: " + std::to_string(values.size()) + " values for " +
           std::to_string(local_nodes.size()) + " nodes";
   check_collective(comm(), bad);
-  // Each rank marks the nodes it names; the owner sums the marks (count and value) so that a node
-  // named by several ranks is fixed once, at the mean of the values they give (the same value
-  // when they agree).
-  Vec count_l = create_local_vec(), value_l = create_local_vec();
-  Vec count_g = create_global_vec(), value_g = create_global_vec();
-  PetscScalar *cl, *vl;
-  FEDEM_PETSC(VecGetArray(count_l, &cl));
-  FEDEM_PETSC(VecGetArray(value_l, &vl));
+  // Each rank marks the nodes it names with (value, -value); the owner takes the max of both over
+  // the ranks that name a node (MPI_MAX, so order independent): a node named by several ranks is
+  // fixed once, at exactly the value they give when they agree. A sum and a count (a mean) would
+  // divide k v by k for the k ranks that have the node and could miss v by an ulp, differently
+  // at different rank counts.
+  std::vector<double> w(2 * static_cast<std::size_t>(assembly_.slots()), -HUGE_VAL);
   for (std::size_t k = 0; k < local_nodes.size(); ++k)
     for (int i = 0; i < 3; ++i)
       if (components[i]) {
-        cl[3 * local_nodes[k] + i] = 1;
-        vl[3 * local_nodes[k] + i] = values[k][i];
+        const std::size_t s = static_cast<std::size_t>(assembly_.slot(local_nodes[k]) + i);
+        w[2 * s] = values[k][i];
+        w[2 * s + 1] = -values[k][i];
       }
-  FEDEM_PETSC(VecRestoreArray(value_l, &vl));
-  FEDEM_PETSC(VecRestoreArray(count_l, &cl));
-  for (auto [l, g] : {std::pair<Vec, Vec>{count_l, count_g}, std::pair<Vec, Vec>{value_l, value_g}}) {
-    FEDEM_PETSC(DMLocalToGlobalBegin(mesh_.dm(), l, ADD_VALUES, g));
-    FEDEM_PETSC(DMLocalToGlobalEnd(mesh_.dm(), l, ADD_VALUES, g));
-  }
-  const PetscScalar *cg, *vg;
-  FEDEM_PETSC(VecGetArrayRead(count_g, &cg));
-  FEDEM_PETSC(VecGetArrayRead(value_g, &vg));
+  assembly_.reduce_max(w);
   for (std::size_t d = 0; d < fixed_.size(); ++d)
-    if (PetscRealPart(cg[d]) > 0) {
+    if (w[2 * d] > -HUGE_VAL) {
+      const double hi = w[2 * d], lo = -w[2 * d + 1];
       fixed_[d] = 1;
-      fixed_value_[d] = PetscRealPart(vg[d]) / PetscRealPart(cg[d]);
+      fixed_value_[d] = hi == lo ? hi : 0.5 * (hi + lo);
     }
-  FEDEM_PETSC(VecRestoreArrayRead(value_g, &vg));
-  FEDEM_PETSC(VecRestoreArrayRead(count_g, &cg));
-  for (Vec *w : {&count_l, &value_l, &count_g, &value_g}) FEDEM_PETSC(VecDestroy(w));
   rebuild_constrained();
 }
 
@@ -177,23 +199,33 @@ void FeModel::apply_constraints() {
 }
 
 void FeModel::compute_mass() {
-  Vec ml = create_local_vec();
-  PetscScalar *m;
-  FEDEM_PETSC(VecGetArray(ml, &m));
+  // Element masses are small numbers in kg (1e-5 kg per node on the SS-0 sheet), so they are
+  // summed in a unit 2^k from the largest element term (a global max: the same k at any rank
+  // count), which leaves room for 2^20 terms per node at a resolution of 2^-80 of that term.
+  double top = 0;
+  for (PetscInt c = 0; c < mesh_.num_cells(); ++c) {
+    const int g = mesh_.cell_group(c);
+    if (!group_active_[g]) continue;
+    double me[8];
+    hex8::lumped_mass(geometry_[c], materials_[g].density, me);
+    for (int a = 0; a < 8; ++a) top = std::fmax(top, me[a]);
+  }
+  const double unit = exact_unit(global_max(comm(), top) * 0x1p20);
+  std::vector<ExactSum> &acc = assembly_.begin();
+  bool in_range = true;
   for (PetscInt c = 0; c < mesh_.num_cells(); ++c) {
     const int g = mesh_.cell_group(c);
     if (!group_active_[g]) continue;
     double me[8];
     hex8::lumped_mass(geometry_[c], materials_[g].density, me);
     const PetscInt *n = mesh_.cell_nodes(c);
-    for (int a = 0; a < 8; ++a)
-      for (int i = 0; i < 3; ++i) m[3 * n[a] + i] += me[a];
+    for (int a = 0; a < 8; ++a) {
+      in_range = in_range && exact_sum_accepts(me[a] * unit);
+      for (int i = 0; i < 3; ++i) acc[assembly_.slot(n[a]) + i].add(me[a] * unit);
+    }
   }
-  FEDEM_PETSC(VecRestoreArray(ml, &m));
-  FEDEM_PETSC(VecZeroEntries(m_phys_));
-  FEDEM_PETSC(DMLocalToGlobalBegin(mesh_.dm(), ml, ADD_VALUES, m_phys_));
-  FEDEM_PETSC(DMLocalToGlobalEnd(mesh_.dm(), ml, ADD_VALUES, m_phys_));
-  FEDEM_PETSC(VecDestroy(&ml));
+  check_collective(comm(), in_range ? "" : "FE mass: an element mass is not finite (check the densities)");
+  finish_assembly(m_phys_, INSERT_VALUES, 1 / unit);
   const PetscScalar *mp;
   FEDEM_PETSC(VecGetArrayRead(m_phys_, &mp));
   for (std::size_t d = 0; d < frozen_.size(); ++d) frozen_[d] = frozen_[d] || !(PetscRealPart(mp[d]) > 0);
@@ -214,9 +246,18 @@ void FeModel::set_mass_scale(double s) {
 }
 
 double FeModel::total_physical_mass() const {
-  PetscScalar s;
-  FEDEM_PETSC(VecSum(m_phys_, &s));
-  return PetscRealPart(s) / 3;  // each node's mass sits on its 3 dofs
+  // Each node's mass sits on its 3 dofs: the first one counts. Exact sum in a unit from the
+  // largest node mass times the node count, a bound of the total.
+  const PetscScalar *m;
+  FEDEM_PETSC(VecGetArrayRead(m_phys_, &m));
+  double top = 0;
+  for (PetscInt d = 0; d < owned_dofs(); d += 3) top = std::fmax(top, PetscRealPart(m[d]));
+  const double unit = exact_unit(global_max(comm(), top) * static_cast<double>(mesh_.global_nodes()));
+  ExactSum total;
+  for (PetscInt d = 0; d < owned_dofs(); d += 3) total.add(PetscRealPart(m[d]) * unit);
+  FEDEM_PETSC(VecRestoreArrayRead(m_phys_, &m));
+  sum_over_ranks(comm(), &total, 1);
+  return to_double(total) / unit;
 }
 
 void FeModel::deactivate_group(int g) {

@@ -11,12 +11,20 @@
 //     contributions given at local nodes (any rank that has the node) into the owners.
 // Node positions and internal forces are consistent after every step (the local displacement is
 // refreshed from the owners at the end of a step).
+//
+// Rank-count independence: every nodal field assembled from cells or faces (internal force, lumped
+// mass, tractions, forces given at local nodes) is summed exactly (ExactAssembly: 128-bit
+// fixed-point words, integer sums from the shared nodes to their owners), so a node's value has the
+// same bits whatever the partition and whatever order a rank visits its cells in. Element kernels
+// are pure and the build has no FMA contraction, so an element gives the same terms anywhere.
+// Everything else is computed by the owner of a dof from its own values.
 #pragma once
 #include <petscvec.h>
 
 #include <array>
 #include <vector>
 
+#include "fem/exact_assembly.hpp"
 #include "fem/fe_mesh.hpp"
 #include "fem/hex8.hpp"
 #include "mpi/phase_timer.hpp"
@@ -57,17 +65,28 @@ class FeModel {
   // Collective: copies the owners' displacements to every rank that has the node.
   void refresh_local();
   // Collective: internal_force() = assembled element forces of the active cells for the local
-  // displacement.
+  // displacement (summed exactly, in N).
   void compute_internal_force();
-  // Collective: adds forces given at local nodes (a local Vec, 3 per node) into external_force().
+  // Collective: adds forces given at local nodes (a local Vec, 3 per node, N) into
+  // external_force(). The ranks' entries for a node are summed exactly; an entry that is itself a
+  // sum of several contributions is only as order independent as the caller made it, so callers
+  // that sum contributions use the ExactSum form below.
   void add_external_force_local(Vec f_local);
+  // The same with one exact sum per local dof (3 per local node, in N): the contributions are added
+  // into ExactSums by the caller, in any order, on any rank.
+  void add_external_force_local(const std::vector<ExactSum> &f_local);
+  // Whether a term that cannot be summed exactly (not finite, or beyond ExactSum::kMaxTerm: a
+  // diverged state) went into a force assembly on this rank (not collective; DynamicRelaxation
+  // checks it on every rank at each residual check and throws a collective Error).
+  bool summed_out_of_range() const { return out_of_range_; }
   // Collective: a local work Vec / global work Vec of the right layout (caller destroys).
   Vec create_local_vec() const;
   Vec create_global_vec() const;
 
   // --- constraints (collective) ---
   // Fixes the chosen components of the given local nodes at the given displacement (m). A node
-  // named by any rank that has it is fixed on its owner.
+  // named by any rank that has it is fixed on its owner, at exactly the value given (if ranks give
+  // a node different values, at the midpoint of the largest and the smallest).
   void constrain_local_nodes(const std::vector<PetscInt> &local_nodes, std::array<bool, 3> components,
                              std::array<double, 3> value);
   // The same with a value per node (values[k] for local_nodes[k]); one collective call for any
@@ -96,7 +115,7 @@ class FeModel {
   // Collective: mass() = s * physical lumped mass (fictitious dynamic-relaxation masses).
   void set_mass_scale(double s);
   double mass_scale() const { return mass_scale_; }
-  double total_physical_mass() const;  // kg, sum over active elements (collective)
+  double total_physical_mass() const;  // kg, exact sum over the nodes (collective)
 
   // --- geometry and results ---
   const std::vector<SurfaceFace> &surface_faces() const { return surface_; }
@@ -104,29 +123,35 @@ class FeModel {
   void current_positions(std::vector<double> &x) const;
   // Gauss-averaged Sxx and von Mises per local cell (zero for inactive cells). Not collective.
   std::vector<hex8::Stress> element_stress() const;
-  // Collective: consistent nodal forces of a body acceleration g (m/s^2) on the physical mass
-  // (gravity), added to external_force().
+  // Consistent nodal forces of a body acceleration g (m/s^2) on the physical mass (gravity), added
+  // to external_force() by each owner from its assembled masses (so no sum is involved).
+  // Collective in the sense that every rank must call it.
   void add_body_force(const std::array<double, 3> &g);
 
   PhaseTimer &force_timer() { return force_timer_; }
 
  private:
   void compute_mass();
+  // Collective: reduces the assembly to the owners and stores (INSERT_VALUES) or adds
+  // (ADD_VALUES) their totals times inv_unit into the global Vec g.
+  void finish_assembly(Vec g, InsertMode mode, double inv_unit = 1);
   void rebuild_surface();
   void rebuild_constrained();
 
   FeMesh &mesh_;
+  ExactAssembly assembly_;  // the accumulators of every nodal assembly (reused)
   hex8::Kinematics kinematics_;
   std::vector<hex8::Material> materials_;
   std::vector<hex8::Lame> lame_;
   std::vector<hex8::Geometry> geometry_;
   std::vector<char> group_active_;
   Vec u_ = nullptr, v_ = nullptr, m_ = nullptr, m_phys_ = nullptr, f_ext_ = nullptr, f_int_ = nullptr;
-  Vec u_local_ = nullptr, f_local_ = nullptr;
+  Vec u_local_ = nullptr;
   std::vector<char> fixed_, frozen_, constrained_;
   std::vector<double> fixed_value_, prescribed_;
   std::vector<SurfaceFace> surface_;
   double mass_scale_ = 1;
+  bool out_of_range_ = false;
   PhaseTimer force_timer_{"FE internal force"};
 };
 

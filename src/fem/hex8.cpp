@@ -153,6 +153,22 @@ void stiffness(const Geometry &g, const Lame &m, double K[24][24]) {
   }
 }
 
+double stiffness_max_entry(const Geometry &g, const Lame &m) {
+  // K_(ai)(ai) = sum over Gauss points of w ((lambda + mu) da_i^2 + mu |da|^2).
+  double top = 0;
+  for (int a = 0; a < 8; ++a)
+    for (int i = 0; i < 3; ++i) {
+      double k = 0;
+      for (int gp = 0; gp < 8; ++gp) {
+        const double *d = g.dNdX[gp][a];
+        k += g.wdetJ[gp] *
+             ((m.lambda + m.mu) * d[i] * d[i] + m.mu * (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]));
+      }
+      top = std::fmax(top, k);
+    }
+  return top;
+}
+
 void lumped_mass(const Geometry &g, double density, double mass[8]) {
   const GaussTable &t = gauss();
   for (int a = 0; a < 8; ++a) {

@@ -41,6 +41,9 @@ bool compute_geometry(const double X[8][3], Geometry &g);
 void internal_force(const Geometry &g, const Lame &m, Kinematics k, const double u[8][3], double f[8][3]);
 // Small-strain (and total-Lagrangian at u = 0) stiffness, row/column index 3*node + component (N/m).
 void stiffness(const Geometry &g, const Lame &m, double K[24][24]);
+// The largest entry of that stiffness in magnitude: its largest diagonal entry (the matrix is
+// symmetric positive semi-definite, so |K_rc| <= sqrt(K_rr K_cc)), at a tenth of its cost (N/m).
+double stiffness_max_entry(const Geometry &g, const Lame &m);
 // Row-sum lumped mass per node: rho * integral of N_a (kg). Positive for every trilinear brick,
 // and sums to rho * volume because the N_a sum to one.
 void lumped_mass(const Geometry &g, double density, double m[8]);

@@ -32,12 +32,24 @@ PetscErrorCode apply_inverse_mass(PC pc, Vec x, Vec y) {
 
 }  // namespace
 
+double round_significant_bits(double x, int bits) {
+  if (x == 0 || !std::isfinite(x)) return x;
+  int e = 0;
+  std::frexp(x, &e);  // |x| in [2^(e-1), 2^e)
+  return std::ldexp(std::round(std::ldexp(x, bits - e)), e - bits);
+}
+
 EigenEstimate estimate_lambda_max(const FeModel &model, int iterations) {
   EigenEstimate e;
-  Mat K = assemble_stiffness(model);
+  double grid = 0;
+  Mat K = assemble_stiffness(model, StiffnessSums::exact, &grid);
   eliminate_constrained(model, K, 0.0);
 
-  // Gershgorin over the owned rows (a zeroed row gives 0, so constrained dofs drop out).
+  // Gershgorin over the owned rows (a zeroed row gives 0, so constrained dofs drop out). A row's
+  // columns come in PETSc's global numbering, which depends on the partition, so |K_ij| are added
+  // exactly: multiples of `grid` below 2^53 grid each (2^9 element terms of at most 2^44 grid),
+  // in a unit that takes 2^10 of them.
+  const double unit = exact_unit(grid * 0x1p63);
   Vec ratio = model.create_global_vec();
   PetscInt rstart, rend;
   FEDEM_PETSC(MatGetOwnershipRange(K, &rstart, &rend));
@@ -49,10 +61,10 @@ EigenEstimate estimate_lambda_max(const FeModel &model, int iterations) {
     PetscInt ncols;
     const PetscScalar *vals;
     FEDEM_PETSC(MatGetRow(K, row, &ncols, nullptr, &vals));
-    double s = 0;
-    for (PetscInt k = 0; k < ncols; ++k) s += std::fabs(PetscRealPart(vals[k]));
+    ExactSum s;
+    for (PetscInt k = 0; k < ncols; ++k) s.add(std::fabs(PetscRealPart(vals[k])) * unit);
     FEDEM_PETSC(MatRestoreRow(K, row, &ncols, nullptr, &vals));
-    r[row - rstart] = s / PetscRealPart(m[row - rstart]);
+    r[row - rstart] = to_double(s) / unit / PetscRealPart(m[row - rstart]);
   }
   FEDEM_PETSC(VecRestoreArray(ratio, &r));
   FEDEM_PETSC(VecRestoreArrayRead(model.mass(), &m));
@@ -98,8 +110,9 @@ EigenEstimate estimate_lambda_max(const FeModel &model, int iterations) {
   PetscInt its = 0;
   FEDEM_PETSC(KSPGetIterationNumber(ksp, &its));
   FEDEM_PETSC(KSPComputeExtremeSingularValues(ksp, &emax, &emin));
-  e.lanczos = emax;
-  e.lanczos_min = emin;
+  // The Ritz values carry the rank-dependent rounding of PETSc's inner products (see the header).
+  e.lanczos = round_significant_bits(emax, 30);
+  e.lanczos_min = round_significant_bits(emin, 30);
   e.iterations = static_cast<int>(its);
   FEDEM_PETSC(KSPDestroy(&ksp));
   FEDEM_PETSC(VecDestroy(&x));

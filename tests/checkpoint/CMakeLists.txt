@@ -97,10 +97,11 @@ set_tests_properties(checkpoint_restart_allow_changes PROPERTIES TIMEOUT 60 PROC
                      FIXTURES_REQUIRED ck_np2)
 
 # A coupled run (issue 5 with issue 4): the heap deck's grains landing on the strip, checkpointed
-# half-way through an FE interval and resumed at the same rank count: bitwise the same run.
+# half-way through an FE interval and resumed at the same or another rank count: bitwise the same
+# run (the DEM, the facet reductions and the FE assembly are all rank-count independent).
 set(coupled_deck ${CMAKE_SOURCE_DIR}/inputs/heap-on-geogrid.opts -dem_particles_file
                  ${CMAKE_SOURCE_DIR}/tests/data/heap_landing.txt -dem_steps 2000 -dem_output_every 0 -fe_output 0)
-foreach(pair 1:1 2:2)
+foreach(pair 1:1 2:2 2:1 2:3)
   string(REPLACE ":" ";" p ${pair})
   list(GET p 0 from)
   list(GET p 1 to)

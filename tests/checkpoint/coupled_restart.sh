@@ -2,8 +2,8 @@
 # A coupled run (grains landing on the clamped geogrid strip of inputs/heap-on-geogrid.opts, an FE
 # step every 10 DE steps) checkpointed at step 995, half-way through an FE interval, so that the
 # checkpoint holds the partial reaction sums, the facet springs and the FE state; resumed at NP
-# ranks to step 2,000, its final particles must be bitwise those of the uninterrupted run at
-# REF_NP ranks.
+# ranks (the same or another count) to step 2,000, its final particles must be bitwise those of
+# the uninterrupted run at REF_NP ranks.
 # Usage: coupled_restart.sh FEDEM MPIEXEC WORK REF_NP NP -- deck options...
 set -u
 fedem=$1 mpiexec=$2 work=$3 ref_np=$4 np=$5

@@ -346,11 +346,11 @@ TEST(Coupled, HeapOnClampedStripIsCarriedByTheClamps) {
     double r1 = 0, w1 = 0, g1 = 0, i1 = 0;
     const Result ser = run(MPI_COMM_SELF, r1, w1, g1, i1);
     EXPECT_EQ(w1, weight);
-    std::printf("[heap] np 1 vs this np: clamp reaction differs by %.3e N\n", r1 - reaction);
-    // Grains and grid take slightly different paths to rest at another np while the FE assembly
-    // sums shared nodes in partition order (round-off, amplified by the grains' contacts); the
-    // equilibrium they reach is the same to the equilibrium tolerance.
-    EXPECT_NEAR(r1, reaction, 2e-4 * (weight + grid)) << "np 1 vs this np";
+    // The whole coupled run is the same at any np: particles, the FE assembly (exact sums) and
+    // the facet reactions are rank-count independent, bit for bit.
+    EXPECT_EQ(r1, reaction) << "np 1 vs this np";
+    EXPECT_EQ(i1, iface);
+    expect_identical(par, ser);
   }
 }
 

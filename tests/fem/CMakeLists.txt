@@ -4,6 +4,8 @@ fedem_add_mpi_test(NAME fe_mesh SOURCES test_fe_mesh.cpp NP 1 2 3 TIMEOUT 60)
 fedem_add_mpi_test(NAME fe_verification SOURCES test_verification.cpp NP 1 2 TIMEOUT 120)
 fedem_add_mpi_test(NAME fe_solver SOURCES test_solver.cpp NP 1 2 3 TIMEOUT 120)
 fedem_add_mpi_test(NAME fe_geogrid SOURCES test_geogrid.cpp NP 1 2 3 TIMEOUT 120)
+# Bitwise rank-count and cell-order independence of every assembly, global sum and a relaxation run.
+fedem_add_mpi_test(NAME fe_rank_invariance SOURCES test_rank_invariance.cpp NP 1 2 3 TIMEOUT 120)
 
 # The tension deck through the real program: at np = 1 on the paper's mesh (quick), at np = 2 as
 # it stands (its own 28,444-brick mesh, about 20 s), then its HDF5 + XDMF snapshot read back as

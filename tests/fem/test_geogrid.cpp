@@ -1,6 +1,6 @@
 // The SS-0 sheet: uniaxial tension against E A / pitch (dynamic relaxation against the direct
 // solve on the paper's mesh, the requirement on the deck's finer mesh), and the same loaded sheet
-// giving the same displacements at any number of ranks.
+// giving the same bits (displacements, forces, masses, dt) at any number of ranks.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -105,17 +105,27 @@ TEST(Geogrid, UniaxialTensionStiffnessPerMetreWidth) {
 
 namespace {
 
+// What a run leaves behind, gathered by node id on every rank.
+struct SheetRun {
+  std::vector<double> u, f_int, f_ext, mass;
+  double dt = 0, damping = 0, residual = 0, gershgorin = 0, lanczos = 0, total_mass = 0, area = 0;
+};
+
 // A sheet gripped at both ends under a downward pressure on its top faces, total-Lagrangian,
-// advanced a fixed number of dynamic-relaxation steps. Returns the displacements by node id.
-std::vector<double> loaded_sheet(MPI_Comm comm, std::int64_t steps, double *dt) {
+// advanced a fixed number of dynamic-relaxation steps (adaptive damping, so the run's path depends
+// on its global sums).
+SheetRun loaded_sheet(MPI_Comm comm, std::int64_t steps, bool shuffle) {
   const GeogridParams p;
-  FeMesh mesh(comm, build_geogrid(p, 0.0, "g"));
+  const HexMesh sheet = build_geogrid(p, 0.0, "g");
+  FeMesh mesh(comm, shuffle ? shuffled_cells(sheet, 17) : sheet);
   FeModel model(mesh, {kSS0}, hex8::Kinematics::total_lagrangian);
   const double x_lo = p.center_x - 0.5 * p.length - 0.5 * p.rib_width;
   const double x_hi = p.center_x + 0.5 * p.length + 0.5 * p.rib_width;
   fix_box(model, Box{{-1, -1, -1}, {x_lo, 1, 1}});
   fix_box(model, Box{{x_hi, -1, -1}, {2, 1, 1}});
-  add_traction_box(model, Box{{-1, -1, 0.5 * p.rib_thickness}, {2, 1, 0.5 * p.rib_thickness}}, {0, 0, -2e3});
+  SheetRun r;
+  r.area = add_traction_box(model, Box{{-1, -1, 0.5 * p.rib_thickness}, {2, 1, 0.5 * p.rib_thickness}},
+                            {0, 0, -2e3});
   add_load_box(model, Box{{0.5, -1, -1}, {0.6, 1, 1}}, {0.5, 0.2, -1.0});
   DrParams dp;
   dp.max_steps = steps;
@@ -123,33 +133,51 @@ std::vector<double> loaded_sheet(MPI_Comm comm, std::int64_t steps, double *dt) 
   DynamicRelaxation dr(model, dp);
   dr.setup();
   dr.solve();
-  *dt = dr.dt();
-  return gather_by_id(model, model.displacement());
+  r.u = gather_by_id(model, model.displacement());
+  r.f_int = gather_by_id(model, model.internal_force());
+  r.f_ext = gather_by_id(model, model.external_force());
+  r.mass = gather_by_id(model, model.physical_mass());
+  r.dt = dr.dt();
+  r.damping = dr.damping();
+  r.residual = dr.last_residual_ratio();
+  r.gershgorin = dr.eigen_unscaled().gershgorin;
+  r.lanczos = dr.eigen_unscaled().lanczos;
+  r.total_mass = model.total_physical_mass();
+  return r;
 }
 
 }  // namespace
 
+// The same run on this communicator, with the cells shuffled, and on one rank, with the cells in
+// the generator's order, gives the same bits: every nodal sum is exact (FeModel), every global sum
+// that steers the run is exact (DynamicRelaxation), and the Lanczos estimate is rounded to 30 bits
+// (stable_step.hpp). With the old floating-point assembly the displacements differed by 1.2e-12
+// (np = 2) and 5.7e-12 (np = 3) relative after these steps, and the test fails at every np.
 TEST(Geogrid, SameDisplacementsAtAnyRankCount) {
   MPI_Comm comm = PETSC_COMM_WORLD;
   const std::int64_t steps = 3000;
-  double dt = 0, dt_ref = 0;
-  const std::vector<double> u = loaded_sheet(comm, steps, &dt);
+  const SheetRun run = loaded_sheet(comm, steps, true);
   // The one-rank answer, computed by every rank on its own.
-  const std::vector<double> ref = loaded_sheet(PETSC_COMM_SELF, steps, &dt_ref);
+  const SheetRun ref = loaded_sheet(PETSC_COMM_SELF, steps, false);
   double diff = 0, scale = 0;
-  for (std::size_t k = 0; k < u.size(); ++k) {
-    diff = std::fmax(diff, std::fabs(u[k] - ref[k]));
-    scale = std::fmax(scale, std::fabs(ref[k]));
+  for (std::size_t k = 0; k < run.u.size(); ++k) {
+    diff = std::fmax(diff, std::fabs(run.u[k] - ref.u[k]));
+    scale = std::fmax(scale, std::fabs(ref.u[k]));
   }
   int size = 1;
   MPI_Comm_size(comm, &size);
   if (rank_of(comm) == 0)
     std::printf(
         "[ranks] %d rank(s) vs 1: %lld steps, dt %.17g vs %.17g s, max |u - u_1| = %.3e m of max |u| = %.3e "
-        "m "
-        "(%.2e relative)\n",
-        size, (long long)steps, dt, dt_ref, diff, scale, diff / scale);
+        "m, damping %.17g vs %.17g 1/s\n",
+        size, (long long)steps, run.dt, ref.dt, diff, scale, run.damping, ref.damping);
   EXPECT_GT(scale, 1e-4);  // the sheet has really moved (sagged) by then
-  EXPECT_LT(diff / scale, 1e-9);
-  EXPECT_NEAR(dt, dt_ref, 1e-12 * dt_ref);
+  EXPECT_TRUE(same_bits(run.u, ref.u)) << "displacements";
+  EXPECT_TRUE(same_bits(run.f_int, ref.f_int)) << "internal forces";
+  EXPECT_TRUE(same_bits(run.f_ext, ref.f_ext)) << "external forces (traction and box load)";
+  EXPECT_TRUE(same_bits(run.mass, ref.mass)) << "lumped masses";
+  EXPECT_TRUE(
+      same_bits({run.dt, run.damping, run.residual, run.gershgorin, run.lanczos, run.total_mass, run.area},
+                {ref.dt, ref.damping, ref.residual, ref.gershgorin, ref.lanczos, ref.total_mass, ref.area}))
+      << "dt, damping, residual ratio, Gershgorin, Lanczos, total mass, loaded area";
 }

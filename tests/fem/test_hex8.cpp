@@ -116,6 +116,11 @@ TEST(Hex8, StiffnessMatchesInternalForceAndHasSixRigidModes) {
   const auto ev = es.eigenvalues();
   for (int k = 0; k < 6; ++k) EXPECT_LT(std::fabs(ev(k)), 1e-10 * ev(23));
   EXPECT_GT(ev(6), 1e-6 * ev(23));  // full integration: no spurious zero-energy mode
+  // The largest entry, as the exact assembly's grid takes it, is the largest |K_rc|.
+  double top = 0;
+  for (int r = 0; r < 24; ++r)
+    for (int c = 0; c < 24; ++c) top = std::fmax(top, std::fabs(K[r][c]));
+  EXPECT_NEAR(hex8::stiffness_max_entry(g, m), top, 1e-14 * top);
 }
 
 TEST(Hex8, LumpedMassSumsToElementMass) {

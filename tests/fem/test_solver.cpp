@@ -161,6 +161,33 @@ TEST(DynamicRelaxation, MassScalingMakesARequestedStepStable) {
   VecDestroy(&ref);
 }
 
+TEST(DynamicRelaxation, DivergenceIsACollectiveError) {
+  // A step 1.6 times the stable one, undamped: the highest mode grows until the nodal forces leave
+  // the exact sums' range (4e12 N), and the next check stops the run on every rank alike.
+  MPI_Comm comm = PETSC_COMM_WORLD;
+  FeMesh mesh(comm, box_mesh(6, 2, 2, {0, 0, 0}, {0.03, 0.01, 0.01}, 0.2));
+  FeModel model(mesh, {kGrid}, hex8::Kinematics::small_strain);
+  fix_box(model, Box{{-1, -1, -1}, {0, 1, 1}});
+  add_load_box(model, Box{{0.03, -1, -1}, {0.03, 1, 1}}, {0, 0, -1.0});
+  DrParams p;
+  p.dt_safety = 1.6;
+  p.damping_mode = DampingMode::fixed;
+  p.damping = 0;
+  p.tolerance = 1e-300;
+  p.max_steps = 200000;
+  DynamicRelaxation dr(model, p);
+  dr.setup();
+  bool collective = false;
+  try {
+    dr.solve();
+  } catch (const Error &e) {
+    collective = e.collective();
+    if (rank_of(comm) == 0) std::printf("[diverged] %s\n", e.what());
+  }
+  EXPECT_TRUE(collective);
+  EXPECT_LT(dr.steps(), p.max_steps);
+}
+
 TEST(TotalLagrangian, ClampedStripCarriesMembraneTension) {
   MPI_Comm comm = PETSC_COMM_WORLD;
   const double L = 0.1, b = 0.01, h = 0.001, E = 1.4e9;

@@ -1,0 +1,2 @@
+# src/mpi's building blocks, at one rank and split over three.
+fedem_add_mpi_test(NAME mpi_exact_sum SOURCES test_exact_sum.cpp NP 1 3 TIMEOUT 60)
