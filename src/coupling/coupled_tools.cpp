@@ -9,17 +9,6 @@
 
 namespace fedem {
 
-namespace {
-
-double global_value(MPI_Comm comm, ExactSum s) {
-  std::int64_t w[2] = {s.hi, s.lo}, g[2];
-  MPI_Allreduce(w, g, 2, MPI_INT64_T, MPI_SUM, comm);
-  s.hi = g[0], s.lo = g[1];
-  return s.value();
-}
-
-}  // namespace
-
 void clamp_x_ends(FeModel &model, double length) {
   const FeMesh &mesh = model.mesh();
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
@@ -49,14 +38,14 @@ double support_reaction(FeModel &model, int component) {
     if (fixed[d]) s.add(PetscRealPart(fi[d]) - PetscRealPart(p[d]));
   FEDEM_PETSC(VecRestoreArrayRead(model.internal_force(), &fi));
   FEDEM_PETSC(VecRestoreArrayRead(model.external_force(), &p));
-  return global_value(model.comm(), s);
+  return global_sum_value(model.comm(), s);
 }
 
 double particle_weight(const DemSystem &dem) {
   const ParticleStore &ps = dem.particles();
   ExactSum s;
   for (std::size_t i = 0; i < ps.n_owned; ++i) s.add(-dem.params().gravity.z / ps.inv_mass[i]);
-  return global_value(dem.comm(), s);
+  return global_sum_value(dem.comm(), s);
 }
 
 }  // namespace fedem

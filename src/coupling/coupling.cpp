@@ -22,11 +22,8 @@ FacetContactParams contact_params(const DemSystem &dem, const CouplingParams &p)
 }
 
 Vec3 global_exact(MPI_Comm comm, const ExactSum s[3]) {
-  std::int64_t local[6], g[6];
-  for (int d = 0; d < 3; ++d) local[2 * d] = s[d].hi, local[2 * d + 1] = s[d].lo;
-  MPI_Allreduce(local, g, 6, MPI_INT64_T, MPI_SUM, comm);
-  ExactSum t[3];
-  for (int d = 0; d < 3; ++d) t[d].hi = g[2 * d], t[d].lo = g[2 * d + 1];
+  ExactSum t[3] = {s[0], s[1], s[2]};
+  sum_over_ranks(comm, t, 3);
   return {t[0].value(), t[1].value(), t[2].value()};
 }
 

@@ -98,12 +98,4 @@ double exact_unit(double bound) {
   return std::ldexp(1.0, 41 - e);
 }
 
-void sum_over_ranks(MPI_Comm comm, ExactSum *s, int n) {
-  MPI_Allreduce(MPI_IN_PLACE, reinterpret_cast<std::int64_t *>(s), 2 * n, MPI_INT64_T, MPI_SUM, comm);
-}
-
-void max_over_ranks(MPI_Comm comm, double *v, int n) {
-  MPI_Allreduce(MPI_IN_PLACE, v, n, MPI_DOUBLE, MPI_MAX, comm);
-}
-
 }  // namespace fedem

@@ -29,6 +29,7 @@
 
 #include "fem/fe_mesh.hpp"
 #include "mpi/exact_sum.hpp"
+#include "mpi/reduce.hpp"  // sum_over_ranks, max_over_ranks
 
 namespace fedem {
 
@@ -82,10 +83,5 @@ inline double to_double(const ExactSum &s) {
 // spare, at a resolution of 2^-100 of the bound. `bound` must be the same on every rank (a global
 // max) for the result to be.
 double exact_unit(double bound);
-
-// Collective: s[k] = the sum of s[k] over the ranks (one MPI_Allreduce of 2n words).
-void sum_over_ranks(MPI_Comm comm, ExactSum *s, int n);
-// Collective: v[k] = the max of v[k] over the ranks (one MPI_Allreduce; NaN must not be passed).
-void max_over_ranks(MPI_Comm comm, double *v, int n);
 
 }  // namespace fedem

@@ -23,6 +23,14 @@ std::int64_t global_sum(MPI_Comm comm, std::int64_t v) {
   return r;
 }
 
+void sum_over_ranks(MPI_Comm comm, ExactSum *s, int n) {
+  MPI_Allreduce(MPI_IN_PLACE, reinterpret_cast<std::int64_t *>(s), 2 * n, MPI_INT64_T, MPI_SUM, comm);
+}
+
+void max_over_ranks(MPI_Comm comm, double *v, int n) {
+  MPI_Allreduce(MPI_IN_PLACE, v, n, MPI_DOUBLE, MPI_MAX, comm);
+}
+
 FixedPointSum::FixedPointSum(double bound) {
   // 2^61 leaves head room for rounding of every term.
   int e = 0;

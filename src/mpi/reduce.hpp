@@ -5,11 +5,24 @@
 
 #include <cstdint>
 
+#include "mpi/exact_sum.hpp"
+
 namespace fedem {
 
 double global_max(MPI_Comm comm, double v);
 double global_min(MPI_Comm comm, double v);
 std::int64_t global_sum(MPI_Comm comm, std::int64_t v);
+
+// Collective: s[k] = the sum of s[k] over the ranks (one MPI_Allreduce of 2n integer words: exact,
+// the same bits however the terms were spread over the ranks).
+void sum_over_ranks(MPI_Comm comm, ExactSum *s, int n);
+// Collective: the exact global sum of one ExactSum, as a double.
+inline double global_sum_value(MPI_Comm comm, ExactSum s) {
+  sum_over_ranks(comm, &s, 1);
+  return s.value();
+}
+// Collective: v[k] = the max of v[k] over the ranks (one MPI_Allreduce; NaN must not be passed).
+void max_over_ranks(MPI_Comm comm, double *v, int n);
 
 // Accumulates terms locally in fixed point against a scale agreed beforehand (`bound` is an upper
 // bound of the sum of |terms| over all ranks). Exact, associative, so any order gives the same
