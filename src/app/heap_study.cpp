@@ -4,9 +4,7 @@
 // reaction equals the particles' weight plus the grid's own.
 #include <petscsys.h>
 
-#include <cmath>
 #include <cstdio>
-#include <limits>
 
 #include "app/checkpointing.hpp"
 #include "app/coupled_checkpoint.hpp"
@@ -22,7 +20,6 @@
 #include "fem/fe_output.hpp"
 #include "mpi/error.hpp"
 #include "mpi/options.hpp"
-#include "mpi/reduce.hpp"
 
 namespace fedem {
 

@@ -35,6 +35,7 @@
 #pragma once
 #include <petscvec.h>
 
+#include <string>
 #include <vector>
 
 #include "coupling/facet_contacts.hpp"
@@ -164,7 +165,6 @@ class Coupling : public ExternalInteraction {
   std::vector<Vec3> leaf_start_, leaf_vel_, leaf_x_;
   std::vector<ExactSum> leaf_sum_;
   std::vector<NodalForce> nodal_;
-  std::vector<std::int64_t> gid_scratch_;
   ExactSum step_particles_[3], step_nodes_[3];
   Vec3 last_interval_force_;
 
