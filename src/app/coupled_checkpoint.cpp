@@ -32,6 +32,11 @@ std::string write_coupled_checkpoint(CheckpointWriter &w, FeModel &model, Coupli
   for (PetscInt v = 0; v < mesh.num_nodes(); ++v)
     if (mesh.owned(v)) dof_of.push_back({mesh.node_id(v), mesh.owned_dof(v)});
   std::sort(dof_of.begin(), dof_of.end());
+  // The coupling's roots are exactly the owned nodes, so both lists match entry by entry.
+  bool same = dof_of.size() == s.node.size();
+  for (std::size_t k = 0; same && k < s.node.size(); ++k) same = dof_of[k].first == s.node[k];
+  if (!same)
+    throw Error("coupled checkpoint: the coupling's nodes are not the FE owned nodes (internal error)");
   const PetscScalar *u, *vel;
   FEDEM_PETSC(VecGetArrayRead(model.displacement(), &u));
   FEDEM_PETSC(VecGetArrayRead(model.velocity(), &vel));

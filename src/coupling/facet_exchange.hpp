@@ -54,8 +54,6 @@ class FacetExchange {
   // per root: x, y, z).
   void reduce(const std::vector<ExactSum> &leaf, std::vector<ExactSum> &root) const;
 
-  std::int64_t held_quads() const { return static_cast<std::int64_t>(facets_.num_quads()); }
-
  private:
   void build_sfs();
 
