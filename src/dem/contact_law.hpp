@@ -35,10 +35,18 @@ inline Vec3 select(bool c, Vec3 a, Vec3 b) {
 }
 constexpr double kTiny = 1e-300;
 
+// The force loops vectorise only if the kernels are inlined into them; GCC's heuristics decline
+// when a kernel has several callers.
+#if defined(__GNUC__)
+#define FEDEM_INLINE inline __attribute__((always_inline))
+#else
+#define FEDEM_INLINE inline
+#endif
+
 // Rotates the stored tangential vector into the tangent plane of the new normal n: its normal
 // component is removed and its length restored (tilt of the pair), then the rigid twist of the
 // pair about n by `twist` radians is applied (YADE ScGeom::rotate).
-inline Vec3 rotate_into_plane(Vec3 t, Vec3 n, double twist) {
+FEDEM_INLINE Vec3 rotate_into_plane(Vec3 t, Vec3 n, double twist) {
   const double len2 = norm2(t);
   Vec3 p = t - dot(t, n) * n;
   const double p2 = norm2(p);
@@ -54,8 +62,8 @@ struct FrictionalForce {
 // Eq. 4-7 for any pair of bodies: normal spring FN = kn*dn, incremental tangential spring with
 // the relative tangential velocity of B with respect to A at the contact point (vrel), Coulomb
 // limit |FT| <= mu*FN. Returns the updated history in `ft_history`.
-inline FrictionalForce frictional_contact(Vec3 n, double dn, Vec3 vrel, double kn, double kt, double mu,
-                                          double dt, double twist, Vec3 &ft_history) {
+FEDEM_INLINE FrictionalForce frictional_contact(Vec3 n, double dn, Vec3 vrel, double kn, double kt, double mu,
+                                                double dt, double twist, Vec3 &ft_history) {
   const double fn = kn * dn;
   Vec3 ft = rotate_into_plane(ft_history, n, twist);
   const Vec3 vt = vrel - dot(vrel, n) * n;
@@ -74,8 +82,8 @@ inline FrictionalForce frictional_contact(Vec3 n, double dn, Vec3 vrel, double k
 // rolling (the sign that makes it a resistance) and is capped at eta_r*FN*(rA+rB)/2, in which case
 // theta_r is rescaled so that unloading is elastic. Returns the moment on B (-it acts on A).
 // beta_r = 0 switches it off.
-inline Vec3 rolling_moment(Vec3 n, Vec3 wa, Vec3 wb, double ra, double rb, double fn, double kt, double beta,
-                           double eta, double dt, Vec3 &roll_history) {
+FEDEM_INLINE Vec3 rolling_moment(Vec3 n, Vec3 wa, Vec3 wb, double ra, double rb, double fn, double kt,
+                                 double beta, double eta, double dt, Vec3 &roll_history) {
   Vec3 theta = roll_history + dt * (wb - wa);
   theta -= dot(theta, n) * n;
   const double rmean = 0.5 * (ra + rb);
@@ -94,12 +102,12 @@ struct PairForce {
   double fn;  // normal force magnitude (0 when not touching)
 };
 
-// Particle-particle contact; kn = normal_stiffness(EA, rA, EB, rB) (a constant of the pair, so the
-// neighbour list keeps it). Returns whether the spheres overlap; when they do not, the forces are
-// zero and the history is reset.
-inline bool sphere_sphere(const PairMaterial &m, double kn, Vec3 xa, Vec3 xb, Vec3 va, Vec3 vb, Vec3 wa,
-                          Vec3 wb, double ra, double rb, double dt, ContactHistory &h, PairForce &out) {
-  const Vec3 d = xb - xa;
+// Particle-particle contact with d = xB - xA, the separation of the centres; kn =
+// normal_stiffness(EA, rA, EB, rB) (a constant of the pair, so the neighbour list keeps it).
+// Returns whether the spheres overlap; when they do not, the forces are zero and the history is
+// reset.
+FEDEM_INLINE bool sphere_sphere(const PairMaterial &m, double kn, Vec3 d, Vec3 va, Vec3 vb, Vec3 wa, Vec3 wb,
+                                double ra, double rb, double dt, ContactHistory &h, PairForce &out) {
   const double dist2 = norm2(d);
   const double rsum = ra + rb;
   const bool touch = dist2 < rsum * rsum;
@@ -123,6 +131,12 @@ inline bool sphere_sphere(const PairMaterial &m, double kn, Vec3 xa, Vec3 xb, Ve
   out.torque_on_b = select(touch, -lb * nxft + mr, zero);
   out.fn = f.fn;
   return touch;
+}
+
+// The same with the centres xA and xB.
+inline bool sphere_sphere(const PairMaterial &m, double kn, Vec3 xa, Vec3 xb, Vec3 va, Vec3 vb, Vec3 wa,
+                          Vec3 wb, double ra, double rb, double dt, ContactHistory &h, PairForce &out) {
+  return sphere_sphere(m, kn, xb - xa, va, vb, wa, wb, ra, rb, dt, h, out);
 }
 
 }  // namespace fedem

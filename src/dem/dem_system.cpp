@@ -55,23 +55,24 @@ MaterialTable without_rolling_if(bool off, MaterialTable t) {
 }
 
 // The contact law over a batch of touching pairs whose inputs were copied into contiguous columns:
-// no gathers, no aliasing, a branch-free kernel, so that the loop vectorises.
-void contact_batch(ContactBatch &__restrict c, int m, double dt) {
+// no gathers, no aliasing, a branch-free kernel, so that the loop vectorises. With one material
+// pair (Uniform) its constants are taken from `uniform`, not from the columns.
+template <bool Uniform>
+void contact_batch(ContactBatch &__restrict c, int m, double dt, const PairMaterial uniform) {
   for (int j = 0; j < m; ++j) {
-    PairMaterial pm;
-    pm.kt_kn = c.kt_kn[j], pm.friction = c.mu[j], pm.rolling_beta = c.beta[j], pm.rolling_eta = c.eta[j];
+    PairMaterial pm = uniform;
+    if (!Uniform)
+      pm.kt_kn = c.kt_kn[j], pm.friction = c.mu[j], pm.rolling_beta = c.beta[j], pm.rolling_eta = c.eta[j];
     ContactHistory h{{c.h[0][j], c.h[1][j], c.h[2][j]}, {c.h[3][j], c.h[4][j], c.h[5][j]}};
     PairForce o;
-    sphere_sphere(pm, c.kn[j], {c.xa[0][j], c.xa[1][j], c.xa[2][j]}, {c.xb[0][j], c.xb[1][j], c.xb[2][j]},
-                  {c.va[0][j], c.va[1][j], c.va[2][j]}, {c.vb[0][j], c.vb[1][j], c.vb[2][j]},
-                  {c.wa[0][j], c.wa[1][j], c.wa[2][j]}, {c.wb[0][j], c.wb[1][j], c.wb[2][j]}, c.ra[j],
-                  c.rb[j], dt, h, o);
+    sphere_sphere(pm, c.kn[j], Vec3{c.d[0][j], c.d[1][j], c.d[2][j]}, {c.va[0][j], c.va[1][j], c.va[2][j]},
+                  {c.vb[0][j], c.vb[1][j], c.vb[2][j]}, {c.wa[0][j], c.wa[1][j], c.wa[2][j]},
+                  {c.wb[0][j], c.wb[1][j], c.wb[2][j]}, c.ra[j], c.rb[j], dt, h, o);
     c.h[0][j] = h.ft.x, c.h[1][j] = h.ft.y, c.h[2][j] = h.ft.z;
     c.h[3][j] = h.roll.x, c.h[4][j] = h.roll.y, c.h[5][j] = h.roll.z;
     c.f[0][j] = o.force_on_b.x, c.f[1][j] = o.force_on_b.y, c.f[2][j] = o.force_on_b.z;
     c.ta[0][j] = o.torque_on_a.x, c.ta[1][j] = o.torque_on_a.y, c.ta[2][j] = o.torque_on_a.z;
     c.tb[0][j] = o.torque_on_b.x, c.tb[1][j] = o.torque_on_b.y, c.tb[2][j] = o.torque_on_b.z;
-    c.fn[j] = o.fn;
   }
 }
 
@@ -796,50 +797,68 @@ void DemSystem::compute_forces() {
   const std::uint32_t *__restrict pa = pairs_.a.data(), *__restrict pb = pairs_.b.data();
   const double *__restrict kn = pairs_.kn.data();
   const std::uint16_t *__restrict pm = pairs_.pm.data();
-  double *__restrict hfx = pairs_.ftx.data(), *__restrict hfy = pairs_.fty.data(),
-                     *__restrict hfz = pairs_.ftz.data();
-  double *__restrict hrx = pairs_.rx.data(), *__restrict hry = pairs_.ry.data(),
-                     *__restrict hrz = pairs_.rz.data();
+  ContactHistory *__restrict hist = pairs_.hist.data();
+  std::uint8_t *__restrict live = pairs_.live.data();
   const PairMaterial *__restrict pmat = &mats_.pair(0, 0);
+  const bool uniform = mats_.count() == 1;
   std::int64_t ncontact = 0;
   const std::size_t npairs = pairs_.size();
-  // Pairs in batches: (1) the overlap test, and the inputs of the touching pairs copied into
-  // contiguous columns (a pair that no longer touches loses its history); (2) the contact law,
-  // vectorised over the batch; (3) histories written back and forces summed into the particles in
-  // canonical pair order, so that every particle's force is summed in the same order at any np.
+  // Pairs in blocks of ContactBatch::kSize:
+  //   1. the overlap test, branch-free (whether a pair touches is a coin toss, and a mispredicted
+  //      branch per pair would stall the loads of the following pairs). It writes every pair's
+  //      separation and radii into the next free batch slot and keeps the slot only if the pair
+  //      touches; the pairs that just separated are listed too (they lose their history);
+  //   2. the rest of the touching pairs' inputs copied into the batch's columns;
+  //   3. the contact law, vectorised over the batch;
+  //   4. histories written back and forces summed into the particles in canonical pair order, so
+  //      that every particle's force is summed in the same order at any np.
   ContactBatch &c = batch_;
-  std::size_t k = 0;
-  while (k < npairs) {
-    int m = 0;
-    for (; k < npairs && m < ContactBatch::kSize; ++k) {
+  for (std::size_t k0 = 0; k0 < npairs; k0 += ContactBatch::kSize) {
+    const std::size_t k1 = std::min(npairs, k0 + ContactBatch::kSize);
+    int m = 0, ns = 0;
+    for (std::size_t k = k0; k < k1; ++k) {
       const std::uint32_t a = pa[k], b = pb[k];
-      const Vec3 xa = x[a], xb = x[b];
-      const double rsum = rad[a] + rad[b];
-      if (norm2(xb - xa) >= rsum * rsum) {
-        if (hfx[k] != 0 || hfy[k] != 0 || hfz[k] != 0 || hrx[k] != 0 || hry[k] != 0 || hrz[k] != 0)
-          hfx[k] = hfy[k] = hfz[k] = hrx[k] = hry[k] = hrz[k] = 0.0;
-        continue;
-      }
-      const Vec3 va = v[a], vb = v[b], wa = w[a], wb = w[b];
-      const PairMaterial &mp = pmat[pm[k]];
+      const double ra = rad[a], rb = rad[b], rsum = ra + rb;
+      const Vec3 d = x[b] - x[a];
       c.pair[m] = k;
-      c.xa[0][m] = xa.x, c.xa[1][m] = xa.y, c.xa[2][m] = xa.z;
-      c.xb[0][m] = xb.x, c.xb[1][m] = xb.y, c.xb[2][m] = xb.z;
-      c.va[0][m] = va.x, c.va[1][m] = va.y, c.va[2][m] = va.z;
-      c.vb[0][m] = vb.x, c.vb[1][m] = vb.y, c.vb[2][m] = vb.z;
-      c.wa[0][m] = wa.x, c.wa[1][m] = wa.y, c.wa[2][m] = wa.z;
-      c.wb[0][m] = wb.x, c.wb[1][m] = wb.y, c.wb[2][m] = wb.z;
-      c.ra[m] = rad[a], c.rb[m] = rad[b], c.kn[m] = kn[k];
-      c.kt_kn[m] = mp.kt_kn, c.mu[m] = mp.friction, c.beta[m] = mp.rolling_beta, c.eta[m] = mp.rolling_eta;
-      c.h[0][m] = hfx[k], c.h[1][m] = hfy[k], c.h[2][m] = hfz[k];
-      c.h[3][m] = hrx[k], c.h[4][m] = hry[k], c.h[5][m] = hrz[k];
-      ++m;
+      c.d[0][m] = d.x, c.d[1][m] = d.y, c.d[2][m] = d.z;
+      c.ra[m] = ra, c.rb[m] = rb;
+      const bool touch = norm2(d) < rsum * rsum;
+      m += touch;
+      c.separated[ns] = k;
+      ns += !touch & (live[k] != 0);
     }
-    contact_batch(c, m, dt);
+    for (int j = 0; j < ns; ++j) {
+      const std::size_t q = c.separated[j];
+      hist[q] = ContactHistory{};
+      live[q] = 0;
+    }
     for (int j = 0; j < m; ++j) {
       const std::size_t q = c.pair[j];
-      hfx[q] = c.h[0][j], hfy[q] = c.h[1][j], hfz[q] = c.h[2][j];
-      hrx[q] = c.h[3][j], hry[q] = c.h[4][j], hrz[q] = c.h[5][j];
+      const std::uint32_t a = pa[q], b = pb[q];
+      const Vec3 va = v[a], vb = v[b], wa = w[a], wb = w[b];
+      const ContactHistory h = hist[q];
+      c.va[0][j] = va.x, c.va[1][j] = va.y, c.va[2][j] = va.z;
+      c.vb[0][j] = vb.x, c.vb[1][j] = vb.y, c.vb[2][j] = vb.z;
+      c.wa[0][j] = wa.x, c.wa[1][j] = wa.y, c.wa[2][j] = wa.z;
+      c.wb[0][j] = wb.x, c.wb[1][j] = wb.y, c.wb[2][j] = wb.z;
+      c.kn[j] = kn[q];
+      c.h[0][j] = h.ft.x, c.h[1][j] = h.ft.y, c.h[2][j] = h.ft.z;
+      c.h[3][j] = h.roll.x, c.h[4][j] = h.roll.y, c.h[5][j] = h.roll.z;
+    }
+    if (uniform) {
+      contact_batch<true>(c, m, dt, pmat[0]);
+    } else {
+      for (int j = 0; j < m; ++j) {
+        const PairMaterial &mp = pmat[pm[c.pair[j]]];
+        c.kt_kn[j] = mp.kt_kn, c.mu[j] = mp.friction, c.beta[j] = mp.rolling_beta, c.eta[j] = mp.rolling_eta;
+      }
+      contact_batch<false>(c, m, dt, pmat[0]);
+    }
+    for (int j = 0; j < m; ++j) {
+      const std::size_t q = c.pair[j];
+      hist[q] = ContactHistory{{c.h[0][j], c.h[1][j], c.h[2][j]}, {c.h[3][j], c.h[4][j], c.h[5][j]}};
+      live[q] = 1;
       const std::uint32_t a = pa[q], b = pb[q];
       const Vec3 fb{c.f[0][j], c.f[1][j], c.f[2][j]};
       f[b] += fb;

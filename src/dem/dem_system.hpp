@@ -49,14 +49,16 @@ struct DemParams {
 };
 
 // Inputs and results of a batch of touching pairs, as contiguous columns (cache resident), so
-// that the contact law vectorises without gathers.
+// that the contact law vectorises without gathers. d = xB - xA.
 struct ContactBatch {
   static constexpr int kSize = 64;
-  std::size_t pair[kSize];
-  double xa[3][kSize], xb[3][kSize], va[3][kSize], vb[3][kSize], wa[3][kSize], wb[3][kSize];
-  double ra[kSize], rb[kSize], kn[kSize], kt_kn[kSize], mu[kSize], beta[kSize], eta[kSize];
+  std::size_t pair[kSize];       // the touching pairs of the block
+  std::size_t separated[kSize];  // the pairs of the block that stopped touching
+  double d[3][kSize], va[3][kSize], vb[3][kSize], wa[3][kSize], wb[3][kSize];
+  double ra[kSize], rb[kSize], kn[kSize];
+  double kt_kn[kSize], mu[kSize], beta[kSize], eta[kSize];  // only with several material pairs
   double h[6][kSize];  // history in and out: tangential force, rolling angle
-  double f[3][kSize], ta[3][kSize], tb[3][kSize], fn[kSize];
+  double f[3][kSize], ta[3][kSize], tb[3][kSize];
 };
 
 struct ParticleInit {

@@ -1,8 +1,9 @@
 // The particle-particle neighbour list as columns (structure of arrays), so that the force loop
 // over pairs vectorises: pair k joins particles a[k] < b[k] in global-id order, with the pair's
-// constant normal stiffness (Eq. 5), its material-pair index and its contact history.
+// constant normal stiffness (Eq. 5), its material-pair index and its contact history (one 48-byte
+// record per pair: the force loop reads and writes it whole).
 // Pairs are stored in the canonical order of DemSystem (the order forces are summed in).
-// Memory: 4 + 4 + 8 + 2 + 6*8 = 66 bytes per pair.
+// Memory: 4 + 4 + 8 + 2 + 48 + 1 = 67 bytes per pair.
 #pragma once
 #include <cstdint>
 #include <vector>
@@ -15,7 +16,10 @@ struct PairList {
   std::vector<std::uint32_t> a, b;
   std::vector<double> kn;
   std::vector<std::uint16_t> pm;
-  std::vector<double> ftx, fty, ftz, rx, ry, rz;  // history: tangential force, rolling angle
+  std::vector<ContactHistory> hist;  // tangential force, rolling angle
+  // 1 when the history may be non-zero (the pair touched since it was last reset), so that the
+  // force loop finds the pairs that just separated without reading the history of every pair.
+  std::vector<std::uint8_t> live;
 
   std::size_t size() const { return a.size(); }
   void clear() {
@@ -29,16 +33,14 @@ struct PairList {
     b.push_back(ib);
     kn.push_back(k);
     pm.push_back(m);
-    ftx.push_back(h.ft.x);
-    fty.push_back(h.ft.y);
-    ftz.push_back(h.ft.z);
-    rx.push_back(h.roll.x);
-    ry.push_back(h.roll.y);
-    rz.push_back(h.roll.z);
+    hist.push_back(h);
+    live.push_back(h.ft.x != 0 || h.ft.y != 0 || h.ft.z != 0 || h.roll.x != 0 || h.roll.y != 0 ||
+                   h.roll.z != 0);
   }
-  ContactHistory history(std::size_t k) const { return {{ftx[k], fty[k], ftz[k]}, {rx[k], ry[k], rz[k]}}; }
+  const ContactHistory &history(std::size_t k) const { return hist[k]; }
   bool has_history(std::size_t k) const {
-    return ftx[k] != 0 || fty[k] != 0 || ftz[k] != 0 || rx[k] != 0 || ry[k] != 0 || rz[k] != 0;
+    const ContactHistory &h = hist[k];
+    return h.ft.x != 0 || h.ft.y != 0 || h.ft.z != 0 || h.roll.x != 0 || h.roll.y != 0 || h.roll.z != 0;
   }
   std::size_t bytes() const {
     std::size_t s = 0;
@@ -49,11 +51,11 @@ struct PairList {
  private:
   template <class F>
   void for_each_column(F f) {
-    f(a), f(b), f(kn), f(pm), f(ftx), f(fty), f(ftz), f(rx), f(ry), f(rz);
+    f(a), f(b), f(kn), f(pm), f(hist), f(live);
   }
   template <class F>
   void for_each_column(F f) const {
-    f(a), f(b), f(kn), f(pm), f(ftx), f(fty), f(ftz), f(rx), f(ry), f(rz);
+    f(a), f(b), f(kn), f(pm), f(hist), f(live);
   }
 };
 
