@@ -52,6 +52,7 @@ struct DemParams {
 // that the contact law vectorises without gathers. d = xB - xA.
 struct ContactBatch {
   static constexpr int kSize = 64;
+  static constexpr int kLanes = 8;  // the law runs on a multiple of this (the widest SIMD: AVX-512)
   std::size_t pair[kSize];       // the touching pairs of the block
   std::size_t separated[kSize];  // the pairs of the block that stopped touching
   double d[3][kSize], va[3][kSize], vb[3][kSize], wa[3][kSize], wb[3][kSize];
@@ -275,7 +276,7 @@ class DemSystem {
   NeighborBuffers buf_;
 
   // Scratch of the batched force loop (see compute_forces).
-  ContactBatch batch_;
+  ContactBatch batch_{};  // zeroed: the padding lanes of a batch always hold finite values
 
   // Per-step sums for measurements (this rank's share).
   std::int64_t n_contacts_ = 0, n_wall_contacts_ = 0;
