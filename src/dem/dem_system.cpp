@@ -138,6 +138,27 @@ void DemSystem::pack_particle(std::size_t i, std::vector<double> &out, bool with
   out[count_at] = static_cast<double>(n);
 }
 
+void DemSystem::reserve_for_received(bool with_ref) {
+  // Exact room for what the receive buffers hold (pack_particle's layout), so that appending
+  // never doubles a capacity: the records and the particle arrays are the largest arrays.
+  const std::size_t head = with_ref ? 18 : 12, per_record = 7;
+  std::size_t particles = 0, records = 0;
+  for (const std::vector<double> &b : buf_.recv)
+    for (std::size_t p = 0; p < b.size(); ++particles) {
+      const auto n = static_cast<std::size_t>(b[p + head]);
+      records += n;
+      p += head + 1 + per_record * n;
+    }
+  auto grow = [](auto &v, std::size_t n) {
+    if (v.size() + n > v.capacity()) v.reserve((v.size() + n) * 17 / 16);
+  };
+  grow(records_.partner, records);
+  grow(records_.hist, records);
+  grow(records_.offset, particles);
+  grow(record_row_, particles);
+  if (ps_.size() + particles > ps_.x.capacity()) ps_.reserve((ps_.size() + particles) * 17 / 16);
+}
+
 void DemSystem::append_particle(const double *&in, bool with_ref) {
   const std::size_t i = ps_.size();
   ps_.resize(i + 1);
@@ -506,32 +527,43 @@ void DemSystem::migrate() {
   for (int pass = 0; pass <= nranks_; ++pass) {
     buf_.send[0].clear();
     buf_.send[1].clear();
-    ContactRecords kept;
-    kept.offset.reserve(ps_.n_owned + 1);
-    std::size_t k = 0;
+    // The particles that stay, and their records, are compacted in place (no second copy of the
+    // records: the peak memory of a rebuild). This needs record rows increasing with the particle
+    // index, as build_records() and the previous pass leave them: particle k's records then never
+    // overwrite records still to be read, and offset[k + 1] is written only after the offsets of
+    // particle i >= k have been read.
+    std::size_t k = 0, kept_records = 0;
     std::int64_t sent = 0;
     for (std::size_t i = 0; i < ps_.n_owned; ++i) {
       const int o = slabs_->owner(ps_.x[i].x);
       if (o == rank_) {
         if (k != i) ps_.copy(i, k);
         const std::size_t row = record_row_[i];
-        for (std::size_t q = records_.offset[row]; q < records_.offset[row + 1]; ++q)
-          kept.add(records_.partner[q], records_.hist[q]);
-        kept.close_particle();
+        if (i > 0 && row <= record_row_[i - 1])
+          throw Error("migration: record rows out of order (internal error)");
+        const std::size_t begin = records_.offset[row], end = records_.offset[row + 1];
+        for (std::size_t q = begin; q < end; ++q, ++kept_records) {
+          records_.partner[kept_records] = records_.partner[q];
+          records_.hist[kept_records] = records_.hist[q];
+        }
+        records_.offset[k + 1] = kept_records;
         ++k;
       } else {
         pack_particle(i, buf_.send[o < rank_ ? 0 : 1], true, true);
         ++sent;
       }
     }
+    records_.offset.resize(k + 1);
+    records_.partner.resize(kept_records);
+    records_.hist.resize(kept_records);
     if (global_sum(comm_, sent) == 0) break;
     if (pass == nranks_) throw Error("particle migration did not settle (internal error)", true);
     ps_.resize(k);
     ps_.n_owned = k;
-    records_ = std::move(kept);
     record_row_.resize(k);
     for (std::size_t i = 0; i < k; ++i) record_row_[i] = i;
     exchange_with_neighbors(comm_, slabs_->left(), slabs_->right(), buf_, false);
+    reserve_for_received(true);
     for (int s = 0; s < 2; ++s) {
       const double *in = buf_.recv[s].data(), *end = in + buf_.recv[s].size();
       while (in < end) append_particle(in, true);
@@ -578,6 +610,7 @@ void DemSystem::exchange_ghosts(bool at_build) {
   for (int s = 0; s < 2; ++s)
     for (auto i : ghost_send_[s]) pack_particle(i, buf_.send[s], at_build, false);
   exchange_with_neighbors(comm_, slabs_->left(), slabs_->right(), buf_, false);
+  reserve_for_received(at_build);
   for (int s = 0; s < 2; ++s) {
     const std::size_t before = ps_.size();
     const double *in = buf_.recv[s].data(), *end = in + buf_.recv[s].size();
@@ -977,11 +1010,18 @@ Vec3 DemSystem::total_momentum() const {
 }
 
 double DemSystem::kinetic_energy() const {
-  double local = 0, g = 0;
-  for (std::size_t i = 0; i < ps_.n_owned; ++i)
-    local += 0.5 * norm2(ps_.v[i]) / ps_.inv_mass[i] + 0.5 * norm2(ps_.w[i]) / ps_.inv_inertia[i];
-  MPI_Allreduce(&local, &g, 1, MPI_DOUBLE, MPI_SUM, comm_);
-  return g;
+  // A fixed-point sum against a bound agreed by all ranks: the same bits at any rank count.
+  auto energy = [this](std::size_t i) {
+    return 0.5 * norm2(ps_.v[i]) / ps_.inv_mass[i] + 0.5 * norm2(ps_.w[i]) / ps_.inv_inertia[i];
+  };
+  double mx = 0;
+  for (std::size_t i = 0; i < ps_.n_owned; ++i) mx = std::max(mx, energy(i));
+  mx = global_max(comm_, mx);
+  const std::int64_t n = global_sum(comm_, static_cast<std::int64_t>(ps_.n_owned));
+  if (mx == 0 || n == 0) return 0.0;
+  FixedPointSum sum(mx * static_cast<double>(n));
+  for (std::size_t i = 0; i < ps_.n_owned; ++i) sum.add(energy(i));
+  return sum.finish(comm_);
 }
 
 double DemSystem::unbalanced_force_ratio() {

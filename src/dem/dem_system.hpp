@@ -53,8 +53,8 @@ struct DemParams {
 struct ContactBatch {
   static constexpr int kSize = 64;
   static constexpr int kLanes = 8;  // the law runs on a multiple of this (the widest SIMD: AVX-512)
-  std::size_t pair[kSize];       // the touching pairs of the block
-  std::size_t separated[kSize];  // the pairs of the block that stopped touching
+  std::size_t pair[kSize];          // the touching pairs of the block
+  std::size_t separated[kSize];     // the pairs of the block that stopped touching
   double d[3][kSize], va[3][kSize], vb[3][kSize], wa[3][kSize], wb[3][kSize];
   double ra[kSize], rb[kSize], kn[kSize];
   double kt_kn[kSize], mu[kSize], beta[kSize], eta[kSize];  // only with several material pairs
@@ -188,7 +188,7 @@ class DemSystem {
   // Collective measurements.
   DemCounts counts() const;
   Vec3 total_momentum() const;
-  double kinetic_energy() const;  // translational + rotational, J
+  double kinetic_energy() const;  // translational + rotational, J; the same bits at any np
   // Mean |net force| over particles / mean normal contact force (particle and wall contacts;
   // YADE's unbalanced-force idea). Bitwise the same at any rank count.
   double unbalanced_force_ratio();
@@ -235,6 +235,7 @@ class DemSystem {
   void integrate();
   void check_domain() const;
   void append_particle(const double *&in, bool with_ref);
+  void reserve_for_received(bool with_ref);
   void pack_particle(std::size_t i, std::vector<double> &out, bool with_ref, bool with_wall_records) const;
   void set_mass(std::size_t i);
   std::int64_t cell_key(Vec3 x, int &ix, int &iy, int &iz) const;

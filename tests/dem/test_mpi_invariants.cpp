@@ -8,6 +8,7 @@
 #include <cmath>
 #include <map>
 #include <set>
+#include <tuple>
 
 #include "dem/dem_system.hpp"
 #include "dem/particle_io.hpp"
@@ -117,7 +118,9 @@ TEST(DemMpi, MigrationKeepsEveryParticleOnceAndConservesMomentum) {
   }
   EXPECT_GT(dem.rebuild_count(), 5);
   // The slabs followed the work (particles fly apart unevenly): the boundaries moved.
-  if (dem.slabs().size() > 1) EXPECT_NE(dem.slabs().bounds(), bounds0);
+  if (dem.slabs().size() > 1) {
+    EXPECT_NE(dem.slabs().bounds(), bounds0);
+  }
 }
 
 // A bed settles under gravity in a box, then runs 2,000 more steps; the positions are bitwise those
@@ -137,14 +140,16 @@ TEST(DemMpi, SettledPackingIsBitwiseIdenticalAtAnyRankCount) {
     dem.set_particles(init_all(c));
     dem.run(3000);  // settle
     dem.run(2000);  // the compared run
-    return std::make_pair(gather_particles(dem), dem.unbalanced_force_ratio());
+    return std::make_tuple(gather_particles(dem), dem.unbalanced_force_ratio(), dem.kinetic_energy());
   };
   const auto par_run = run(PETSC_COMM_WORLD);
   if (world_rank() == 0) {
     const auto ser_run = run(MPI_COMM_SELF);
-    const auto &par = par_run.first, &ser = ser_run.first;
-    // The global measure that decides equilibrium is reproducible too.
-    EXPECT_EQ(par_run.second, ser_run.second) << "unbalanced force ratio";
+    const auto &par = std::get<0>(par_run), &ser = std::get<0>(ser_run);
+    // The global measures (the one that decides equilibrium, the energy) are reproducible too.
+    EXPECT_EQ(std::get<1>(par_run), std::get<1>(ser_run)) << "unbalanced force ratio";
+    EXPECT_EQ(std::get<2>(par_run), std::get<2>(ser_run)) << "kinetic energy";
+    EXPECT_GT(std::get<2>(ser_run), 0.0);
     ASSERT_EQ(par.size(), ser.size());
     double max_dx = 0, max_dv = 0;
     for (std::size_t k = 0; k < ser.size(); ++k) {
