@@ -85,6 +85,11 @@ PetscErrorCode read_all(MPI_Comm comm, DemOptions &o, long long &nmat, std::vect
                     "Neighbour rebuilds between slab load-balance checks (0: never)", &balance_every));
   PetscCall(opt_real(PetscOptionsObject, "-dem_balance_tol",
                      "Rebalance the slabs when max/mean work exceeds this (-)", &o.params.balance_tolerance));
+  PetscCall(
+      opt_choice(PetscOptionsObject, "-dem_balance_weight",
+                 "Work of a particle: count (1 + its pairs: reproducible slabs) or time (that scaled by "
+                 "its rank's measured seconds per unit: cores of unequal speed)",
+                 {"count", "time"}, &o.balance_weight));
   PetscCall(opt_int(PetscOptionsObject, "-dem_output_every",
                     "DE steps between HDF5/XDMF snapshots (0: the final state only)", &out_every));
   PetscCall(opt_string(PetscOptionsObject, "-dem_export_file",
@@ -148,6 +153,7 @@ DemOptions read_dem_options(MPI_Comm comm) {
   o.particles_max = pmax;
   o.output_every = out_every;
   o.params.balance_every = static_cast<int>(balance_every);
+  o.params.balance_by_time = o.balance_weight == "time";
   o.params.gravity = {gravity[0], gravity[1], gravity[2]};
   o.params.domain = Box{{box[0], box[2], box[4]}, {box[1], box[3], box[5]}};
   if (o.params.domain_margin < 0)

@@ -20,6 +20,7 @@ struct DemOptions {
   std::int64_t steps = 1000;
   std::int64_t output_every = 0;  // DE steps between snapshots; 0 = the final state only
   std::string export_file;
+  std::string balance_weight = "count";  // -dem_balance_weight; sets params.balance_by_time
 };
 
 // Reads every -dem_ option (printing its help under -help). Range errors are collective.

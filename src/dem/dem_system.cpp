@@ -583,9 +583,26 @@ void DemSystem::balance() {
     ++work[pairs_.a[k]];
     ++work[pairs_.b[k]];
   }
+  std::int64_t scale = 1;
+  if (p_.balance_by_time) {
+    // This rank's seconds per unit of work since the last check, relative to the mean over the
+    // ranks, as an integer weight (1/1024 resolution). Without a measurement on every rank (no
+    // step yet), the counts alone.
+    const double now = work_clock_ ? work_clock_() : t_force_.seconds() + t_integ_.seconds();
+    const double seconds = now - work_clock_at_balance_;
+    work_clock_at_balance_ = now;
+    std::int64_t units = 0;
+    for (std::size_t i = 0; i < ps_.n_owned; ++i) units += work[i];
+    const double rate = units > 0 ? seconds / static_cast<double>(units) : 0.0;
+    double sum_rate = 0;
+    MPI_Allreduce(&rate, &sum_rate, 1, MPI_DOUBLE, MPI_SUM, comm_);
+    const double mean_rate = sum_rate / nranks_;
+    if (global_min(comm_, units > 0 && seconds > 0 ? 1.0 : 0.0) > 0 && mean_rate > 0)
+      scale = std::max<std::int64_t>(1, std::llround(1024.0 * rate / mean_rate));
+  }
   for (std::size_t i = 0; i < ps_.n_owned; ++i) {
     const int b = std::min(nbins - 1, std::max(0, static_cast<int>((ps_.x[i].x - d.lo.x) / bw)));
-    hist[b] += work[i];
+    hist[b] += work[i] * scale;
   }
   const double imb = slabs_->imbalance(hist);
   max_imbalance_ = std::max(max_imbalance_, imb);

@@ -16,6 +16,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -44,8 +45,13 @@ struct DemParams {
   bool rolling = true;              // rolling resistance (Eq. 8-10) between particles
   int balance_every = 20;           // rebuilds between load-balance checks; 0: never
   double balance_tolerance = 1.05;  // rebalance when max/mean slab work exceeds this
-  Box domain;                       // particles must stay inside (walls bound it)
-  double domain_margin = 0.0;       // m a particle may leave the domain by before it is an error
+  // Work of a particle: 1 + its list pairs (count: reproducible slabs), or that scaled by the
+  // seconds its rank spent in forces and integration per unit of it since the last check (time:
+  // follows cores of unequal speed, as LAMMPS' `fix balance ... weight time`). Results are
+  // bitwise the same either way; only the slab boundaries differ.
+  bool balance_by_time = false;
+  Box domain;                  // particles must stay inside (walls bound it)
+  double domain_margin = 0.0;  // m a particle may leave the domain by before it is an error
 };
 
 // Inputs and results of a batch of touching pairs, as contiguous columns (cache resident), so
@@ -153,6 +159,12 @@ class DemSystem {
   // The next step rebuilds (migration, ghosts, lists) whatever the displacements; collective
   // in effect: call it on every rank (a restart, a change of walls, or a test).
   void force_rebuild() { need_rebuild_ = true; }
+  // Replaces the clock of the time-weighted balance (seconds of work of this rank so far, non-
+  // decreasing): tests give ranks unequal speeds with it.
+  void set_work_clock(std::function<double()> clock) {
+    work_clock_ = std::move(clock);
+    work_clock_at_balance_ = work_clock_();
+  }
   // Collective: plugs in forces from outside the DEM (the coupling's interface facets; see
   // external_interaction.hpp), or removes them (nullptr). The next step rebuilds.
   void set_external(ExternalInteraction *e) {
@@ -277,6 +289,10 @@ class DemSystem {
   NeighborBuffers buf_;
 
   // Scratch of the batched force loop (see compute_forces).
+  // Seconds of force and integration work of this rank so far (the time-weighted balance);
+  // replaceable for tests, which cannot control a core's speed.
+  std::function<double()> work_clock_;
+  double work_clock_at_balance_ = 0;
   ContactBatch batch_{};  // zeroed: the padding lanes of a batch always hold finite values
 
   // Per-step sums for measurements (this rank's share).

@@ -8,7 +8,7 @@
 
 namespace fedem {
 
-bool Box::contains(const double x[3]) const {
+bool NodeBox::contains(const double x[3]) const {
   const double ext = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2], 0.0});
   const double tol = 1e-9 * std::max(ext, 1e-12);
   for (int i = 0; i < 3; ++i)
@@ -16,7 +16,7 @@ bool Box::contains(const double x[3]) const {
   return true;
 }
 
-std::vector<PetscInt> nodes_in_box(const FeMesh &mesh, const Box &box) {
+std::vector<PetscInt> nodes_in_box(const FeMesh &mesh, const NodeBox &box) {
   std::vector<PetscInt> out;
   for (PetscInt v = 0; v < mesh.num_nodes(); ++v)
     if (box.contains(mesh.reference_position(v))) out.push_back(v);
@@ -42,7 +42,7 @@ std::vector<PetscInt> nodes_of_group(const FeMesh &mesh, int group) {
   return out;
 }
 
-void fix_box(FeModel &model, const Box &box, Components comps, std::array<double, 3> value) {
+void fix_box(FeModel &model, const NodeBox &box, Components comps, std::array<double, 3> value) {
   model.constrain_local_nodes(nodes_in_box(model.mesh(), box), comps, value);
 }
 
@@ -59,7 +59,7 @@ void make_rigid(FeModel &model, int group) {
   model.constrain_local_nodes(nodes_of_group(model.mesh(), group), kAllComponents, {0, 0, 0});
 }
 
-std::int64_t add_load_box(FeModel &model, const Box &box, const std::array<double, 3> &total) {
+std::int64_t add_load_box(FeModel &model, const NodeBox &box, const std::array<double, 3> &total) {
   const FeMesh &mesh = model.mesh();
   std::vector<PetscInt> mine;
   for (PetscInt v : nodes_in_box(mesh, box))
@@ -74,7 +74,7 @@ std::int64_t add_load_box(FeModel &model, const Box &box, const std::array<doubl
   return count;
 }
 
-double add_traction_box(FeModel &model, const Box &box, const std::array<double, 3> &traction) {
+double add_traction_box(FeModel &model, const NodeBox &box, const std::array<double, 3> &traction) {
   // The nodal loads of a face, and the areas, go into exact sums: the same bits whatever order
   // this rank's faces come in and however the faces are split over the ranks. Areas (m^2) are
   // small numbers, summed in a unit from the largest face (a global max) times the face count.

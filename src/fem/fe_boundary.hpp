@@ -14,13 +14,14 @@
 
 namespace fedem {
 
-struct Box {
+// An axis-aligned box that selects FE nodes (supports, loads).
+struct NodeBox {
   std::array<double, 3> lo{}, hi{};  // m
   // Closed box, with a tolerance of 1e-9 of its largest extent (so that nodes on a face count).
   bool contains(const double x[3]) const;
 };
 
-std::vector<PetscInt> nodes_in_box(const FeMesh &mesh, const Box &box);
+std::vector<PetscInt> nodes_in_box(const FeMesh &mesh, const NodeBox &box);
 // Local nodes whose ids (HexMesh node indices) are in `ids`.
 std::vector<PetscInt> nodes_with_ids(const FeMesh &mesh, std::vector<std::int64_t> ids);
 std::vector<PetscInt> nodes_of_group(const FeMesh &mesh, int group);
@@ -28,7 +29,7 @@ std::vector<PetscInt> nodes_of_group(const FeMesh &mesh, int group);
 using Components = std::array<bool, 3>;
 inline constexpr Components kAllComponents{true, true, true};
 
-void fix_box(FeModel &model, const Box &box, Components comps = kAllComponents,
+void fix_box(FeModel &model, const NodeBox &box, Components comps = kAllComponents,
              std::array<double, 3> value = {});
 void fix_node_set(FeModel &model, const std::vector<std::int64_t> &ids, Components comps = kAllComponents,
                   std::array<double, 3> value = {});
@@ -36,10 +37,10 @@ void fix_node_set(FeModel &model, const std::vector<std::int64_t> &ids, Componen
 void make_rigid(FeModel &model, int group);
 
 // A total force (N) shared equally by the nodes in the box; returns how many nodes share it.
-std::int64_t add_load_box(FeModel &model, const Box &box, const std::array<double, 3> &total);
+std::int64_t add_load_box(FeModel &model, const NodeBox &box, const std::array<double, 3> &total);
 // A uniform traction (Pa) on the exposed faces whose centroid is in the box, as consistent nodal
 // loads (2x2 Gauss on the bilinear face, summed exactly); returns the loaded area (m^2, an exact
 // sum too).
-double add_traction_box(FeModel &model, const Box &box, const std::array<double, 3> &traction);
+double add_traction_box(FeModel &model, const NodeBox &box, const std::array<double, 3> &traction);
 
 }  // namespace fedem

@@ -16,8 +16,8 @@ TensionGrips grip_for_tension(FeModel &model, const GeogridParams &p, double str
   g.stretch = strain * g.grip_length;
   g.tributary_width = p.longitudinal_ribs * p.pitch_y();
   const double big = 1e3;
-  fix_box(model, Box{{-big, -big, -big}, {g.x_lo, big, big}});
-  fix_box(model, Box{{g.x_hi, -big, -big}, {big, big, big}}, kAllComponents, {g.stretch, 0, 0});
+  fix_box(model, NodeBox{{-big, -big, -big}, {g.x_lo, big, big}});
+  fix_box(model, NodeBox{{g.x_hi, -big, -big}, {big, big, big}}, kAllComponents, {g.stretch, 0, 0});
   const FeMesh &mesh = model.mesh();
   PetscScalar *u;
   FEDEM_PETSC(VecGetArray(model.displacement(), &u));

@@ -168,3 +168,62 @@ TEST(DemMpi, SettledPackingIsBitwiseIdenticalAtAnyRankCount) {
   }
   MPI_Barrier(PETSC_COMM_WORLD);
 }
+
+// -dem_balance_weight time: a rank whose core is three times slower (a work clock running three
+// times faster per unit of work) is given about a third of the others' particles, and the results
+// are still bitwise those of the serial run.
+TEST(DemMpi, TimeWeightedBalanceGivesASlowRankLessWork) {
+  int size = 1;
+  MPI_Comm_size(PETSC_COMM_WORLD, &size);
+  if (size < 2) GTEST_SKIP() << "needs two ranks or more";
+  const Box box{{0, 0, 0}, {0.3, 0.05, 0.12}};
+  DemParams p = params(box);
+  p.balance_every = 1;
+  p.balance_by_time = true;
+  auto walls = test::box_walls(box);
+  const auto init_all = [&](MPI_Comm c) {
+    return test::random_packing(c, {{0, 0, 0}, {0.3, 0.05, 0.1}}, 1500, 0.0035, 0.001, 0.0015, 0.0055);
+  };
+  auto run = [&](MPI_Comm c, bool slow_last_rank) {
+    DemSystem dem(c, p, MaterialTable({Material{}}), {Material{}}, walls);
+    dem.set_particles(init_all(c));
+    int r = 0, n = 1;
+    MPI_Comm_rank(c, &r);
+    MPI_Comm_size(c, &n);
+    const double factor = slow_last_rank && r == n - 1 ? 3.0 : 1.0;
+    // Seconds of work so far: the factor times the owned particles (as of each call) times the
+    // steps since the last call.
+    double seconds = 0;
+    std::int64_t counted_step = 0;
+    dem.set_work_clock([&] {
+      seconds += factor * 1e-7 * static_cast<double>(dem.step_count() - counted_step) *
+                 static_cast<double>(dem.particles().n_owned);
+      counted_step = dem.step_count();
+      return seconds;
+    });
+    dem.run(3000);
+    const auto owned = static_cast<std::int64_t>(dem.particles().n_owned);
+    EXPECT_GT(dem.rebuild_count(), 5);
+    return std::make_pair(gather_particles(dem), owned);
+  };
+  const auto par = run(PETSC_COMM_WORLD, true);
+  std::vector<std::int64_t> owned(size);
+  MPI_Allgather(&par.second, 1, MPI_INT64_T, owned.data(), 1, MPI_INT64_T, PETSC_COMM_WORLD);
+  double fast = 0;
+  for (int k = 0; k + 1 < size; ++k) fast += static_cast<double>(owned[k]) / (size - 1);
+  const double ratio = static_cast<double>(owned[size - 1]) / fast;
+  if (world_rank() == 0) std::printf("slow rank holds %.3f of a fast rank's particles\n", ratio);
+  EXPECT_GT(ratio, 0.2);
+  EXPECT_LT(ratio, 0.5);
+  if (world_rank() == 0) {
+    const auto ser = run(MPI_COMM_SELF, false);
+    ASSERT_EQ(par.first.size(), ser.first.size());
+    double max_dx = 0;
+    for (std::size_t k = 0; k < ser.first.size(); ++k)
+      max_dx =
+          std::max({max_dx, std::fabs(par.first[k].x - ser.first[k].x),
+                    std::fabs(par.first[k].y - ser.first[k].y), std::fabs(par.first[k].z - ser.first[k].z)});
+    EXPECT_EQ(max_dx, 0.0) << "positions differ from the serial run";
+  }
+  MPI_Barrier(PETSC_COMM_WORLD);
+}

@@ -121,12 +121,12 @@ SheetRun loaded_sheet(MPI_Comm comm, std::int64_t steps, bool shuffle) {
   FeModel model(mesh, {kSS0}, hex8::Kinematics::total_lagrangian);
   const double x_lo = p.center_x - 0.5 * p.length - 0.5 * p.rib_width;
   const double x_hi = p.center_x + 0.5 * p.length + 0.5 * p.rib_width;
-  fix_box(model, Box{{-1, -1, -1}, {x_lo, 1, 1}});
-  fix_box(model, Box{{x_hi, -1, -1}, {2, 1, 1}});
+  fix_box(model, NodeBox{{-1, -1, -1}, {x_lo, 1, 1}});
+  fix_box(model, NodeBox{{x_hi, -1, -1}, {2, 1, 1}});
   SheetRun r;
-  r.area = add_traction_box(model, Box{{-1, -1, 0.5 * p.rib_thickness}, {2, 1, 0.5 * p.rib_thickness}},
+  r.area = add_traction_box(model, NodeBox{{-1, -1, 0.5 * p.rib_thickness}, {2, 1, 0.5 * p.rib_thickness}},
                             {0, 0, -2e3});
-  add_load_box(model, Box{{0.5, -1, -1}, {0.6, 1, 1}}, {0.5, 0.2, -1.0});
+  add_load_box(model, NodeBox{{0.5, -1, -1}, {0.6, 1, 1}}, {0.5, 0.2, -1.0});
   DrParams dp;
   dp.max_steps = steps;
   dp.tolerance = 1e-300;  // run exactly `steps` steps

@@ -98,8 +98,8 @@ Assembled assemble_all(MPI_Comm comm, const HexMesh &serial) {
   // their nodes: as exact sums (as the coupling would), and as a local Vec whose entries are
   // multiples of 2^-10 (so that the rank's own partial sums are exact and only the reduction to
   // the owners is under test).
-  r.area = add_traction_box(model, Box{{-1, -1, 0.03}, {1, 1, 0.03}}, {1e3, -2e3, -5e3});
-  r.area += add_traction_box(model, Box{{0.1, -1, -1}, {0.1, 1, 1}}, {3e3, 0, 7e2});
+  r.area = add_traction_box(model, NodeBox{{-1, -1, 0.03}, {1, 1, 0.03}}, {1e3, -2e3, -5e3});
+  r.area += add_traction_box(model, NodeBox{{0.1, -1, -1}, {0.1, 1, 1}}, {3e3, 0, 7e2});
   std::vector<ExactSum> exact(3 * static_cast<std::size_t>(mesh.num_nodes()));
   Vec fl = model.create_local_vec();
   PetscScalar *f;
@@ -120,7 +120,7 @@ Assembled assemble_all(MPI_Comm comm, const HexMesh &serial) {
   r.f_ext = gather_by_id(model, model.external_force());
   r.mass = gather_by_id(model, model.physical_mass());
   r.total_mass = model.total_physical_mass();
-  fix_box(model, Box{{-1, -1, -1}, {0, 1, 1}});
+  fix_box(model, NodeBox{{-1, -1, -1}, {0, 1, 1}});
   const EigenEstimate e = estimate_lambda_max(model, 30);
   r.gershgorin = e.gershgorin;
   r.lanczos = e.lanczos;
@@ -166,8 +166,8 @@ Relaxed relax_formation(MPI_Comm comm, const HexMesh &serial, DampingMode dampin
   FeMesh mesh(comm, serial);
   FeModel model(mesh, {kConcrete, kConcrete}, hex8::Kinematics::small_strain);
   model.deactivate_group(mesh.group_index("formation_cavity"));
-  fix_box(model, Box{{-1, -1, -1}, {1, 1, 0}});
-  fix_box(model, Box{{-1, -1, 0.2}, {0.1, 1, 0.2}}, {false, false, true}, {0, 0, -1e-4 / 3});
+  fix_box(model, NodeBox{{-1, -1, -1}, {1, 1, 0}});
+  fix_box(model, NodeBox{{-1, -1, 0.2}, {0.1, 1, 0.2}}, {false, false, true}, {0, 0, -1e-4 / 3});
   model.add_body_force({0, 0, -9.81});
   DrParams p;
   p.mass_scaling = MassScaling::automatic;

@@ -36,7 +36,7 @@ TEST(StableStep, EstimatesBracketTheDenseEigenvalue) {
   const HexMesh serial = box_mesh(4, 2, 2, {0, 0, 0}, {0.04, 0.01, 0.005}, 0.25);
   FeMesh mesh(comm, serial);
   FeModel model(mesh, {kGrid}, hex8::Kinematics::small_strain);
-  fix_box(model, Box{{-1, -1, -1}, {0, 1, 1}});
+  fix_box(model, NodeBox{{-1, -1, -1}, {0, 1, 1}});
   const EigenEstimate e = estimate_lambda_max(model, 40);
 
   // The same problem assembled densely from the serial mesh, on every rank.
@@ -95,8 +95,8 @@ TEST(DynamicRelaxation, ConvergesToTheDirectStaticSolution) {
   MPI_Comm comm = PETSC_COMM_WORLD;
   FeMesh mesh(comm, box_mesh(12, 2, 2, {0, 0, 0}, {0.06, 0.01, 0.005}, 0.2));
   FeModel model(mesh, {kGrid}, hex8::Kinematics::small_strain);
-  fix_box(model, Box{{-1, -1, -1}, {0, 1, 1}});
-  add_load_box(model, Box{{0.06, -1, -1}, {0.06, 1, 1}}, {1.0, 0.5, -2.0});
+  fix_box(model, NodeBox{{-1, -1, -1}, {0, 1, 1}});
+  add_load_box(model, NodeBox{{0.06, -1, -1}, {0.06, 1, 1}}, {1.0, 0.5, -2.0});
   Vec ref = model.create_global_vec();
   solve_static_direct(model, ref);
   DrParams p;
@@ -120,8 +120,8 @@ TEST(DynamicRelaxation, MassScalingMakesARequestedStepStable) {
   MPI_Comm comm = PETSC_COMM_WORLD;
   FeMesh mesh(comm, box_mesh(8, 2, 1, {0, 0, 0}, {0.04, 0.01, 0.002}));
   FeModel model(mesh, {kGrid}, hex8::Kinematics::small_strain);
-  fix_box(model, Box{{-1, -1, -1}, {0, 1, 1}});
-  add_load_box(model, Box{{0.04, -1, -1}, {0.04, 1, 1}}, {0, 0, -0.1});
+  fix_box(model, NodeBox{{-1, -1, -1}, {0, 1, 1}});
+  add_load_box(model, NodeBox{{0.04, -1, -1}, {0.04, 1, 1}}, {0, 0, -0.1});
   DrParams p;
   p.tolerance = 1e-8;
   p.max_steps = 200000;
@@ -167,8 +167,8 @@ TEST(DynamicRelaxation, DivergenceIsACollectiveError) {
   MPI_Comm comm = PETSC_COMM_WORLD;
   FeMesh mesh(comm, box_mesh(6, 2, 2, {0, 0, 0}, {0.03, 0.01, 0.01}, 0.2));
   FeModel model(mesh, {kGrid}, hex8::Kinematics::small_strain);
-  fix_box(model, Box{{-1, -1, -1}, {0, 1, 1}});
-  add_load_box(model, Box{{0.03, -1, -1}, {0.03, 1, 1}}, {0, 0, -1.0});
+  fix_box(model, NodeBox{{-1, -1, -1}, {0, 1, 1}});
+  add_load_box(model, NodeBox{{0.03, -1, -1}, {0.03, 1, 1}}, {0, 0, -1.0});
   DrParams p;
   p.dt_safety = 1.6;
   p.damping_mode = DampingMode::fixed;
@@ -199,8 +199,8 @@ TEST(TotalLagrangian, ClampedStripCarriesMembraneTension) {
   {
     FeMesh mesh(comm, box_mesh(nx, 1, 1, {0, 0, 0}, {L, b, h}));
     FeModel model(mesh, {mat}, hex8::Kinematics::small_strain);
-    fix_box(model, Box{{-1, -1, -1}, {0, 1, 1}});
-    fix_box(model, Box{{L, -1, -1}, {2, 1, 1}});
+    fix_box(model, NodeBox{{-1, -1, -1}, {0, 1, 1}});
+    fix_box(model, NodeBox{{L, -1, -1}, {2, 1, 1}});
     model.add_body_force({0, 0, -q / (b * h * mat.density)});
     Vec u = model.create_global_vec();
     solve_static_direct(model, u);
@@ -213,8 +213,8 @@ TEST(TotalLagrangian, ClampedStripCarriesMembraneTension) {
     const hex8::Kinematics kin = k == 0 ? hex8::Kinematics::small_strain : hex8::Kinematics::total_lagrangian;
     FeMesh mesh(comm, box_mesh(nx, 1, 1, {0, 0, 0}, {L, b, h}));
     FeModel model(mesh, {mat}, kin);
-    fix_box(model, Box{{-1, -1, -1}, {0, 1, 1}});
-    fix_box(model, Box{{L, -1, -1}, {2, 1, 1}});
+    fix_box(model, NodeBox{{-1, -1, -1}, {0, 1, 1}});
+    fix_box(model, NodeBox{{L, -1, -1}, {2, 1, 1}});
     model.add_body_force({0, 0, -q / (b * h * mat.density)});
     DrParams p;
     p.tolerance = 1e-7;

@@ -129,9 +129,9 @@ TEST(Verification, CantileverConvergesToBeamTheory) {
     const int nx = 10 * nz, ny = 1;
     FeMesh mesh(comm, box_mesh(nx, ny, nz, {0, 0, 0}, {s.L, s.b, s.h}));
     FeModel model(mesh, {hex8::Material{s.E, 0.0, 7800}}, hex8::Kinematics::small_strain);
-    fix_box(model, Box{{-1, -1, -1}, {0, 1, 1}});
+    fix_box(model, NodeBox{{-1, -1, -1}, {0, 1, 1}});
     // Tip shear P on the end face as a uniform traction.
-    add_traction_box(model, Box{{s.L, -1, -1}, {s.L, 1, 1}}, {0, 0, -s.P / (s.b * s.h)});
+    add_traction_box(model, NodeBox{{s.L, -1, -1}, {s.L, 1, 1}}, {0, 0, -s.P / (s.b * s.h)});
     Vec u = model.create_global_vec();
     solve_static_direct(model, u);
     const double tip = -probe_uz(model, u, s.L, s.h / 2);
@@ -161,9 +161,9 @@ TEST(Verification, SimplySupportedStripConvergesToBeamTheory) {
     FeModel model(mesh, {mat}, hex8::Kinematics::small_strain);
     // End sections held vertically (uz = 0 on both end faces, free to rotate); one end also
     // holds ux at the neutral axis, and y is held at one line so the strip cannot slide.
-    fix_box(model, Box{{-1, -1, -1}, {0, 1, 1}}, {false, false, true});
-    fix_box(model, Box{{s.L, -1, -1}, {s.L, 1, 1}}, {false, false, true});
-    fix_box(model, Box{{-1, -1, s.h / 2}, {0, 1, s.h / 2}}, {true, true, false});
+    fix_box(model, NodeBox{{-1, -1, -1}, {0, 1, 1}}, {false, false, true});
+    fix_box(model, NodeBox{{s.L, -1, -1}, {s.L, 1, 1}}, {false, false, true});
+    fix_box(model, NodeBox{{-1, -1, s.h / 2}, {0, 1, s.h / 2}}, {true, true, false});
     // Body force so that the load per length is q (density 1 kg/m^3, acceleration q/A).
     model.add_body_force({0, 0, -q / (s.b * s.h)});
     Vec u = model.create_global_vec();
