@@ -2,7 +2,7 @@
 # DEM benchmark: fedem (and LIGGGHTS 3.8 beside it, when `liggghts` is installed) on the first N
 # particles of the shared settled packing, 2,000 steps, at each rank count; prints particle-steps
 # per second of the stepping loop, contacts per particle, memory per particle, fedem's per-phase
-# split and the fedem/LIGGGHTS ratio measured side by side.
+# split, the fedem/LIGGGHTS ratio measured side by side, and fedem's scaling within each repeat.
 # Usage: tools/bench.sh [N=80000] [NP list="1 2"] [repeats=1]
 #   FEDEM (default: build/src/fedem), FEDEM_BENCH_DIR (default: ../shared/bench)
 set -euo pipefail
@@ -30,8 +30,11 @@ if command -v liggghts >/dev/null 2>&1; then
   cp "$bench/in.bench.lig" "$work/"
 fi
 printf "%-4s %-3s %14s %10s %16s %16s %10s\n" np rep "fedem Mpst/s" "contacts/p" "tracked B/p" "resident B/p" "LIGGGHTS"
-for np in $nps; do
-  for rep in $(seq "$repeats"); do
+# Each repeat runs every rank count back to back, so that the scaling compares runs made under
+# the same load of a shared host.
+declare -A psps_of
+for rep in $(seq "$repeats"); do
+  for np in $nps; do
     dir=$out/n${n}_np${np}_rep${rep}
     mpirun --oversubscribe -np "$np" "$fedem" "$here/inputs/bench.opts" -dem_particles_file "$work/bed.txt" \
       -out_dir "$dir" > "$dir.log" 2>&1 || { cat "$dir.log"; exit 1; }
@@ -48,6 +51,12 @@ print(r['particle_steps_per_second'], r['contacts_per_particle'], r['memory_trac
       lig=$(python3 -c "print('%.2f M/s (fedem %.2fx)' % ($n * 2000 / $loop / 1e6, $psps / ($n * 2000 / $loop)))")
     fi
     printf "%-4s %-3s %14.2f %10.2f %16.0f %16.0f %s\n" "$np" "$rep" "$(python3 -c "print($psps/1e6)")" "$cpp" "$mem" "$res" "$lig"
+    psps_of[$np]=$psps
+  done
+  first=${nps%% *}
+  for np in $nps; do
+    [ "$np" = "$first" ] && continue
+    python3 -c "print('     repeat $rep: fedem np=$np / np=$first = %.2f' % (${psps_of[$np]} / ${psps_of[$first]}))"
   done
 done
 echo
