@@ -28,6 +28,8 @@ if command -v liggghts >/dev/null 2>&1; then
   have_lig=1
   python3 "$bench/packing2data.py" "$packing" "$n" "$work/bench.data" >/dev/null
   cp "$bench/in.bench.lig" "$work/"
+else
+  echo "bench.sh: liggghts is not installed (apt-get install liggghts): fedem runs alone, no ratio"
 fi
 printf "%-4s %-3s %14s %10s %16s %16s %10s\n" np rep "fedem Mpst/s" "contacts/p" "tracked B/p" "resident B/p" "LIGGGHTS"
 # Each repeat runs every rank count back to back, so that the scaling compares runs made under
