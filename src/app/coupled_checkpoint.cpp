@@ -10,7 +10,7 @@ namespace fedem {
 
 namespace {
 
-constexpr int kWidth = 22;
+constexpr int kWidth = 25;
 
 void put3(std::vector<double> &row, Vec3 a) {
   row.push_back(a.x);
@@ -24,7 +24,8 @@ Vec3 get3(const double *p) {
 
 }  // namespace
 
-std::string write_coupled_checkpoint(CheckpointWriter &w, FeModel &model, Coupling &coupling) {
+std::string write_coupled_checkpoint(CheckpointWriter &w, FeModel &model, const DynamicRelaxation &dr,
+                                     Coupling &coupling) {
   const Coupling::State s = coupling.state();
   const FeMesh &mesh = model.mesh();
   // FE displacement and velocity of the owned nodes, by the state's node order.
@@ -37,9 +38,10 @@ std::string write_coupled_checkpoint(CheckpointWriter &w, FeModel &model, Coupli
   for (std::size_t k = 0; same && k < s.node.size(); ++k) same = dof_of[k].first == s.node[k];
   if (!same)
     throw Error("coupled checkpoint: the coupling's nodes are not the FE owned nodes (internal error)");
-  const PetscScalar *u, *vel;
+  const PetscScalar *u, *vel, *fp;
   FEDEM_PETSC(VecGetArrayRead(model.displacement(), &u));
   FEDEM_PETSC(VecGetArrayRead(model.velocity(), &vel));
+  FEDEM_PETSC(VecGetArrayRead(dr.previous_force(), &fp));
   std::vector<double> rows;
   rows.reserve(s.node.size() * kWidth);
   for (std::size_t k = 0; k < s.node.size(); ++k) {
@@ -54,9 +56,11 @@ std::string write_coupled_checkpoint(CheckpointWriter &w, FeModel &model, Coupli
       rows.push_back(bits_as_double(s.sums[3 * k + c].hi));
       rows.push_back(bits_as_double(s.sums[3 * k + c].lo));
     }
+    for (int c = 0; c < 3; ++c) rows.push_back(PetscRealPart(fp[d + c]));
   }
   FEDEM_PETSC(VecRestoreArrayRead(model.displacement(), &u));
   FEDEM_PETSC(VecRestoreArrayRead(model.velocity(), &vel));
+  FEDEM_PETSC(VecRestoreArrayRead(dr.previous_force(), &fp));
   // Everything to rank 0, in node id order.
   int rank = 0, size = 1;
   MPI_Comm_rank(w.comm(), &rank);
@@ -87,6 +91,11 @@ std::string write_coupled_checkpoint(CheckpointWriter &w, FeModel &model, Coupli
   w.attribute("coupled", "held", static_cast<std::int64_t>(s.held));
   w.attribute("coupled", "mass_scale", model.mass_scale());
   w.attribute("coupled", "nodes", nodes);
+  const DynamicRelaxation::State ds = dr.state();
+  w.attribute("coupled", "dr_steps", ds.steps);
+  w.attribute("coupled", "dr_damping", ds.damping);
+  w.attribute("coupled", "dr_last_ratio", ds.last_ratio);
+  w.attribute("coupled", "dr_have_previous", static_cast<std::int64_t>(ds.have_previous));
   w.write("coupled/last_interval_force",
           rank == 0
               ? std::vector<double>{s.last_interval_force.x, s.last_interval_force.y, s.last_interval_force.z}
@@ -97,7 +106,8 @@ std::string write_coupled_checkpoint(CheckpointWriter &w, FeModel &model, Coupli
          " of an FE interval";
 }
 
-void read_coupled_checkpoint(const CheckpointReader &r, FeModel &model, Coupling &coupling) {
+void read_coupled_checkpoint(const CheckpointReader &r, FeModel &model, DynamicRelaxation &dr,
+                             Coupling &coupling) {
   if (!r.has("coupled"))
     r.check("has no coupled (FE and coupling) section: it was written by a DEM-only run (-study dem)");
   const std::int64_t nodes = r.int_attribute("coupled", "nodes");
@@ -135,9 +145,10 @@ void read_coupled_checkpoint(const CheckpointReader &r, FeModel &model, Coupling
   // The FE state of this rank's owned nodes.
   const FeMesh &mesh = model.mesh();
   std::string bad;
-  PetscScalar *u, *vel;
+  PetscScalar *u, *vel, *fp;
   FEDEM_PETSC(VecGetArray(model.displacement(), &u));
   FEDEM_PETSC(VecGetArray(model.velocity(), &vel));
+  FEDEM_PETSC(VecGetArray(dr.previous_force(), &fp));
   for (PetscInt v = 0; v < mesh.num_nodes() && bad.empty(); ++v) {
     if (!mesh.owned(v)) continue;
     const auto it =
@@ -148,11 +159,18 @@ void read_coupled_checkpoint(const CheckpointReader &r, FeModel &model, Coupling
     }
     const double *p = &rows[it->second * kWidth];
     const PetscInt d = mesh.owned_dof(v);
-    for (int c = 0; c < 3; ++c) u[d + c] = p[1 + c], vel[d + c] = p[4 + c];
+    for (int c = 0; c < 3; ++c) u[d + c] = p[1 + c], vel[d + c] = p[4 + c], fp[d + c] = p[22 + c];
   }
   FEDEM_PETSC(VecRestoreArray(model.displacement(), &u));
   FEDEM_PETSC(VecRestoreArray(model.velocity(), &vel));
+  FEDEM_PETSC(VecRestoreArray(dr.previous_force(), &fp));
   r.check(bad);
+  DynamicRelaxation::State ds;
+  ds.steps = r.int_attribute("coupled", "dr_steps");
+  ds.damping = r.real_attribute("coupled", "dr_damping");
+  ds.last_ratio = r.real_attribute("coupled", "dr_last_ratio");
+  ds.have_previous = r.int_attribute("coupled", "dr_have_previous") != 0;
+  dr.restore(ds);
   model.refresh_local();
   coupling.restore(s);
 }

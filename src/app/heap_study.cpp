@@ -105,7 +105,7 @@ void run_heap_study(const StudyContext &ctx) {
   cp.smoothing_angle = h.smoothing_deg * 3.14159265358979323846 / 180.0;
   Coupling coupling(dem, model, dr, cp, !checkpoints.restarting());
   if (checkpoints.restarting()) {
-    read_coupled_checkpoint(checkpoints.restart_file(), model, coupling);
+    read_coupled_checkpoint(checkpoints.restart_file(), model, dr, coupling);
     if (!summary.rank())
       std::printf("[checkpoint] resuming %s at step %lld (t = %.6e s), DE step %d of an FE interval\n",
                   checkpoints.restart_file().path().c_str(), static_cast<long long>(dem.step_count()),
@@ -133,7 +133,7 @@ void run_heap_study(const StudyContext &ctx) {
   const double loop_start = MPI_Wtime();
   const CheckpointSections sections = [&](CheckpointWriter &w) {
     const std::string d = write_dem_checkpoint(w, dem);
-    return d + "; " + write_coupled_checkpoint(w, model, coupling);
+    return d + "; " + write_coupled_checkpoint(w, model, dr, coupling);
   };
   while (dem.step_count() < o.steps) {
     coupling.hold(dem.step_count() < h.hold_steps);

@@ -79,6 +79,24 @@ class DynamicRelaxation {
   double last_residual_ratio() const { return last_ratio_; }
   PhaseTimer &update_timer() { return update_timer_; }
 
+  // What a checkpoint holds to resume the relaxation bitwise: the step count (it fixes the check
+  // schedule), the damping estimate, the last residual ratio, and whether previous_force() holds
+  // the internal force of the step before the next check (its Rayleigh quotient needs it).
+  struct State {
+    std::int64_t steps = 0;
+    double damping = 0, last_ratio = 1;
+    bool have_previous = false;
+  };
+  State state() const { return {steps_, c_, last_ratio_, have_previous_}; }
+  // After setup(): the setup's dt and mass scale stay, the rest is the checkpoint's.
+  void restore(const State &s) {
+    steps_ = s.steps;
+    c_ = s.damping;
+    last_ratio_ = s.last_ratio;
+    have_previous_ = s.have_previous;
+  }
+  Vec previous_force() const { return f_prev_; }  // the owned dofs, laid out as the displacement
+
  private:
   // The fused loop over the owned dofs: residual and damping terms (check), central-difference
   // update (advance).

@@ -78,7 +78,7 @@ ck_error_test(NAME corrupt NP 3 REQUIRES ck_damaged
               REGEX "^fedem: checkpoint '.*/garbage.h5' is corrupt: dataset 'dem/[a-z_]+' fails its checksum$"
               ARGS -restart ${ck_bad}/garbage.h5)
 ck_error_test(NAME wrong_version NP 2 REQUIRES ck_damaged
-              REGEX "^fedem: checkpoint '.*/version.h5' has format version 99; this fedem reads version 1$"
+              REGEX "^fedem: checkpoint '.*/version.h5' has format version 99; this fedem reads version 2$"
               ARGS -restart ${ck_bad}/version.h5)
 ck_error_test(NAME physics_changed NP 2 REQUIRES ck_np2
               REGEX "^fedem: options differ from checkpoint '.*ckpt_000001000.h5': -dem_friction: 0.5 now, not set in the checkpoint \\(give -restart_allow_changes to run with them\\)$"
@@ -107,4 +107,17 @@ foreach(pair 1:1 2:2 2:1 2:3)
   list(GET p 1 to)
   ck_test(NAME checkpoint_coupled_np${to}_from_np${from} SCRIPT coupled_restart.sh PROCESSORS 2
           ARGS $<TARGET_FILE:fedem> ${FEDEM_MPIEXEC} ${ck_work} ${from} ${to} -- ${coupled_deck})
+endforeach()
+# The same with Underwood's adaptive FE damping: its estimate, the check schedule and the force
+# the next estimate compares with are in the file (without them the resumed run differs). Step
+# 1005 is 5 DE steps after the 100th FE step, the one before a damping update: that force is in use.
+foreach(pair 2:2 2:1)
+  string(REPLACE ":" ";" p ${pair})
+  list(GET p 0 from)
+  list(GET p 1 to)
+  ck_test(NAME checkpoint_coupled_adaptive_np${to}_from_np${from} SCRIPT coupled_restart.sh PROCESSORS 2
+          ARGS $<TARGET_FILE:fedem> ${FEDEM_MPIEXEC} ${ck_work}/adaptive ${from} ${to} -- ${coupled_deck}
+               -fe_damping adaptive)
+  set_tests_properties(checkpoint_coupled_adaptive_np${to}_from_np${from} PROPERTIES
+                       ENVIRONMENT "${ck_env};CK_STEP=1005")
 endforeach()

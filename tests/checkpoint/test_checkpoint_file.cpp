@@ -160,7 +160,9 @@ TEST(CheckpointFile, DamageIsRejectedOnEveryRank) {
   EXPECT_TRUE(has(error_reading(truncated), "' is truncated: "));
   EXPECT_TRUE(has(error_reading(garbage), "is corrupt: dataset 'g/big' fails its checksum"));
   EXPECT_TRUE(has(error_reading(text), "is not an HDF5 file"));
-  EXPECT_TRUE(has(error_reading(version), "has format version 2; this fedem reads version 1"));
+  EXPECT_TRUE(has(error_reading(version),
+                  "has format version " + std::to_string(kCheckpointFormatVersion + 1) +
+                      "; this fedem reads version " + std::to_string(kCheckpointFormatVersion)));
   EXPECT_TRUE(has(error_reading(killed), "does not exist"));
   // The directory listing ignores temporary files and sorts by step.
   if (rank_of() == 0) {
