@@ -49,6 +49,20 @@ inline HexMesh brick_plate(int nx, int ny, double lx, double ly, double t, doubl
   return m;
 }
 
+// The quad of the upward-facing surface z = z_top whose centre is nearest to (x, y).
+inline std::size_t top_quad_near(const InterfaceFacets &f, double x, double y, double z_top = 0.0) {
+  std::size_t best = 0;
+  double best_d = 1e30;
+  for (std::size_t q = 0; q < f.num_quads(); ++q) {
+    const Vec3 c = f.centre(q);
+    const Triangle t = f.triangle(4 * q);
+    if (std::abs(c.z - z_top) > 1e-12 || cross(t.b - t.a, t.c - t.a).z <= 0) continue;
+    const double d = std::hypot(c.x - x, c.y - y);
+    if (d < best_d) best_d = d, best = q;
+  }
+  return best;
+}
+
 // One particle, held by the test (its position and velocity are prescribed each step).
 struct OneParticle {
   std::int64_t id = 7;

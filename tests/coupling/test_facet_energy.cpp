@@ -37,19 +37,6 @@ struct Plate {
         facets(InterfaceFacets::from_fe_model(model)) {
     grid.build(facets, 2e-3 + 1e-3, 5e-3);
   }
-  // The centre of the top quad nearest to (x, y), and one of its corners.
-  std::size_t top_quad_near(double x, double y) const {
-    std::size_t best = 0;
-    double best_d = 1e30;
-    for (std::size_t q = 0; q < facets.num_quads(); ++q) {
-      const Vec3 c = facets.centre(q);
-      const Triangle t = facets.triangle(4 * q);
-      if (std::abs(c.z) > 1e-12 || cross(t.b - t.a, t.c - t.a).z <= 0) continue;
-      const double d = std::hypot(c.x - x, c.y - y);
-      if (d < best_d) best_d = d, best = q;
-    }
-    return best;
-  }
 };
 
 FacetContactParams params(double friction) {
@@ -95,7 +82,7 @@ std::vector<Flight> fly(const Plate &p, FacetContactParams cp, OneParticle part,
 
 TEST(FacetEnergy, FrictionlessNormalImpactReboundsAtTheImpactSpeed) {
   Plate p;
-  const std::size_t q = p.top_quad_near(0.5 * kL, 0.4 * kL);
+  const std::size_t q = top_quad_near(p.facets, 0.5 * kL, 0.4 * kL);
   const Vec3 c = p.facets.centre(q), k0 = p.facets.node_position(p.facets.corner(q, 0)),
              k1 = p.facets.node_position(p.facets.corner(q, 1));
   struct Spot {

@@ -29,19 +29,6 @@ struct Plate {
       : mesh(PETSC_COMM_WORLD, brick_plate(n, n, kLx, kLy, kThick, distort)),
         model(mesh, {kPlate}, hex8::Kinematics::small_strain),
         facets(InterfaceFacets::from_fe_model(model)) {}
-  // The top quad nearest to (x, y): an interior quad of the plate's upper surface.
-  std::size_t top_quad_near(double x, double y) const {
-    std::size_t best = 0;
-    double best_d = 1e30;
-    for (std::size_t q = 0; q < facets.num_quads(); ++q) {
-      const Vec3 c = facets.centre(q);
-      const Triangle t = facets.triangle(4 * q);
-      if (std::abs(c.z - kTop) > 1e-12 || cross(t.b - t.a, t.c - t.a).z <= 0) continue;
-      const double d = std::hypot(c.x - x, c.y - y);
-      if (d < best_d) best_d = d, best = q;
-    }
-    return best;
-  }
 };
 
 double particle_weight(double r) {
@@ -105,7 +92,7 @@ TEST(PlateContact, RestingParticleLoadsTheNodesWithItsWeightWhereverItSits) {
   const double weight = particle_weight(r);
   const double kn = normal_stiffness(38e6, r, 38e6, r);
   const double dn = weight / kn;  // the overlap at which the contact carries the weight
-  const std::size_t q = p.top_quad_near(0.5 * kLx, 0.5 * kLy);
+  const std::size_t q = top_quad_near(p.facets, 0.5 * kLx, 0.5 * kLy, kTop);
   const auto &f = p.facets;
   const Vec3 c0 = f.node_position(f.corner(q, 0)), c1 = f.node_position(f.corner(q, 1)),
              c2 = f.node_position(f.corner(q, 2)), c3 = f.node_position(f.corner(q, 3)), o = f.centre(q);
@@ -308,7 +295,7 @@ TEST(PlateContact, DroppedParticleComesToRestCarriedByTheNodes) {
   const double mass = soil_material().density * 4.0 / 3.0 * kPi * r * r * r, weight = -mass * g;
   FacetGrid grid;
   grid.build(p.facets, r + 1e-3, 5e-3);
-  const std::size_t q = p.top_quad_near(0.4 * kLx, 0.6 * kLy);
+  const std::size_t q = top_quad_near(p.facets, 0.4 * kLx, 0.6 * kLy, kTop);
   const Vec3 spots[] = {p.facets.node_position(p.facets.corner(q, 0)),
                         0.1 * p.facets.node_position(p.facets.corner(q, 2)) + 0.9 * p.facets.centre(q)};
   for (const Vec3 &spot : spots) {
