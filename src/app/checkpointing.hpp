@@ -61,7 +61,7 @@ class Checkpointing {
   Checkpointing(const Checkpointing &) = delete;
   Checkpointing &operator=(const Checkpointing &) = delete;
 
-  bool restarting() const { return restart_ != nullptr; }
+  bool restarting() const { return !restart_path_.empty(); }  // also after close_restart_file()
   const CheckpointReader &restart_file() const { return *restart_; }
   void close_restart_file() { restart_.reset(); }  // collective
 

@@ -57,6 +57,7 @@ void run_dem_study(const StudyContext &ctx) {
   std::fflush(stdout);  // the stepping starts: a pipe (mpirun, a batch log) shows it now
 
   ParticleSnapshots snapshots(ctx.out_dir);
+  if (checkpoints.restarting()) snapshots.resume(ctx.comm, dem.step_count());
   Progress progress(ctx.comm, "dem", o.steps, 5.0);
   double output_seconds = 0;
   PetscLogStage stage;

@@ -124,6 +124,7 @@ void run_heap_study(const StudyContext &ctx) {
 
   // 2. The run.
   ParticleSnapshots snapshots(ctx.out_dir);
+  if (checkpoints.restarting()) snapshots.resume(ctx.comm, dem.step_count());
   FeOutput fe_out(ctx.out_dir, "geogrid");
   Progress progress(ctx.comm, "heap", o.steps, 5.0);
   double output_seconds = 0;
