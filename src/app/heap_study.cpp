@@ -126,6 +126,7 @@ void run_heap_study(const StudyContext &ctx) {
   ParticleSnapshots snapshots(ctx.out_dir);
   if (checkpoints.restarting()) snapshots.resume(ctx.comm, dem.step_count());
   FeOutput fe_out(ctx.out_dir, "geogrid");
+  if (checkpoints.restarting()) fe_out.resume(ctx.comm, dem.step_count());
   Progress progress(ctx.comm, "heap", o.steps, 5.0);
   double output_seconds = 0;
   PetscLogStage stage;

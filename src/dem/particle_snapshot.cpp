@@ -1,11 +1,10 @@
 #include "dem/particle_snapshot.hpp"
 
-#include <algorithm>
 #include <cstdio>
-#include <filesystem>
 
 #include "io/hdf5_file.hpp"
 #include "io/json.hpp"
+#include "io/snapshot_series.hpp"
 
 namespace fedem {
 
@@ -14,27 +13,9 @@ void ParticleSnapshots::resume(MPI_Comm comm, std::int64_t step) {
   MPI_Comm_rank(comm, &rank);
   written_.clear();
   if (rank != 0) return;  // rank 0 alone writes the XDMF file
-  std::vector<std::pair<long long, std::string>> found;
-  std::error_code ec;
-  for (const auto &e : std::filesystem::directory_iterator(dir_, ec)) {
-    const std::string name = e.path().filename().string();
-    long long s = -1;
-    int used = 0;
-    if (name.size() != 22 || std::sscanf(name.c_str(), "particles_%9lld.h5%n", &s, &used) != 1 || used != 22)
-      continue;
-    if (s <= step) found.push_back({s, name});
-  }
-  std::sort(found.begin(), found.end());
-  for (const auto &f : found) {
-    Hdf5Reader r(MPI_COMM_SELF, dir_ + "/" + f.second);
-    double time = 0;
-    std::int64_t np = 0, nc = 0;
-    int width = 0;
-    if (!r.ok() || !r.attribute("/", "time", &time) || !r.shape("position", &np, &width) ||
-        !r.shape("contact_ids", &nc, &width))
-      continue;
-    written_.push_back({f.second, time, static_cast<long long>(np), static_cast<long long>(nc)});
-  }
+  for (const SnapshotFile &f : existing_snapshots(dir_, "particles", step, "position", "contact_ids"))
+    written_.push_back(
+        {f.file, f.time, static_cast<long long>(f.rows[0]), static_cast<long long>(f.rows[1])});
 }
 
 void ParticleSnapshots::write(DemSystem &dem) {

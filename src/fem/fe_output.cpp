@@ -4,9 +4,19 @@
 
 #include "io/hdf5_file.hpp"
 #include "io/json.hpp"
+#include "io/snapshot_series.hpp"
 #include "mpi/error.hpp"
 
 namespace fedem {
+
+void FeOutput::resume(MPI_Comm comm, std::int64_t step) {
+  int rank = 0;
+  MPI_Comm_rank(comm, &rank);
+  written_.clear();
+  if (rank != 0) return;  // rank 0 alone writes the XDMF file
+  for (const SnapshotFile &f : existing_snapshots(dir_, name_, step, "node_position", "connectivity"))
+    written_.push_back({f.file, f.time, f.rows[0], f.rows[1]});
+}
 
 void FeOutput::write(const FeModel &model, double time, std::int64_t step) {
   const FeMesh &mesh = model.mesh();

@@ -18,6 +18,9 @@ class FeOutput {
   FeOutput(std::string dir, std::string name = "fe") : dir_(std::move(dir)), name_(std::move(name)) {}
   // Collective.
   void write(const FeModel &model, double time, std::int64_t step);
+  // Collective, for a run resumed at `step` into the same directory: the snapshots the interrupted
+  // run wrote up to that step stay in the XDMF series.
+  void resume(MPI_Comm comm, std::int64_t step);
 
  private:
   struct Entry {

@@ -45,7 +45,8 @@ ck_test(NAME checkpoint_sigkill_while_writing SCRIPT sigkill.sh PROCESSORS 2 REQ
         ARGS ${ck_run} ${FEDEM_H5PY_PYTHON} -- ${ck_deck})
 ck_test(NAME checkpoint_sigterm_resumes SCRIPT sigterm.sh PROCESSORS 2 REQUIRES ck_np2
         ARGS ${ck_run} ${FEDEM_H5PY_PYTHON} -- ${ck_deck})
-ck_test(NAME checkpoint_xdmf_after_restart SCRIPT xdmf_resume.sh PROCESSORS 2 ARGS ${ck_run} -- ${ck_deck})
+ck_test(NAME checkpoint_xdmf_after_restart SCRIPT xdmf_resume.sh PROCESSORS 2
+        ARGS ${ck_run} dem particles -- ${ck_deck})
 ck_test(NAME checkpoint_damaged_copies SCRIPT make_damaged.sh PROCESSORS 1 SETUP ck_damaged REQUIRES ck_np2
         ARGS ${ck_work} ${FEDEM_H5PY_PYTHON})
 
@@ -109,6 +110,10 @@ foreach(pair 1:1 2:2 2:1 2:3)
   ck_test(NAME checkpoint_coupled_np${to}_from_np${from} SCRIPT coupled_restart.sh PROCESSORS 2
           ARGS $<TARGET_FILE:fedem> ${FEDEM_MPIEXEC} ${ck_work} ${from} ${to} -- ${coupled_deck})
 endforeach()
+# The particle and geogrid XDMF series of a coupled run resumed into its own directory.
+ck_test(NAME checkpoint_coupled_xdmf_after_restart SCRIPT xdmf_resume.sh PROCESSORS 2
+        ARGS $<TARGET_FILE:fedem> ${FEDEM_MPIEXEC} ${ck_work} heap "particles geogrid" -- ${coupled_deck}
+             -fe_output 1)
 # The same with Underwood's adaptive FE damping: its estimate, the check schedule and the force
 # the next estimate compares with are in the file (without them the resumed run differs). Step
 # 1005 is 5 DE steps after the 100th FE step, the one before a damping update: that force is in use.
