@@ -880,9 +880,9 @@ void DemSystem::compute_forces() {
       c.d[0][m] = d.x, c.d[1][m] = d.y, c.d[2][m] = d.z;
       c.ra[m] = ra, c.rb[m] = rb;
       const bool touch = norm2(d) < rsum * rsum;
-      // Software prefetches (measured: -15% of the loop on the 80k bench bed): the history
-      // record of the pair a block ahead (a stream the hardware prefetcher follows poorly in
-      // bursts), and B's velocity and spin, which step 2 reads if the pair touches.
+      // Software prefetches (with those of step 2, about -20 % of the loop on the 80k bench
+      // bed): the history record of the pair a block ahead (a stream the hardware prefetcher
+      // follows poorly in bursts), and B's velocity and spin, which step 2 reads if it touches.
       prefetch(reinterpret_cast<std::uintptr_t>(hist + k0) +
                (k - k0 + ContactBatch::kSize) * sizeof(ContactHistory));
       __builtin_prefetch(v + b);
