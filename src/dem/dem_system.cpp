@@ -139,9 +139,11 @@ void DemSystem::pack_particle(std::size_t i, std::vector<double> &out, bool with
 }
 
 void DemSystem::reserve_for_received(bool with_ref) {
-  // Exact room for what the receive buffers hold (pack_particle's layout), so that appending
-  // never doubles a capacity: the records and the particle arrays are the largest arrays.
-  const std::size_t head = with_ref ? 18 : 12, per_record = 7;
+  // Exact room for what the receive buffers hold (pack_particle's layout, that of DemState::pack
+  // when with_ref, without x_ref and x_build otherwise), so that appending never doubles a
+  // capacity: the records and the particle arrays are the largest arrays.
+  const std::size_t head = DemState::kPackedHead - 1 - (with_ref ? 0 : 6),
+                    per_record = DemState::kPackedRecord;
   std::size_t particles = 0, records = 0;
   for (const std::vector<double> &b : buf_.recv)
     for (std::size_t p = 0; p < b.size(); ++particles) {

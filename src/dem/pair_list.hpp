@@ -34,8 +34,7 @@ struct PairList {
     kn.push_back(k);
     pm.push_back(m);
     hist.push_back(h);
-    live.push_back(h.ft.x != 0 || h.ft.y != 0 || h.ft.z != 0 || h.roll.x != 0 || h.roll.y != 0 ||
-                   h.roll.z != 0);
+    live.push_back(has_history(hist.size() - 1));
   }
   const ContactHistory &history(std::size_t k) const { return hist[k]; }
   bool has_history(std::size_t k) const {
