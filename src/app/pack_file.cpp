@@ -1,0 +1,110 @@
+#include "app/pack_file.hpp"
+
+#include <cstdio>
+
+#include "app/dem_checkpoint.hpp"
+#include "app/packing.hpp"
+#include "app/study_run.hpp"
+#include "app/summary.hpp"
+#include "dem/box_porosity.hpp"
+#include "dem/fabric.hpp"
+#include "dem/measured_contacts.hpp"
+#include "io/checkpoint.hpp"
+#include "mpi/error.hpp"
+
+namespace fedem {
+
+PackFileInfo finish_packing(StudyRun &run, Packing &packing, const std::string &path, RunSummary &summary) {
+  DemSystem &dem = run.dem();
+  MPI_Comm comm = run.comm();
+  const PackOptions &o = packing.options();
+  const Box &box = dem.params().domain;
+  PackFileInfo info;
+  info.base_z = packing.base();
+  info.top_z = o.top_z;
+  info.seed = o.seed;
+  for (const PackStep &s : packing.plan())
+    if (s.kind == PackStep::trim && s.sheet >= 0) info.sheet_levels.push_back(s.top);
+  // Porosity of the sample: one box over the cloud region, from the base to the top.
+  Box region{{box.lo.x, box.lo.y, info.base_z}, {box.hi.x, box.hi.y, info.top_z}};
+  if (o.region.size() == 4) region.lo.x = o.region[0], region.hi.x = o.region[1], region.lo.y = o.region[2],
+                            region.hi.y = o.region[3];
+  BoxGrid grid;
+  const std::string bad = make_box_grid(region, region.hi - region.lo, grid);
+  if (!bad.empty()) throw Error("packing: " + bad + " (internal error)", true);
+  const ParticleStore &p = dem.particles();
+  info.porosity = box_porosity(comm, grid, p.x.data(), p.r.data(), p.n_owned).at(0).porosity;
+  const DemCounts c = dem.counts();
+  info.particles = c.particles;
+  info.coordination_number = c.particles > 0 ? 2.0 * static_cast<double>(c.contacts) / c.particles : 0.0;
+  const ContactSet contacts = measured_contacts(dem);
+  const Fabric f = reduce_fabric(comm, fabric_sums(contacts.pairs, region, 18));
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) info.fabric[3 * i + j] = f.phi[i][j];
+    info.fabric_eigenvalues[i] = f.eigenvalues[i];
+  }
+
+  {
+    CheckpointWriter w(comm, path, dem.step_count(), dem.time());
+    w.write_text("options", options_text());
+    write_dem_checkpoint(w, dem);
+    w.group("pack");
+    w.attribute("pack", "base_z", info.base_z);
+    w.attribute("pack", "top_z", info.top_z);
+    w.attribute("pack", "porosity", info.porosity);
+    w.attribute("pack", "coordination_number", info.coordination_number);
+    w.attribute("pack", "particles", info.particles);
+    w.attribute("pack", "sheets", static_cast<std::int64_t>(info.sheet_levels.size()));
+    w.attribute("pack", "seed", info.seed);
+    const bool root = run.rank() == 0;
+    w.write("pack/sheet_levels", root ? info.sheet_levels : std::vector<double>());
+    w.write("pack/fabric", root ? std::vector<double>(info.fabric.begin(), info.fabric.end()) : std::vector<double>(),
+            3);
+    w.write("pack/fabric_eigenvalues",
+            root ? std::vector<double>(info.fabric_eigenvalues.begin(), info.fabric_eigenvalues.end())
+                 : std::vector<double>());
+    w.commit();
+  }
+  if (run.rank() == 0) {
+    std::printf("[pack] %lld particles, porosity %.4f (target %.3f), coordination number %.3f\n",
+                static_cast<long long>(info.particles), info.porosity, o.porosity, info.coordination_number);
+    std::printf("[pack] fabric diagonal %.4f %.4f %.4f, eigenvalues %.4f %.4f %.4f; saved to %s\n", f.phi[0][0],
+                f.phi[1][1], f.phi[2][2], f.eigenvalues[0], f.eigenvalues[1], f.eigenvalues[2], path.c_str());
+    std::fflush(stdout);
+  }
+  summary.set("porosity", info.porosity);
+  summary.set("coordination_number", info.coordination_number);
+  summary.set("pack_particles", info.particles);
+  summary.set("pack_base_z", info.base_z);
+  summary.set("pack_top_z", info.top_z);
+  summary.set("fabric", std::vector<double>(info.fabric.begin(), info.fabric.end()));
+  summary.set("fabric_eigenvalues", std::vector<double>(info.fabric_eigenvalues.begin(), info.fabric_eigenvalues.end()));
+  summary.set("pack_sheet_levels", info.sheet_levels);
+  return info;
+}
+
+PackFileInfo read_pack_file(MPI_Comm comm, const std::string &path, DemSystem &dem) {
+  const CheckpointReader r(comm, path);
+  r.check(r.has("pack") ? "" : "is not a packing (no 'pack' group): make one with -study pack");
+  PackFileInfo info;
+  info.base_z = r.real_attribute("pack", "base_z");
+  info.top_z = r.real_attribute("pack", "top_z");
+  info.porosity = r.real_attribute("pack", "porosity");
+  info.coordination_number = r.real_attribute("pack", "coordination_number");
+  info.particles = r.int_attribute("pack", "particles");
+  info.seed = r.int_attribute("pack", "seed");
+  r.read("pack/sheet_levels", 0, r.rows("pack/sheet_levels", 1), 1, info.sheet_levels);
+  std::vector<double> v;
+  r.read("pack/fabric", 0, 3, 3, v);
+  std::copy(v.begin(), v.end(), info.fabric.begin());
+  r.read("pack/fabric_eigenvalues", 0, 3, 1, v);
+  std::copy(v.begin(), v.end(), info.fabric_eigenvalues.begin());
+  DemState s = read_dem_state(r);
+  s.step = 0;
+  s.time = 0;
+  s.bodies.clear();  // the loading run's bodies stay as it defined them
+  dem.restore_state(s);
+  return info;
+}
+
+}  // namespace fedem

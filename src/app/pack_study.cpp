@@ -1,0 +1,124 @@
+// The packing on its own, `-study pack` (issue 13): the multilayer gravitational packing of
+// packing.hpp with the geogrid sheets and rigid bodies the deck defines, measured (porosity,
+// coordination number, fabric) and saved to -pack_file (default <out_dir>/packing.h5) for the
+// loading studies.
+#include <petscsys.h>
+
+#include <cstdio>
+#include <limits>
+
+#include "app/coupled_checkpoint.hpp"
+#include "app/dem_checkpoint.hpp"
+#include "app/measurements.hpp"
+#include "app/pack_file.hpp"
+#include "app/packing.hpp"
+#include "app/study.hpp"
+#include "app/study_run.hpp"
+#include "coupling/coupling_options.hpp"
+#include "dem/dem_options.hpp"
+#include "fem/fe_options.hpp"
+#include "mpi/error.hpp"
+#include "mpi/options.hpp"
+
+namespace fedem {
+
+namespace {
+
+class PackStudy : public Study {
+ public:
+  PackStudy(Packing &packing, DemSystem &dem) : packing_(packing), dem_(dem) {}
+  std::string name() const override { return "pack"; }
+  std::unique_ptr<Stage> stage(int index) override { return packing_.stage(index); }
+  bool stage_finished(StudyRun &, int, Stage &stage, StageStatus status) override {
+    if (status == StageStatus::failed) throw Error(stage.failure(), true);
+    return true;
+  }
+  std::string save(CheckpointWriter &w) override {
+    std::string note = write_dem_checkpoint(w, dem_);
+    FeBodies *b = packing_.fe();
+    if (b != nullptr) note += "; " + write_coupled_checkpoint(w, b->model(), b->relaxation(), b->coupling());
+    SavedState s;
+    s.scalars["sheets"] = packing_.sheets_inserted();
+    s.scalars["fe"] = b != nullptr;
+    s.write(w, "pack_state");
+    return note;
+  }
+
+ private:
+  Packing &packing_;
+  DemSystem &dem_;
+};
+
+}  // namespace
+
+void run_pack_study(const StudyContext &ctx) {
+  const DemOptions o = read_dem_options(ctx.comm);
+  const FeOptions fe = read_fe_options(ctx.comm);
+  const CouplingParams cp = read_coupling_options(ctx.comm, fe);
+  const PackOptions po = read_pack_options(ctx.comm);
+  const CheckpointOptions co = read_checkpoint_options(ctx.comm);
+  const MeasureOptions mo = Measurements::read(ctx.comm);
+  const RunLoopOptions lo = read_run_loop_options(ctx.comm, o, fe);
+  if (ctx.help) return;
+  check_leftover_options(ctx.comm);
+
+  RunSummary summary(ctx.comm, ctx.out_dir);
+  const double t0 = MPI_Wtime();
+  Checkpointing checkpoints(ctx.comm, co, ctx.out_dir, std::numeric_limits<std::int64_t>::max());
+  DemSystem dem(ctx.comm, o.params, MaterialTable(o.materials), o.wall_materials, o.walls);
+  Measurements measurements(ctx.comm, mo, ctx.out_dir, o.params.domain);
+  Packing packing(po, o, fe, cp, dem);
+  StudyRun run(ctx.comm, ctx.out_dir, dem, checkpoints, lo);
+  run.set_measurements(&measurements);
+  StudyPosition from;
+  if (checkpoints.restarting()) {
+    const CheckpointReader &r = checkpoints.restart_file();
+    const SavedState s = SavedState::read(r, "pack_state");
+    read_dem_checkpoint(r, dem);
+    const int sheets = static_cast<int>(s.get("sheets"));
+    if (s.get("fe") != 0) {
+      packing.rebuild_sheets(sheets, false);
+      FeBodies &b = *packing.fe();
+      read_coupled_checkpoint(r, b.model(), b.relaxation(), b.coupling());
+      run.attach(&b.coupling(), &b.model(), &b.relaxation());
+    }
+    from = read_study_position(r);
+    checkpoints.close_restart_file();
+  } else {
+    dem.start_empty(0.5 * po.sizes.max_diameter(), 0.5 * po.sizes.mean_diameter, 0.5 * po.sizes.min_diameter());
+  }
+  packing.set_packing_materials(true);
+  summary.phase("setup", MPI_Wtime() - t0);
+  if (summary.rank() == 0) {
+    std::printf("[pack] %d stages: sample from z = %.4g to %.4g m, %d geogrid sheet(s); dt = %.4e s, %d rank(s)\n",
+                packing.stage_count(), packing.base(), po.top_z, fe.grid_layers, dem.dt(), dem.slabs().size());
+    std::fflush(stdout);
+  }
+  PackStudy study(packing, dem);
+  PetscLogStage stage;
+  FEDEM_PETSC(PetscLogStageRegister("Packing", &stage));
+  FEDEM_PETSC(PetscLogStagePush(stage));
+  const double t1 = MPI_Wtime();
+  run.run(study, from);
+  FEDEM_PETSC(PetscLogStagePop());
+  summary.phase("stages", MPI_Wtime() - t1);
+  const std::string path = po.file.empty() ? ctx.out_dir + "/packing.h5" : po.file;
+  const double t2 = MPI_Wtime();
+  finish_packing(run, packing, path, summary);
+  run.snapshot();
+  summary.phase("output", run.output_seconds() + MPI_Wtime() - t2);
+  for (const PhaseTimer *t : dem.timers()) summary.phase(t->name(), t->seconds(), true);
+  if (packing.fe() != nullptr)
+    for (const PhaseTimer *t : packing.fe()->coupling().timers()) summary.phase(t->name(), t->seconds(), true);
+  checkpoints.summarize(summary);
+  measurements.summarize(summary);
+  summary.set("study", "pack");
+  summary.set("dt", dem.dt());
+  summary.set("steps", dem.step_count());
+  summary.set("simulated_time", dem.time());
+  summary.set("stages", run.stage_report());
+  summary.set("packing_file", path);
+  summary.write();
+}
+
+}  // namespace fedem

@@ -1,0 +1,420 @@
+#include "app/packing.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "app/study_run.hpp"
+#include "dem/dem_options.hpp"
+#include "mpi/error.hpp"
+#include "mpi/options.hpp"
+#include "mpi/reduce.hpp"
+
+namespace fedem {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+PetscErrorCode read_all(MPI_Comm comm, PackOptions &o, long long &seed, long long &check_every,
+                        long long &max_steps) {
+  PetscFunctionBeginUser;
+  PetscOptionsBegin(comm, "", "Multilayer gravitational packing (-pack_)", "");
+  PetscCall(opt_real(PetscOptionsObject, "-pack_mean_diameter", "Mean particle diameter (m)",
+                     &o.sizes.mean_diameter));
+  PetscCall(opt_real(PetscOptionsObject, "-pack_sd_diameter", "Standard deviation of the diameters (m)",
+                     &o.sizes.sd_diameter));
+  PetscCall(opt_real(PetscOptionsObject, "-pack_truncate_sd",
+                     "Diameters are kept within mean +- this many standard deviations (-)", &o.sizes.truncate_sd));
+  PetscCall(opt_real(PetscOptionsObject, "-pack_base_z",
+                     "Bottom of the sample (m); < 0: the box floor, or the top of the formation", &o.base_z));
+  PetscCall(opt_real(PetscOptionsObject, "-pack_top_z", "Final surface of the sample (m)", &o.top_z));
+  PetscCall(opt_real(PetscOptionsObject, "-pack_layer_thickness", "Largest layer thickness (m)",
+                     &o.layer_thickness));
+  PetscCall(opt_real(PetscOptionsObject, "-pack_porosity",
+                     "Target porosity: each cloud holds the solid volume its layer needs at it (-)", &o.porosity));
+  PetscCall(opt_real(PetscOptionsObject, "-pack_cloud_fraction",
+                     "Solid fraction of a cloud's box before it falls (-): lower makes the box taller",
+                     &o.cloud_fraction));
+  PetscCall(opt_int(PetscOptionsObject, "-pack_seed", "Seed of the clouds (the same seed, the same sample)",
+                    &seed));
+  PetscCall(opt_real(PetscOptionsObject, "-pack_friction",
+                     "Friction of particles, walls and interface facets while packing (-)", &o.friction));
+  PetscCall(opt_bool(PetscOptionsObject, "-pack_rolling", "Rolling resistance while packing", &o.rolling));
+  PetscCall(opt_real(PetscOptionsObject, "-pack_shake_amplitude",
+                     "Amplitude of the box's lateral shaking while a layer settles (m); 0: none",
+                     &o.shake_amplitude));
+  PetscCall(opt_real(PetscOptionsObject, "-pack_shake_frequency", "Frequency of the shaking (Hz)",
+                     &o.shake_frequency));
+  PetscCall(opt_choice(PetscOptionsObject, "-pack_shake_axis", "Direction of the shaking", {"x", "y", "xy"},
+                       &o.shake_axis));
+  PetscCall(opt_real(PetscOptionsObject, "-pack_tolerance",
+                     "A layer has settled when the unbalanced-force ratio is below this (-)",
+                     &o.settle.unbalanced));
+  PetscCall(opt_int(PetscOptionsObject, "-pack_check_every", "DE steps between equilibrium checks",
+                    &check_every));
+  PetscCall(opt_int(PetscOptionsObject, "-pack_max_steps",
+                    "DE steps a layer may take to settle; more is an error (-)", &max_steps));
+  PetscCall(opt_reals(PetscOptionsObject, "-pack_region", "Clouds' region xlo,xhi,ylo,yhi (m); default: the box",
+                      &o.region));
+  PetscCall(opt_reals(PetscOptionsObject, "-pack_shear_box",
+                      "Pack into a two-part shear box lx,ly,lower height,upper height (m), centred on the floor",
+                      &o.shear_box));
+  PetscCall(opt_string(PetscOptionsObject, "-pack_file",
+                       "Packing file (HDF5) a study starts from; the pack study writes it", &o.file));
+  PetscOptionsEnd();
+  PetscFunctionReturn(0);
+}
+
+// Lowest sheet first: the trims of the plan and the sheets they insert follow the sample up.
+std::vector<PackStep> make_plan(double base, const PackOptions &o, const std::vector<double> &levels) {
+  std::vector<PackStep> plan;
+  const double overfill = o.sizes.max_diameter();
+  double z = base;
+  std::vector<double> stops = levels;
+  stops.push_back(o.top_z);
+  for (std::size_t k = 0; k < stops.size(); ++k) {
+    const double target = stops[k] + overfill;
+    const int n = std::max(1, static_cast<int>(std::ceil((target - z) / o.layer_thickness - 1e-9)));
+    for (int i = 0; i < n; ++i)
+      plan.push_back({PackStep::layer, z + (target - z) * i / n, z + (target - z) * (i + 1) / n, -1});
+    plan.push_back({PackStep::trim, 0, stops[k], k + 1 < stops.size() ? static_cast<int>(k) : -1});
+    z = stops[k];
+  }
+  plan.push_back({PackStep::settle, 0, o.top_z, -1});
+  return plan;
+}
+
+double max_particle_id(const DemSystem &dem) {
+  const ParticleStore &p = dem.particles();
+  double m = 0;
+  for (std::size_t i = 0; i < p.n_owned; ++i) m = std::max(m, static_cast<double>(p.gid[i]));
+  return global_max(dem.comm(), m);
+}
+
+}  // namespace
+
+PackOptions read_pack_options(MPI_Comm comm) {
+  PackOptions o;
+  long long seed = o.seed, check_every = o.settle.check_every, max_steps = o.settle.max_steps;
+  FEDEM_PETSC_ALL(read_all(comm, o, seed, check_every, max_steps));
+  OptionErrors e;
+  e.require(o.sizes.mean_diameter > 0, "-pack_mean_diameter must be > 0 (m)");
+  e.require(o.sizes.sd_diameter >= 0, "-pack_sd_diameter must be >= 0 (m)");
+  e.require(o.sizes.truncate_sd >= 0 && o.sizes.min_diameter() > 0,
+            "-pack_truncate_sd: mean - truncate_sd x SD must stay > 0");
+  e.require(o.layer_thickness > o.sizes.max_diameter(),
+            "-pack_layer_thickness must exceed the largest diameter (mean + truncate_sd x SD)");
+  e.require(o.porosity > 0 && o.porosity < 1, "-pack_porosity must be in (0, 1)");
+  e.require(o.cloud_fraction > 0 && o.cloud_fraction <= 0.4,
+            "-pack_cloud_fraction must be in (0, 0.4] (random placement jams above about 0.38)");
+  e.require(o.friction >= 0, "-pack_friction must be >= 0");
+  e.require(o.shake_amplitude >= 0, "-pack_shake_amplitude must be >= 0 (m)");
+  e.require(o.shake_frequency > 0, "-pack_shake_frequency must be > 0 (Hz)");
+  e.require(o.settle.unbalanced > 0, "-pack_tolerance must be > 0");
+  e.require(check_every >= 1, "-pack_check_every must be >= 1");
+  e.require(max_steps >= 1, "-pack_max_steps must be >= 1");
+  e.require(o.region.empty() || (o.region.size() == 4 && o.region[1] > o.region[0] && o.region[3] > o.region[2]),
+            "-pack_region needs xlo,xhi,ylo,yhi with xhi > xlo and yhi > ylo");
+  e.require(o.shear_box.empty() || (o.shear_box.size() == 4 && o.shear_box[0] > 0 && o.shear_box[1] > 0 &&
+                                    o.shear_box[2] > 0 && o.shear_box[3] > 0),
+            "-pack_shear_box needs lx,ly,lower height,upper height, all > 0 (m)");
+  e.throw_if_any();
+  o.seed = seed;
+  o.settle.check_every = check_every;
+  o.settle.max_steps = max_steps;
+  return o;
+}
+
+double surface_height(const DemSystem &dem, double empty) {
+  const ParticleStore &p = dem.particles();
+  double top = -std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < p.n_owned; ++i) top = std::max(top, p.x[i].z + p.r[i]);
+  top = global_max(dem.comm(), top);
+  return std::isfinite(top) ? top : empty;
+}
+
+// ---- the stages -------------------------------------------------------------------------------
+
+// A layer: its cloud appears above the surface, falls and settles while the box shakes; once the
+// layer is in equilibrium the shaking stops at the end of a half period (the box back where it
+// started) and the layer settles again with the box still.
+class PackLayerStage : public Stage {
+ public:
+  PackLayerStage(Packing &p, int index, int layer_number, const PackStep &s)
+      : Stage("layer " + std::to_string(layer_number) + " (" + fmt(s.bottom) + "-" + fmt(s.top) + " m)"),
+        p_(p),
+        index_(index),
+        step_(s),
+        watch_(p.options().settle) {}
+
+  void begin(StudyRun &run) override {
+    DemSystem &dem = run.dem();
+    const PackOptions &o = p_.options();
+    const Box &box = dem.params().domain;
+    double x0, x1, y0, y1;
+    p_.cloud_region(x0, x1, y0, y1);
+    if (p_.fe() == nullptr && p_.has_formation()) {  // the formation is there from the first layer
+      p_.rebuild_sheets(0, true);
+      p_.fe()->coupling().hold(true);
+      run.attach(&p_.fe()->coupling(), &p_.fe()->model(), &p_.fe()->relaxation());
+    }
+    const double surface = surface_height(dem, p_.base());
+    const double solid = (x1 - x0) * (y1 - y0) * (step_.top - step_.bottom) * (1 - o.porosity);
+    const double clear = 0.5 * o.sizes.max_diameter();  // above the surface and inside the walls
+    CloudParams c;
+    c.sizes = o.sizes;
+    c.lo = {x0 + clear, y0 + clear, surface + clear};
+    c.hi = {x1 - clear, y1 - clear, 0};
+    c.hi.z = c.lo.z + solid / ((c.hi.x - c.lo.x) * (c.hi.y - c.lo.y) * o.cloud_fraction);
+    c.solid_volume = solid;
+    c.seed = static_cast<std::uint64_t>(o.seed);
+    c.stream = static_cast<std::uint64_t>(index_);
+    c.first_id = static_cast<std::int64_t>(max_particle_id(dem)) + 1;
+    if (c.hi.z > box.hi.z)
+      throw Error("the cloud of " + label() + " reaches z = " + fmt(c.hi.z) + " m, above the box top " +
+                      fmt(box.hi.z) + " m: raise -dem_box's zhi or -pack_cloud_fraction",
+                  true);
+    std::string error;
+    std::vector<ParticleInit> mine;
+    if (run.rank() == 0) {
+      for (const CloudSphere &s : make_cloud(c, error)) {
+        ParticleInit q;
+        q.gid = s.id;
+        q.r = s.r;
+        q.x = s.x;
+        mine.push_back(q);
+      }
+    }
+    check_collective(run.comm(), error);
+    cloud_ = static_cast<std::int64_t>(global_sum(run.comm(), static_cast<std::int64_t>(mine.size())));
+    dem.add_particles(mine);
+    shake(run, true);
+  }
+
+  StageStatus after_step(StudyRun &run) override {
+    DemSystem &dem = run.dem();
+    if (phase_ == kStopping && dem.time() >= stop_time_ - 0.5 * dem.dt()) {
+      shake(run, false);
+      phase_ = kStill;
+    }
+    if (!watch_.due(run.stage_steps())) return StageStatus::running;
+    const bool met = watch_.met(run);
+    if (met && phase_ == kShaking) {
+      // Stop at the end of the current half period: sin(2 pi f (t - t0)) = 0 there.
+      const double f = p_.options().shake_frequency, t0 = dem.body(0).motion_t0;
+      stop_time_ = t0 + std::ceil((dem.time() - t0) * 2 * f) / (2 * f);
+      phase_ = kStopping;
+    } else if (met && phase_ == kStill) {
+      return StageStatus::done;
+    }
+    if (watch_.capped(run.stage_steps())) return StageStatus::failed;
+    return StageStatus::running;
+  }
+
+  std::string failure() const override {
+    return label() + " did not settle in " + std::to_string(watch_.rule().max_steps) +
+           " steps (unbalanced-force ratio " + std::to_string(watch_.unbalanced()) + ", tolerance " +
+           std::to_string(watch_.rule().unbalanced) + "): raise -pack_max_steps or -pack_tolerance";
+  }
+  std::string progress(StudyRun &run) override {
+    static const char *names[] = {"shaking", "stopping", "still"};
+    return std::to_string(cloud_) + " new particles, " + names[phase_] + ", " + watch_.progress();
+  }
+  double eta_seconds(double rate) const override { return watch_.eta_seconds(rate); }
+  void save(SavedState &s) const override {
+    s.scalars["phase"] = phase_;
+    s.scalars["stop_time"] = stop_time_;
+    s.scalars["cloud"] = static_cast<double>(cloud_);
+  }
+  void load(const SavedState &s) override {
+    phase_ = static_cast<int>(s.get("phase"));
+    stop_time_ = s.get("stop_time");
+    cloud_ = static_cast<std::int64_t>(s.get("cloud"));
+  }
+
+ private:
+  enum { kShaking = 0, kStopping = 1, kStill = 2 };
+  static std::string fmt(double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.4g", v);
+    return b;
+  }
+  void shake(StudyRun &run, bool on) {
+    const PackOptions &o = p_.options();
+    BodyMotion m;
+    if (on && o.shake_amplitude > 0) {
+      m.kind = MotionKind::prescribed;
+      const double a = o.shake_amplitude;
+      m.amplitude = {o.shake_axis != "y" ? a : 0.0, o.shake_axis != "x" ? a : 0.0, 0.0};
+      m.frequency = o.shake_frequency;
+    }
+    run.dem().set_body_motion(0, m);
+    if (on && o.shake_amplitude == 0) phase_ = kStill;  // nothing to stop
+  }
+
+  Packing &p_;
+  int index_;
+  PackStep step_;
+  EquilibriumWatch watch_;
+  int phase_ = kShaking;
+  double stop_time_ = 0;
+  std::int64_t cloud_ = 0;
+};
+
+// A trim: the particles above a level are removed; at a grid level the sheet and its facets are
+// inserted, held rigid. Then the sample settles.
+class PackTrimStage : public Stage {
+ public:
+  PackTrimStage(Packing &p, const PackStep &s, bool final_settle)
+      : Stage(final_settle  ? "final settling"
+              : s.sheet >= 0 ? "geogrid " + std::to_string(s.sheet + 1) + " at z = " + std::to_string(s.top) + " m"
+                             : "trim at z = " + std::to_string(s.top) + " m"),
+        p_(p),
+        step_(s),
+        final_(final_settle),
+        watch_(p.options().settle) {}
+
+  void begin(StudyRun &run) override {
+    DemSystem &dem = run.dem();
+    if (!final_) {
+      // A sheet's bottom face is half its thickness below the level.
+      const double cut = step_.top - (step_.sheet >= 0 ? 0.5 * p_.fe_o_.grid.rib_thickness : 0.0);
+      removed_ = dem.remove_particles([cut](std::int64_t, Vec3 x, double r) { return x.z + r > cut; });
+      if (step_.sheet >= 0) {
+        p_.rebuild_sheets(step_.sheet + 1, true);
+        p_.fe()->coupling().hold(true);
+        run.attach(&p_.fe()->coupling(), &p_.fe()->model(), &p_.fe()->relaxation());
+      }
+    }
+  }
+  StageStatus after_step(StudyRun &run) override {
+    if (!watch_.due(run.stage_steps())) return StageStatus::running;
+    if (watch_.met(run)) return StageStatus::done;
+    return watch_.capped(run.stage_steps()) ? StageStatus::failed : StageStatus::running;
+  }
+  std::string failure() const override {
+    return label() + ": the sample did not settle in " + std::to_string(watch_.rule().max_steps) +
+           " steps: raise -pack_max_steps or -pack_tolerance";
+  }
+  std::string progress(StudyRun &run) override {
+    return (removed_ > 0 ? std::to_string(removed_) + " particles removed, " : std::string()) + watch_.progress();
+  }
+  double eta_seconds(double rate) const override { return watch_.eta_seconds(rate); }
+  void save(SavedState &s) const override { s.scalars["removed"] = static_cast<double>(removed_); }
+  void load(const SavedState &s) override { removed_ = static_cast<std::int64_t>(s.get("removed")); }
+
+ private:
+  Packing &p_;
+  PackStep step_;
+  bool final_;
+  EquilibriumWatch watch_;
+  std::int64_t removed_ = 0;
+};
+
+// ---- Packing --------------------------------------------------------------------------------
+
+Packing::Packing(const PackOptions &o, const DemOptions &dem_options, const FeOptions &fe,
+                 const CouplingParams &cp, DemSystem &dem)
+    : o_(o), dem_o_(dem_options), fe_o_(fe), cp_(cp), levels_(fe.layer_heights()), dem_(dem) {
+  std::sort(levels_.begin(), levels_.end());
+  base_ = o.base_z >= 0 ? o.base_z : dem.params().domain.lo.z;
+  if (fe.formation) base_ = std::max(base_, fe.formation_params.box[5]);
+  std::string bad;
+  if (!(o.top_z > base_ + o.sizes.max_diameter()))
+    bad = "-pack_top_z " + std::to_string(o.top_z) + " m is not above the sample's base " + std::to_string(base_) +
+          " m by a particle diameter";
+  for (double z : levels_)
+    if (bad.empty() && !(z > base_ + o.sizes.max_diameter() && z < o.top_z - o.sizes.max_diameter()))
+      bad = "geogrid level " + std::to_string(z) + " m is not inside the sample (" + std::to_string(base_) + " - " +
+            std::to_string(o.top_z) + " m) by a particle diameter (-fe_grid_top_z, -fe_grid_spacing)";
+  if (bad.empty() && o.top_z + o.sizes.max_diameter() > dem.params().domain.hi.z)
+    bad = "-pack_top_z " + std::to_string(o.top_z) + " m leaves no room under the box top (-dem_box)";
+  if (!bad.empty()) throw Error(bad, true);
+  if (o.shear_box.size() == 4) {
+    double x0, x1, y0, y1;
+    cloud_region(x0, x1, y0, y1);
+    const Box &box = dem.params().domain;
+    if (x0 < box.lo.x || x1 > box.hi.x || y0 < box.lo.y || y1 > box.hi.y ||
+        o.top_z > box.lo.z + o.shear_box[2] + o.shear_box[3])
+      throw Error("-pack_shear_box does not fit in the box (-dem_box), or -pack_top_z is above its top", true);
+    add_shear_box();
+  }
+  plan_ = make_plan(base_, o_, levels_);
+  cp_.interface.friction = o.friction;
+}
+
+Packing::~Packing() = default;
+
+std::unique_ptr<Stage> Packing::stage(int index) {
+  if (index < 0 || index >= stage_count()) return nullptr;
+  const PackStep &s = plan_[static_cast<std::size_t>(index)];
+  if (s.kind == PackStep::layer) {
+    int number = 1;
+    for (int k = 0; k < index; ++k) number += plan_[static_cast<std::size_t>(k)].kind == PackStep::layer;
+    return std::make_unique<PackLayerStage>(*this, index, number, s);
+  }
+  return std::make_unique<PackTrimStage>(*this, s, s.kind == PackStep::settle);
+}
+
+void Packing::cloud_region(double &x0, double &x1, double &y0, double &y1) const {
+  const Box &box = dem_.params().domain;
+  x0 = box.lo.x, x1 = box.hi.x, y0 = box.lo.y, y1 = box.hi.y;
+  if (o_.region.size() == 4) x0 = o_.region[0], x1 = o_.region[1], y0 = o_.region[2], y1 = o_.region[3];
+  if (o_.shear_box.size() == 4) {
+    const double cx = 0.5 * (box.lo.x + box.hi.x), cy = 0.5 * (box.lo.y + box.hi.y);
+    x0 = cx - 0.5 * o_.shear_box[0], x1 = cx + 0.5 * o_.shear_box[0];
+    y0 = cy - 0.5 * o_.shear_box[1], y1 = cy + 0.5 * o_.shear_box[1];
+  }
+}
+
+void Packing::add_shear_box() {
+  // Each half: four plates facing inwards, from the floor up (lower) and above it (upper).
+  double x0, x1, y0, y1;
+  cloud_region(x0, x1, y0, y1);
+  const double z0 = dem_.params().domain.lo.z, h[2] = {o_.shear_box[2], o_.shear_box[3]};
+  const Material wall = dem_o_.wall_materials.at(0);
+  for (int half = 0; half < 2; ++half) {
+    const double za = z0 + (half ? h[0] : 0.0), zb = za + h[half], zc = 0.5 * (za + zb);
+    auto plate = [&](const char *name, Vec3 centre, Vec3 normal, Vec3 axis_u, double hu, double hv) {
+      Wall w;
+      w.name = std::string(half ? "upper " : "lower ") + name;
+      w.shape = FaceShape::rectangle;
+      w.point = centre;
+      w.normal = normal;
+      w.axis_u = axis_u;
+      w.half = {hu, hv, 0};
+      return w;
+    };
+    // axis_u along y (x plates) or x (y plates); the other in-plane axis is normal x axis_u = +-z.
+    const std::vector<Wall> faces{
+        plate("x0", {x0, 0.5 * (y0 + y1), zc}, {1, 0, 0}, {0, 1, 0}, 0.5 * (y1 - y0), 0.5 * h[half]),
+        plate("x1", {x1, 0.5 * (y0 + y1), zc}, {-1, 0, 0}, {0, 1, 0}, 0.5 * (y1 - y0), 0.5 * h[half]),
+        plate("y0", {0.5 * (x0 + x1), y0, zc}, {0, 1, 0}, {1, 0, 0}, 0.5 * (x1 - x0), 0.5 * h[half]),
+        plate("y1", {0.5 * (x0 + x1), y1, zc}, {0, -1, 0}, {1, 0, 0}, 0.5 * (x1 - x0), 0.5 * h[half])};
+    dem_.add_body(half ? "shear box upper" : "shear box lower", faces, wall, {0.5 * (x0 + x1), 0.5 * (y0 + y1), za});
+  }
+}
+
+void Packing::rebuild_sheets(int count, bool attach) {
+  fe_.reset();
+  if (count <= 0 && !fe_o_.formation) return;
+  fe_ = std::make_unique<FeBodies>(dem_, fe_o_, cp_, dem_o_.params.gravity, count, attach);
+}
+
+void Packing::set_packing_materials(bool packing) {
+  std::vector<Material> m = dem_o_.materials;
+  Material wall = dem_o_.wall_materials.at(0);
+  if (packing) {
+    for (Material &x : m) {
+      x.friction = o_.friction;
+      if (!o_.rolling) x.rolling_beta = 0;
+    }
+    wall.friction = o_.friction;
+  }
+  dem_.set_particle_materials(m);
+  dem_.set_body_material(0, wall);
+}
+
+}  // namespace fedem

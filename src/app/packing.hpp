@@ -1,0 +1,109 @@
+// The multilayer gravitational packing (experiments.md A, "Packing"), as stages any study can
+// run before its own: the sand is built in layers. For each layer a cloud of non-overlapping
+// spheres (particle_cloud.hpp) with the solid volume that the target porosity needs for the
+// layer's thickness is placed above the current surface; it falls under gravity with zero
+// friction (particles, walls, facets) while the box shakes laterally, and settles. At a geogrid
+// level the particles above the level are removed, the sheet and its interface facets are
+// inserted (held rigid), and the next layers settle through its apertures and on its ribs. The
+// top is trimmed flat at the sample's height and the sample settles once more.
+//
+// The plan is fixed by the options, so the stage list is known up front (a resumed run rebuilds
+// it): layers fill each interval between grid levels (and the top) in equal layers no thicker than
+// -pack_layer_thickness, over-filling by one largest diameter so that the trim leaves a full
+// surface at the level.
+#pragma once
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "app/equilibrium.hpp"
+#include "app/fe_bodies.hpp"
+#include "app/stage.hpp"
+#include "dem/particle_cloud.hpp"
+
+namespace fedem {
+
+struct DemOptions;
+
+struct PackOptions {
+  SizeDistribution sizes;
+  double base_z = -1;            // bottom of the sample (m); < 0: the box floor, or the formation's top
+  double top_z = 0.70;           // the sample's final surface (m)
+  double layer_thickness = 0.05;  // m
+  double porosity = 0.36;        // target porosity: each cloud's solid volume (-)
+  double cloud_fraction = 0.25;  // solid fraction of a cloud's box (-): sets its height
+  std::int64_t seed = 1;
+  double friction = 0;           // friction of particles, walls and facets while packing (-)
+  bool rolling = false;          // rolling resistance while packing
+  double shake_amplitude = 0.5e-3;  // m
+  double shake_frequency = 20;      // Hz
+  std::string shake_axis = "x";     // x, y or xy
+  EquilibriumRule settle{1e-2, 0, 500, 0, 400000};  // per layer; the cap is an error
+  std::vector<double> region;    // xlo,xhi,ylo,yhi of the clouds (m); empty: the box inside
+  // A two-part shear box (experiments.md C) to pack into: lx,ly,lower height,upper height (m),
+  // centred on the box's floor; empty: none. Its halves are bodies 1 and 2.
+  std::vector<double> shear_box;
+  std::string file;              // -pack_file: the packing to write (pack study) or read
+  std::string out_file;          // where the pack study writes it (default <out_dir>/packing.h5)
+};
+
+// Reads the -pack_* options (printing help under -help). Range errors are collective.
+PackOptions read_pack_options(MPI_Comm comm);
+
+// One step of the plan.
+struct PackStep {
+  enum Kind { layer, trim, settle } kind;
+  double bottom = 0, top = 0;  // layer: the planned interval (m); trim: the level (top)
+  int sheet = -1;              // trim at a grid level: the sheet inserted (0 = lowest); -1: the top
+};
+
+// The packing's stages and the FE sheets it inserts. The DEM must have its container body (body
+// 0, the box walls); the packing runs frictionless and restores the run's materials when done.
+class Packing {
+ public:
+  // The sheets are those of `fe` (-fe_grid_layers at -fe_grid_top_z, -fe_grid_spacing apart).
+  Packing(const PackOptions &o, const DemOptions &dem_options, const FeOptions &fe, const CouplingParams &cp,
+          DemSystem &dem);
+  ~Packing();
+
+  int stage_count() const { return static_cast<int>(plan_.size()); }
+  const std::vector<PackStep> &plan() const { return plan_; }
+  std::unique_ptr<Stage> stage(int index);
+
+  // The FE bodies in the sample so far: the sheets inserted and the formation (the study attaches
+  // them to its StudyRun), or nullptr.
+  FeBodies *fe() { return fe_.get(); }
+  int sheets_inserted() const { return fe_ ? fe_->sheets() : 0; }
+  // Collective: builds the FE bodies with the lowest `count` sheets (and the formation, if the
+  // options have one), held rigid; attach = false for a resumed run (the coupled checkpoint
+  // attaches them). count = 0 without a formation: none.
+  void rebuild_sheets(int count, bool attach);
+  bool has_formation() const { return fe_o_.formation; }
+  // Collective: packing friction on (true) or the run's materials back (false).
+  void set_packing_materials(bool packing);
+
+  const PackOptions &options() const { return o_; }
+  double base() const { return base_; }
+  // The x-y region the clouds fill (m): the box, -pack_region, or the shear box's inside.
+  void cloud_region(double &x0, double &x1, double &y0, double &y1) const;
+
+ private:
+  friend class PackLayerStage;
+  friend class PackTrimStage;
+  void add_shear_box();
+  PackOptions o_;
+  const DemOptions &dem_o_;
+  FeOptions fe_o_;
+  CouplingParams cp_;
+  std::vector<double> levels_;  // sheet mid-planes, lowest first
+  DemSystem &dem_;
+  double base_ = 0;
+  std::vector<PackStep> plan_;
+  std::unique_ptr<FeBodies> fe_;
+};
+
+// Collective: the highest particle top (z + r) over all ranks (m), or `empty` with no particles.
+double surface_height(const DemSystem &dem, double empty);
+
+}  // namespace fedem

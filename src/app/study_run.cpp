@@ -1,0 +1,230 @@
+#include "app/study_run.hpp"
+
+#include <cstdio>
+
+#include "app/measurements.hpp"
+#include "coupling/coupling.hpp"
+#include "dem/dem_options.hpp"
+#include "fem/fe_options.hpp"
+#include "mpi/error.hpp"
+#include "mpi/options.hpp"
+
+namespace fedem {
+
+namespace {
+
+std::vector<std::string> split_names(const std::string &names) {
+  std::vector<std::string> out;
+  std::size_t p = 0;
+  while (p < names.size()) {
+    const std::size_t q = std::min(names.find(' ', p), names.size());
+    if (q > p) out.push_back(names.substr(p, q - p));
+    p = q + 1;
+  }
+  return out;
+}
+
+}  // namespace
+
+// Group layout: attribute "scalars" (the names, space-separated) with dataset "scalar_values" in
+// that order; attribute "series" (names) with one dataset per series. Rank 0 writes the rows.
+void SavedState::write(CheckpointWriter &w, const std::string &group) const {
+  int rank = 0;
+  MPI_Comm_rank(w.comm(), &rank);
+  w.group(group);
+  std::string names;
+  std::vector<double> values;
+  for (const auto &[key, value] : scalars) {
+    names += (names.empty() ? "" : " ") + key;
+    values.push_back(value);
+  }
+  w.attribute(group, "scalars", names);
+  w.write(group + "/scalar_values", rank == 0 ? values : std::vector<double>());
+  names.clear();
+  for (const auto &[key, v] : series) {
+    w.write(group + "/" + key, rank == 0 ? v : std::vector<double>());
+    names += (names.empty() ? "" : " ") + key;
+  }
+  w.attribute(group, "series", names);
+}
+
+SavedState SavedState::read(const CheckpointReader &r, const std::string &group) {
+  SavedState s;
+  const std::vector<std::string> keys = split_names(r.string_attribute(group, "scalars"));
+  std::vector<double> values;
+  const std::string vpath = group + "/scalar_values";
+  r.read(vpath, 0, r.rows(vpath, 1), 1, values);
+  r.check(values.size() != keys.size() ? "is corrupt: '" + group + "' has " + std::to_string(keys.size()) +
+                                             " scalar names but " + std::to_string(values.size()) + " values"
+                                       : "");
+  for (std::size_t k = 0; k < keys.size(); ++k) s.scalars[keys[k]] = values[k];
+  for (const std::string &key : split_names(r.string_attribute(group, "series"))) {
+    const std::string path = group + "/" + key;
+    r.read(path, 0, r.rows(path, 1), 1, s.series[key]);
+  }
+  return s;
+}
+
+StudyPosition read_study_position(const CheckpointReader &r) {
+  StudyPosition p;
+  p.resumed = true;
+  p.stage = static_cast<int>(r.int_attribute("study", "stage"));
+  p.stage_start_step = r.int_attribute("study", "stage_start_step");
+  p.stage_start_time = r.real_attribute("study", "stage_start_time");
+  p.stage_state = SavedState::read(r, "study/stage");
+  return p;
+}
+
+namespace {
+
+PetscErrorCode read_progress(MPI_Comm comm, double &seconds) {
+  PetscFunctionBeginUser;
+  PetscOptionsBegin(comm, "", "Run loop of the staged studies", "");
+  PetscCall(opt_real(PetscOptionsObject, "-progress_seconds", "Wall seconds between progress lines", &seconds));
+  PetscOptionsEnd();
+  PetscFunctionReturn(0);
+}
+
+}  // namespace
+
+RunLoopOptions read_run_loop_options(MPI_Comm comm, const DemOptions &dem, const FeOptions &fe) {
+  RunLoopOptions o;
+  FEDEM_PETSC_ALL(read_progress(comm, o.progress_seconds));
+  OptionErrors e;
+  e.require(o.progress_seconds > 0, "-progress_seconds must be > 0");
+  e.throw_if_any();
+  o.output_every = dem.output_every;
+  o.fe_output = fe.output;
+  return o;
+}
+
+StudyRun::StudyRun(MPI_Comm comm, std::string out_dir, DemSystem &dem, Checkpointing &checkpoints,
+                   RunLoopOptions options)
+    : comm_(comm),
+      out_dir_(std::move(out_dir)),
+      dem_(dem),
+      checkpoints_(checkpoints),
+      o_(options),
+      particle_snapshots_(out_dir_),
+      fe_snapshots_(out_dir_, "geogrid") {
+  MPI_Comm_rank(comm_, &rank_);
+}
+
+void StudyRun::attach(Coupling *coupling, FeModel *model, DynamicRelaxation *relaxation) {
+  coupling_ = coupling;
+  model_ = model;
+  relaxation_ = relaxation;
+}
+
+std::int64_t StudyRun::stage_steps() const {
+  return dem_.step_count() - stage_start_step_;
+}
+
+double StudyRun::stage_time() const {
+  return dem_.time() - stage_start_time_;
+}
+
+double StudyRun::stage_wall_seconds() const {
+  return MPI_Wtime() - stage_wall_start_;
+}
+
+void StudyRun::snapshot() {
+  const double t0 = MPI_Wtime();
+  particle_snapshots_.write(dem_);
+  if (model_ != nullptr && o_.fe_output) fe_snapshots_.write(*model_, dem_.time(), dem_.step_count());
+  output_seconds_ += MPI_Wtime() - t0;
+}
+
+int StudyRun::run(Study &study, const StudyPosition &from) {
+  if (from.resumed) {
+    particle_snapshots_.resume(comm_, dem_.step_count());
+    fe_snapshots_.resume(comm_, dem_.step_count());
+  }
+  int ran = 0;
+  for (int k = from.resumed ? from.stage : 0;; ++k) {
+    std::unique_ptr<Stage> stage = study.stage(k);
+    if (!stage) break;
+    stage_index_ = k;
+    const bool resuming = from.resumed && k == from.stage;
+    if (resuming) {
+      stage_start_step_ = from.stage_start_step;
+      stage_start_time_ = from.stage_start_time;
+      stage->load(from.stage_state);
+    } else {
+      stage_start_step_ = dem_.step_count();
+      stage_start_time_ = dem_.time();
+      stage->begin(*this);
+    }
+    stage_wall_start_ = last_line_ = MPI_Wtime();
+    line_step_ = dem_.step_count();
+    if (rank_ == 0) {
+      std::printf("[%s] stage %d: %s%s\n", study.name().c_str(), k, stage->label().c_str(),
+                  resuming ? " (resumed)" : "");
+      std::fflush(stdout);
+    }
+    StageStatus status = StageStatus::running;
+    while (status == StageStatus::running) status = step(*stage, study);
+    progress_line(*stage, study.name());
+    stage->end(*this, status);
+    if (measurements_ != nullptr) measurements_->at_stage_end(stage->label(), dem_);
+    JsonObject entry;
+    entry.set("label", stage->label());
+    entry.set("steps", stage_steps());
+    entry.set("simulated_seconds", stage_time());
+    entry.set("wall_seconds", MPI_Wtime() - stage_wall_start_);
+    entry.set("status", status == StageStatus::done ? "done" : "failed");
+    if (status == StageStatus::failed) entry.set("failure", stage->failure());
+    stage_report_.set(std::to_string(k), entry);
+    ++ran;
+    const bool go_on = study.stage_finished(*this, k, *stage, status);
+    if (!go_on) break;
+  }
+  return ran;
+}
+
+StageStatus StudyRun::step(Stage &stage, Study &study) {
+  dem_.step();
+  if (coupling_ != nullptr) coupling_->after_dem_step();
+  const StageStatus status = stage.after_step(*this);
+  const std::int64_t step = dem_.step_count();
+  if (o_.output_every > 0 && step % o_.output_every == 0) snapshot();
+  // Progress: rank 0's clock decides, every 50 steps, for every rank (the line's measurements are
+  // collective).
+  if (step % 50 == 0) {
+    int due = rank_ == 0 && MPI_Wtime() - last_line_ >= o_.progress_seconds;
+    MPI_Bcast(&due, 1, MPI_INT, 0, comm_);
+    if (due) progress_line(stage, study.name());
+  }
+  const CheckpointSections sections = [&](CheckpointWriter &w) {
+    const std::string note = study.save(w);
+    w.group("study");
+    w.attribute("study", "stage", static_cast<std::int64_t>(stage_index_));
+    w.attribute("study", "stage_label", stage.label());
+    w.attribute("study", "stage_start_step", stage_start_step_);
+    w.attribute("study", "stage_start_time", stage_start_time_);
+    SavedState s;
+    stage.save(s);
+    s.write(w, "study/stage");
+    return note + "; stage " + std::to_string(stage_index_) + " (" + stage.label() + ")";
+  };
+  checkpoints_.after_step(step, dem_.time(), sections);
+  return status;
+}
+
+void StudyRun::progress_line(Stage &stage, const std::string &tag) {
+  const std::string note = stage.progress(*this);
+  const double now = MPI_Wtime();
+  const double rate = (dem_.step_count() - line_step_) / std::max(1e-9, now - last_line_);
+  const double eta = stage.eta_seconds(rate);
+  last_line_ = now;
+  line_step_ = dem_.step_count();
+  if (rank_ != 0) return;
+  char eta_text[64] = "";
+  if (eta >= 0) std::snprintf(eta_text, sizeof eta_text, "  stage ETA %.0f s", eta);
+  std::printf("[%s] %s  step %lld (+%lld)  t = %.5f s  %s  %.0f steps/s%s\n", tag.c_str(), stage.label().c_str(),
+              static_cast<long long>(dem_.step_count()), static_cast<long long>(stage_steps()), dem_.time(),
+              note.c_str(), rate, eta_text);
+  std::fflush(stdout);
+}
+
+}  // namespace fedem
