@@ -13,9 +13,10 @@
 #include <filesystem>
 #include <map>
 
-#include "io/checkpoint_sort.hpp"
+#include "mpi/all_to_all.hpp"
 #include "mpi/error.hpp"
 #include "mpi/options.hpp"
+#include "mpi/sort_owners.hpp"
 
 namespace fedem {
 

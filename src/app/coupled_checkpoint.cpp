@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cstring>
 
-#include "io/checkpoint_sort.hpp"
+#include "mpi/bit_cast.hpp"
 #include "mpi/error.hpp"
 
 namespace fedem {

@@ -6,7 +6,8 @@
 #include <limits>
 #include <sstream>
 
-#include "io/checkpoint_sort.hpp"
+#include "mpi/all_to_all.hpp"
+#include "mpi/bit_cast.hpp"
 #include "mpi/error.hpp"
 #include "mpi/reduce.hpp"
 

@@ -1,2 +1,2 @@
 target_sources(libfedem PRIVATE json.cpp hdf5_file.cpp snapshot_series.cpp)
-target_sources(libfedem PRIVATE checkpoint.cpp checkpoint_sort.cpp)
+target_sources(libfedem PRIVATE checkpoint.cpp)

@@ -7,8 +7,8 @@
 //   /<module>/   one group per module: "dem" (app/checkpointing.hpp); the FE and the coupling add
 //                their own groups the same way
 // Distributed data are written as rows sorted by a global key (particle id, node id; see
-// io/checkpoint_sort.hpp), so the file does not depend on the rank count, and every reader
-// takes an even share of the rows (even_rows) and sends them where they belong.
+// mpi/sort_owners.hpp), so the file does not depend on the rank count, and every reader takes an
+// even share of the rows (even_rows) and sends them where they belong.
 //
 // Integrity:
 //   - written to "<path>.tmp", flushed, fsynced and renamed: a run killed at any moment leaves

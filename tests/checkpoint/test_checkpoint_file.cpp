@@ -11,8 +11,8 @@
 #include <set>
 
 #include "io/checkpoint.hpp"
-#include "io/checkpoint_sort.hpp"
 #include "mpi/error.hpp"
+#include "mpi/sort_owners.hpp"
 
 using namespace fedem;
 

@@ -11,7 +11,7 @@
 #include "../dem/dem_test_util.hpp"
 #include "dem/dem_system.hpp"
 #include "dem/particle_io.hpp"
-#include "io/checkpoint_sort.hpp"
+#include "mpi/bit_cast.hpp"
 
 using namespace fedem;
 
