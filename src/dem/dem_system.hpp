@@ -11,6 +11,11 @@
 // pairs are visited in a canonical order, (global cell index, global id) of the first particle
 // and then the fixed cell stencil, which is the same on every rank. A particle's force is therefore
 // summed over the same partners in the same order at any np, and ghosts carry the owner's bits.
+//
+// Sources: dem_system.cpp (set-up, state export and restore, rebuild, step, integration),
+// neighbor_list.cpp (cell grid, sort, lists), migration.cpp (packing, migration, load balance,
+// ghosts, domain check), force_loop.cpp (pair, wall and external forces; contact_batch.hpp),
+// dem_measurements.cpp (counts, energies, unbalanced force, wall forces, contacts, memory).
 #pragma once
 #include <mpi.h>
 
@@ -52,20 +57,6 @@ struct DemParams {
   bool balance_by_time = false;
   Box domain;                  // particles must stay inside (walls bound it)
   double domain_margin = 0.0;  // m a particle may leave the domain by before it is an error
-};
-
-// Inputs and results of a batch of touching pairs, as contiguous columns (cache resident), so
-// that the contact law vectorises without gathers. d = xB - xA.
-struct ContactBatch {
-  static constexpr int kSize = 64;
-  static constexpr int kLanes = 8;  // the law runs on a multiple of this (the widest SIMD: AVX-512)
-  std::size_t pair[kSize];          // the touching pairs of the block
-  std::size_t separated[kSize];     // the pairs of the block that stopped touching
-  double d[3][kSize], va[3][kSize], vb[3][kSize], wa[3][kSize], wb[3][kSize];
-  double ra[kSize], rb[kSize], kn[kSize];
-  double kt_kn[kSize], mu[kSize], beta[kSize], eta[kSize];  // only with several material pairs
-  double h[6][kSize];  // history in and out: tangential force, rolling angle
-  double f[3][kSize], ta[3][kSize], tb[3][kSize];
 };
 
 struct ParticleInit {
@@ -118,10 +109,13 @@ struct DemCounts {
   std::int64_t list_pairs = 0;  // neighbour-list pairs (each once)
 };
 
+struct ContactBatch;  // the force loop's scratch (contact_batch.hpp)
+
 class DemSystem {
  public:
   DemSystem(MPI_Comm comm, const DemParams &p, MaterialTable particle_materials,
             std::vector<Material> wall_materials, std::vector<Wall> walls);
+  ~DemSystem();
 
   // Collective: every rank gives any subset of the particles (for example rank 0 all of them);
   // they are sent to their owners, the slabs are balanced and the first neighbour list built.
@@ -232,25 +226,30 @@ class DemSystem {
   double pwave_dt() const;
 
  private:
+  // By source file. `at_build` (sort_and_build_lists, exchange_ghosts): select, bin and test with
+  // x_build instead of x (restore_state).
+  // dem_system.cpp
+  void set_grid();
+  void set_mass(std::size_t i);
   void rebuild();
   void collect_records(ContactRecords &out, std::vector<ExternalHistory> &ext_scratch) const;
   void build_records();
+  void hand_histories_to_external();
+  void integrate();
+  // neighbor_list.cpp
+  std::int64_t cell_key(Vec3 x, int &ix, int &iy, int &iz) const;
+  void sort_and_build_lists(bool at_build);
+  // migration.cpp
+  void pack_particle(std::size_t i, std::vector<double> &out, bool with_ref, bool with_wall_records) const;
+  void reserve_for_received(bool with_ref);
+  void append_particle(const double *&in, bool with_ref);
+  void check_domain() const;
   void migrate();
   void balance();
-  // `at_build`: select, bin and test with x_build instead of x (restore_state).
   void exchange_ghosts(bool at_build);
-  void sort_and_build_lists(bool at_build);
-  void hand_histories_to_external();
-  void set_grid();
   void refresh_ghosts();
+  // force_loop.cpp
   void compute_forces();
-  void integrate();
-  void check_domain() const;
-  void append_particle(const double *&in, bool with_ref);
-  void reserve_for_received(bool with_ref);
-  void pack_particle(std::size_t i, std::vector<double> &out, bool with_ref, bool with_wall_records) const;
-  void set_mass(std::size_t i);
-  std::int64_t cell_key(Vec3 x, int &ix, int &iy, int &iz) const;
 
   MPI_Comm comm_;
   int rank_ = 0, nranks_ = 1;
@@ -288,12 +287,13 @@ class DemSystem {
   std::size_t ghost_recv_count_[2] = {0, 0};
   NeighborBuffers buf_;
 
-  // Scratch of the batched force loop (see compute_forces).
   // Seconds of force and integration work of this rank so far (the time-weighted balance);
   // replaceable for tests, which cannot control a core's speed.
   std::function<double()> work_clock_;
   double work_clock_at_balance_ = 0;
-  ContactBatch batch_{};  // zeroed: the padding lanes of a batch always hold finite values
+  // Scratch of the batched force loop (compute_forces), zeroed: the padding lanes of a batch
+  // always hold finite values.
+  std::unique_ptr<ContactBatch> batch_;
 
   // Per-step sums for measurements (this rank's share).
   std::int64_t n_contacts_ = 0, n_wall_contacts_ = 0;
