@@ -105,9 +105,7 @@ std::vector<DemSystem::ContactView> DemSystem::contacts() {
 
 std::size_t DemSystem::memory_bytes() const {
   auto cap = [](const auto &v) { return v.capacity() * sizeof(v[0]); };
-  std::size_t b = cap(ps_.gid) + cap(ps_.mat) + cap(ps_.r) + cap(ps_.inv_mass) + cap(ps_.inv_inertia) +
-                  cap(ps_.x) + cap(ps_.v) + cap(ps_.w) + cap(ps_.f) + cap(ps_.t) + cap(ps_.x_ref) +
-                  cap(ps_.x_build) + cap(permute_buffer_);
+  std::size_t b = ps_.bytes() + cap(permute_buffer_);
   b += cap(records_.offset) + cap(records_.partner) + cap(records_.hist) + cap(record_row_);
   b += cap(cell_start_) + cap(cell_of_) + cap(order_) + pairs_.bytes() + sizeof(ContactBatch);
   b += cap(wl_i_) + cap(wl_w_) + cap(wl_ft_) + cap(buf_.send[0]) + cap(buf_.send[1]) + cap(buf_.recv[0]) +

@@ -50,11 +50,15 @@ struct PairList {
  private:
   template <class F>
   void for_each_column(F f) {
-    f(a), f(b), f(kn), f(pm), f(hist), f(live);
+    columns(*this, f);
   }
   template <class F>
   void for_each_column(F f) const {
-    f(a), f(b), f(kn), f(pm), f(hist), f(live);
+    columns(*this, f);
+  }
+  template <class List, class F>
+  static void columns(List &l, F &f) {
+    f(l.a), f(l.b), f(l.kn), f(l.pm), f(l.hist), f(l.live);
   }
 };
 

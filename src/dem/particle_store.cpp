@@ -14,19 +14,8 @@ static void permute_array(std::vector<T> &a, std::vector<char> &buffer,
   std::memcpy(static_cast<void *>(a.data()), tmp, n * sizeof(T));
 }
 
-void ParticleStore::permute(const std::vector<std::size_t> &perm, std::vector<char> &b) {
-  permute_array(gid, b, perm);
-  permute_array(mat, b, perm);
-  permute_array(r, b, perm);
-  permute_array(inv_mass, b, perm);
-  permute_array(inv_inertia, b, perm);
-  permute_array(x, b, perm);
-  permute_array(v, b, perm);
-  permute_array(w, b, perm);
-  permute_array(f, b, perm);
-  permute_array(t, b, perm);
-  permute_array(x_ref, b, perm);
-  permute_array(x_build, b, perm);
+void ParticleStore::permute(const std::vector<std::size_t> &perm, std::vector<char> &buffer) {
+  for_each_field([&](auto &a) { permute_array(a, buffer, perm); });
 }
 
 }  // namespace fedem

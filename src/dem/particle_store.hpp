@@ -25,47 +25,46 @@ struct ParticleStore {
 
   std::size_t size() const { return gid.size(); }
 
+  // Every per-particle array above, in one list: resize, reserve, copy, permute and the engine's
+  // memory count visit them through it, so a new per-particle field is one line here (and its
+  // declaration). `f` is called with each array in turn.
+  template <class F>
+  void for_each_field(F &&f) {
+    fields(*this, f);
+  }
+  template <class F>
+  void for_each_field(F &&f) const {
+    fields(*this, f);
+  }
+
   void resize(std::size_t n) {
-    gid.resize(n);
-    mat.resize(n);
-    r.resize(n);
-    inv_mass.resize(n);
-    inv_inertia.resize(n);
-    x.resize(n);
-    v.resize(n);
-    w.resize(n);
-    f.resize(n);
-    t.resize(n);
-    x_ref.resize(n);
-    x_build.resize(n);
+    for_each_field([n](auto &a) { a.resize(n); });
   }
-
   void reserve(std::size_t n) {
-    for (auto *a : {&r, &inv_mass, &inv_inertia}) a->reserve(n);
-    for (auto *a : {&x, &v, &w, &f, &t, &x_ref, &x_build}) a->reserve(n);
-    gid.reserve(n);
-    mat.reserve(n);
+    for_each_field([n](auto &a) { a.reserve(n); });
   }
-
   // Copies entry `from` into entry `to` (both must exist).
   void copy(std::size_t from, std::size_t to) {
-    gid[to] = gid[from];
-    mat[to] = mat[from];
-    r[to] = r[from];
-    inv_mass[to] = inv_mass[from];
-    inv_inertia[to] = inv_inertia[from];
-    x[to] = x[from];
-    v[to] = v[from];
-    w[to] = w[from];
-    f[to] = f[from];
-    t[to] = t[from];
-    x_ref[to] = x_ref[from];
-    x_build[to] = x_build[from];
+    for_each_field([from, to](auto &a) { a[to] = a[from]; });
+  }
+
+  // Bytes held by the arrays (their capacities).
+  std::size_t bytes() const {
+    std::size_t b = 0;
+    for_each_field([&b](const auto &a) { b += a.capacity() * sizeof(a[0]); });
+    return b;
   }
 
   // Reorders entries [0, perm.size()) so that new entry k is old entry perm[k], one array at a
   // time through `buffer` (reused between calls: no allocation once sizes have settled).
   void permute(const std::vector<std::size_t> &perm, std::vector<char> &buffer);
+
+ private:
+  template <class Store, class F>
+  static void fields(Store &s, F &f) {
+    f(s.gid), f(s.mat), f(s.r), f(s.inv_mass), f(s.inv_inertia), f(s.x), f(s.v), f(s.w), f(s.f), f(s.t),
+        f(s.x_ref), f(s.x_build);
+  }
 };
 
 }  // namespace fedem
