@@ -1,6 +1,8 @@
-// Checkpoint and restart of a run (issue 5): the -checkpoint_* and -restart options, when a
-// checkpoint is due (every N steps, every M minutes, after SIGTERM or SIGINT), the files in
-// <out_dir>/checkpoints/, the options check at a restart, and the DEM section of the file.
+// The checkpoint schedule of a run (issue 5): when a checkpoint is due (every N steps, every M
+// minutes, after SIGTERM or SIGINT), the files in <out_dir>/checkpoints/, and at a restart the
+// checkpoint to resume from, validated. Beside it: checkpoint_options.hpp (the options and the
+// physics check), stop_signal.hpp (the signals, the resume command), dem_checkpoint.hpp and
+// coupled_checkpoint.hpp (the modules' sections of the file).
 //
 // A study drives it like this (dem_study.cpp):
 //   Checkpointing ck(comm, read_checkpoint_options(comm), out_dir, last_step);
@@ -8,17 +10,16 @@
 //   if (ck.restarting()) read_dem_checkpoint(ck.restart_file(), dem);  // instead of set_particles
 //   while (dem.step_count() < last_step) {
 //     dem.step();
-//     ck.after_step(dem.step_count(), dem.time(), [&](CheckpointWriter &w) { return write_dem_checkpoint(w,
-//     dem); });
+//     ck.after_step(dem.step_count(), dem.time(),
+//                   [&](CheckpointWriter &w) { return write_dem_checkpoint(w, dem); });
 //   }
 // A coupled study writes and reads more sections in the same callback and after the same
 // read: each module its own group ("fe", "coupling"), through CheckpointWriter/Reader.
 //
-// Signals: SIGTERM and SIGINT only set a flag. after_step() looks at it on every rank every
-// kPollSteps steps (one small MPI_Allreduce, which also carries the -checkpoint_minutes verdict
-// of rank 0's clock), so every rank stops after the same step: it writes a checkpoint, prints the
-// step and the command that resumes the run, and throws a collective Error (every rank exits
-// non-zero). A second signal kills at once.
+// Signals (StopSignals): after_step() looks at the flag on every rank every kPollSteps steps (one
+// small MPI_Allreduce, which also carries the -checkpoint_minutes verdict of rank 0's clock), so
+// every rank stops after the same step: it writes a checkpoint, prints the step and the command
+// that resumes the run, and throws a collective Error (every rank exits non-zero).
 #pragma once
 #include <mpi.h>
 
@@ -27,25 +28,12 @@
 #include <memory>
 #include <string>
 
+#include "app/checkpoint_options.hpp"
+#include "app/stop_signal.hpp"
 #include "app/summary.hpp"
-#include "dem/dem_system.hpp"
 #include "io/checkpoint.hpp"
 
 namespace fedem {
-
-struct CheckpointOptions {
-  std::int64_t every = 0;      // DE steps between checkpoints (and the last step); 0: none
-  double minutes = 0;          // wall-clock minutes between checkpoints; 0: none
-  std::int64_t keep = 0;       // keep the newest K checkpoints; 0: all
-  std::string restart;         // a checkpoint file, or a directory (its newest checkpoint)
-  bool allow_changes = false;  // physics options differing from the checkpoint's are warnings
-};
-
-// Reads the -checkpoint_* and -restart options (listed under -help). Range errors are collective.
-CheckpointOptions read_checkpoint_options(MPI_Comm comm);
-
-// The program's command line as typed, for the resume command printed after a signal (main).
-void set_command_line(int argc, char **argv);
 
 // Writes a module's sections into the file; returns a short description for the log line.
 using CheckpointSections = std::function<std::string(CheckpointWriter &)>;
@@ -54,10 +42,9 @@ class Checkpointing {
  public:
   static constexpr int kPollSteps = 10;  // steps between looks at the signal flag and the clock
 
-  // Collective. Installs the signal handlers. With -restart: finds the checkpoint, opens and
-  // validates it (format, options, step not beyond `last_step`).
+  // Collective. Installs the signal handlers (until destroyed). With -restart: finds the
+  // checkpoint, opens and validates it (format, options, step not beyond `last_step`).
   Checkpointing(MPI_Comm comm, CheckpointOptions options, std::string out_dir, std::int64_t last_step);
-  ~Checkpointing();  // puts the previous signal handlers back
   Checkpointing(const Checkpointing &) = delete;
   Checkpointing &operator=(const Checkpointing &) = delete;
 
@@ -82,6 +69,7 @@ class Checkpointing {
  private:
   void open_restart();
   void prune(std::int64_t step) const;
+  StopSignals signals_;
   MPI_Comm comm_;
   int rank_ = 0, size_ = 1;
   CheckpointOptions o_;
@@ -96,18 +84,5 @@ class Checkpointing {
   std::uint64_t bytes_ = 0;
   double seconds_ = 0;
 };
-
-// The DEM section, group "dem" (collective):
-//   attributes step, time, dt, skin, max_radius, rebuilds, last_rebuild_step, need_rebuild,
-//              max_imbalance, ranks, particles (N), records (M)
-//   slab_bounds (ranks + 1)
-//   id, material, radius (N); x, v, w, x_ref, x_build (N x 3)   sorted by id
-//   record_count (N); record_partner (M), record_history (M x 6: ft, roll)   each particle's
-//              records in turn, sorted by partner (contact_records.hpp: ids, walls, external keys)
-// so the file does not depend on the rank count.
-std::string write_dem_checkpoint(CheckpointWriter &w, const DemSystem &dem);
-// Collective: each rank reads an even share of the particles and restore_state() sends them to
-// their owners. `dem` is constructed with the run's options and has no particles yet.
-void read_dem_checkpoint(const CheckpointReader &r, DemSystem &dem);
 
 }  // namespace fedem

@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "app/checkpointing.hpp"
+#include "app/dem_checkpoint.hpp"
 #include "app/progress.hpp"
 #include "app/study.hpp"
 #include "app/summary.hpp"

@@ -8,6 +8,7 @@
 
 #include "app/checkpointing.hpp"
 #include "app/coupled_checkpoint.hpp"
+#include "app/dem_checkpoint.hpp"
 #include "app/progress.hpp"
 #include "app/study.hpp"
 #include "app/summary.hpp"

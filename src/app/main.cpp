@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "app/checkpointing.hpp"
+#include "app/stop_signal.hpp"
 #include "app/study.hpp"
 #include "mpi/error.hpp"
 

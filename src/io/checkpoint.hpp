@@ -3,9 +3,9 @@
 //
 // Layout (format version kCheckpointFormatVersion):
 //   /            attributes fedem_checkpoint_version, fedem_version, step, time
-//   /options     the options in force, as text (app/checkpointing)
-//   /<module>/   one group per module: "dem" (app/checkpointing.hpp); the FE and the coupling add
-//                their own groups the same way
+//   /options     the options in force, as text (app/checkpoint_options)
+//   /<module>/   one group per module: "dem" (app/dem_checkpoint.hpp), and in a coupled run
+//                "coupled" (the FE and the coupling's state, app/coupled_checkpoint.hpp)
 // Distributed data are written as rows sorted by a global key (particle id, node id; see
 // mpi/sort_owners.hpp), so the file does not depend on the rank count, and every reader takes an
 // even share of the rows (even_rows) and sends them where they belong.

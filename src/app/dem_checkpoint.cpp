@@ -1,0 +1,175 @@
+#include "app/dem_checkpoint.hpp"
+
+#include <algorithm>
+#include <utility>
+
+#include "mpi/all_to_all.hpp"
+#include "mpi/sort_owners.hpp"
+
+namespace fedem {
+
+std::string write_dem_checkpoint(CheckpointWriter &w, const DemSystem &dem) {
+  MPI_Comm comm = w.comm();
+  int rank = 0, size = 1;
+  MPI_Comm_rank(comm, &rank);
+  MPI_Comm_size(comm, &size);
+  DemState s;
+  dem.export_state(s);
+  std::int64_t local[2] = {static_cast<std::int64_t>(s.size()),
+                           static_cast<std::int64_t>(s.records.partner.size())},
+               total[2] = {0, 0};
+  MPI_Allreduce(local, total, 2, MPI_INT64_T, MPI_SUM, comm);
+  w.group("dem");
+  w.attribute("dem", "step", s.step);
+  w.attribute("dem", "time", s.time);
+  w.attribute("dem", "dt", s.dt);
+  w.attribute("dem", "skin", s.skin);
+  w.attribute("dem", "max_radius", s.max_radius);
+  w.attribute("dem", "rebuilds", s.rebuilds);
+  w.attribute("dem", "last_rebuild_step", s.last_rebuild_step);
+  w.attribute("dem", "need_rebuild", static_cast<std::int64_t>(s.need_rebuild));
+  w.attribute("dem", "max_imbalance", s.max_imbalance);
+  w.attribute("dem", "ranks", static_cast<std::int64_t>(size));
+  w.attribute("dem", "particles", total[0]);
+  w.attribute("dem", "records", total[1]);
+  w.write("dem/slab_bounds", rank == 0 ? s.slab_bounds : std::vector<double>());
+  const std::string note = "dem: " + std::to_string(total[0]) + " particles, " + std::to_string(total[1]) +
+                           " contact records, lists of step " + std::to_string(s.last_rebuild_step) +
+                           ", rebuild pending: " + (s.need_rebuild ? "yes" : "no");
+
+  // Rows in id order whatever the rank count: every particle goes to the rank that holds its id
+  // in a sort by id, then each rank writes its run in order.
+  if (size > 1) {
+    const std::vector<int> dest = key_owners(comm, s.id);
+    std::vector<int> counts(size, 0), at(size, 0);
+    for (std::size_t k = 0; k < s.size(); ++k) counts[dest[k]] += static_cast<int>(s.packed_size(k));
+    for (int r = 1; r < size; ++r) at[r] = at[r - 1] + counts[r - 1];
+    std::vector<double> send(static_cast<std::size_t>(at[size - 1] + counts[size - 1]));
+    for (std::size_t k = 0; k < s.size(); ++k) {
+      s.pack(k, &send[at[dest[k]]]);
+      at[dest[k]] += static_cast<int>(s.packed_size(k));
+    }
+    s = DemState{};  // its memory back before the receive buffer takes as much
+    const std::vector<double> in = exchange_all(comm, send, counts);
+    send = std::vector<double>();
+    for (const double *p = in.data(), *end = p + in.size(); p < end;) p = s.unpack(p);
+  }
+  const std::size_t n = s.size();
+  std::vector<std::size_t> order(n);
+  for (std::size_t k = 0; k < n; ++k) order[k] = k;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return s.id[a] < s.id[b]; });
+
+  // Column by column through the order, in one reused buffer of doubles.
+  std::vector<double> col;
+  auto scalars = [&](const std::vector<double> &from) -> const std::vector<double> & {
+    col.resize(n);
+    for (std::size_t k = 0; k < n; ++k) col[k] = from[order[k]];
+    return col;
+  };
+  auto vectors = [&](const std::vector<Vec3> &from) -> const std::vector<double> & {
+    col.resize(3 * n);
+    for (std::size_t k = 0; k < n; ++k) {
+      const Vec3 &a = from[order[k]];
+      col[3 * k] = a.x, col[3 * k + 1] = a.y, col[3 * k + 2] = a.z;
+    }
+    return col;
+  };
+  std::vector<std::int64_t> ids(n), partner;
+  std::vector<int> mat(n), nrec(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    ids[k] = s.id[order[k]];
+    mat[k] = s.mat[order[k]];
+  }
+  w.write("dem/id", ids);
+  w.write("dem/material", mat);
+  w.write("dem/radius", scalars(s.r));
+  w.write("dem/x", vectors(s.x), 3);
+  w.write("dem/v", vectors(s.v), 3);
+  w.write("dem/w", vectors(s.w), 3);
+  w.write("dem/x_ref", vectors(s.x_ref), 3);
+  w.write("dem/x_build", vectors(s.x_build), 3);
+  // Each particle's records by partner: their order in memory follows the rank's list.
+  partner.reserve(s.records.partner.size());
+  col.clear();
+  col.reserve(6 * s.records.partner.size());
+  std::vector<std::size_t> rec;
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t i = order[k];
+    rec.clear();
+    for (std::size_t q = s.records.offset[i]; q < s.records.offset[i + 1]; ++q) rec.push_back(q);
+    std::sort(rec.begin(), rec.end(),
+              [&](std::size_t a, std::size_t b) { return s.records.partner[a] < s.records.partner[b]; });
+    nrec[k] = static_cast<int>(rec.size());
+    for (std::size_t q : rec) {
+      const ContactHistory &h = s.records.hist[q];
+      partner.push_back(s.records.partner[q]);
+      col.insert(col.end(), {h.ft.x, h.ft.y, h.ft.z, h.roll.x, h.roll.y, h.roll.z});
+    }
+  }
+  w.write("dem/record_count", nrec);
+  w.write("dem/record_partner", partner);
+  w.write("dem/record_history", col, 6);
+  return note;
+}
+
+void read_dem_checkpoint(const CheckpointReader &r, DemSystem &dem) {
+  MPI_Comm comm = r.comm();
+  DemState s;
+  s.step = r.int_attribute("dem", "step");
+  s.time = r.real_attribute("dem", "time");
+  s.dt = r.real_attribute("dem", "dt");
+  s.skin = r.real_attribute("dem", "skin");
+  s.max_radius = r.real_attribute("dem", "max_radius");
+  s.rebuilds = r.int_attribute("dem", "rebuilds");
+  s.last_rebuild_step = r.int_attribute("dem", "last_rebuild_step");
+  s.need_rebuild = r.int_attribute("dem", "need_rebuild") != 0;
+  s.max_imbalance = r.real_attribute("dem", "max_imbalance");
+  const std::int64_t particles = r.int_attribute("dem", "particles");
+  const std::int64_t records = r.int_attribute("dem", "records");
+  r.read("dem/slab_bounds", 0, r.rows("dem/slab_bounds", 1), 1, s.slab_bounds);
+  r.check(r.rows("dem/id", 1) != particles || r.rows("dem/record_partner", 1) != records
+              ? "is corrupt: its 'dem' datasets disagree with its particle and record counts"
+              : "");
+
+  std::int64_t first = 0, count = 0;
+  even_rows(comm, particles, &first, &count);
+  // Straight into the state's arrays: a Vec3 is three doubles, a ContactHistory six.
+  static_assert(sizeof(Vec3) == 3 * sizeof(double) && sizeof(ContactHistory) == 6 * sizeof(double),
+                "Vec3 and ContactHistory are plain doubles");
+  const auto n = static_cast<std::size_t>(count);
+  std::vector<int> nrec;
+  r.read("dem/id", first, count, 1, s.id);
+  r.read("dem/material", first, count, 1, s.mat);
+  r.read("dem/radius", first, count, 1, s.r);
+  for (auto [name, col] : {std::pair{"dem/x", &s.x},
+                           {"dem/v", &s.v},
+                           {"dem/w", &s.w},
+                           {"dem/x_ref", &s.x_ref},
+                           {"dem/x_build", &s.x_build}}) {
+    col->resize(n);
+    r.read(name, first, count, 3, reinterpret_cast<double *>(col->data()));
+  }
+  r.read("dem/record_count", first, count, 1, nrec);
+  // This rank's records follow those of the particles before its share.
+  std::int64_t mine = 0, before = 0, total = 0;
+  std::string bad;
+  for (int c : nrec) {
+    if (c < 0) bad = "is corrupt: a negative record count";
+    mine += c;
+  }
+  MPI_Exscan(&mine, &before, 1, MPI_INT64_T, MPI_SUM, comm);
+  int rank = 0;
+  MPI_Comm_rank(comm, &rank);
+  if (rank == 0) before = 0;
+  MPI_Allreduce(&mine, &total, 1, MPI_INT64_T, MPI_SUM, comm);
+  r.check(!bad.empty() ? bad : (total != records ? "is corrupt: its record counts do not add up" : ""));
+  r.read("dem/record_partner", before, mine, 1, s.records.partner);
+  s.records.hist.resize(static_cast<std::size_t>(mine));
+  r.read("dem/record_history", before, mine, 6, reinterpret_cast<double *>(s.records.hist.data()));
+  s.records.offset.assign(1, 0);
+  s.records.offset.reserve(n + 1);
+  for (int c : nrec) s.records.offset.push_back(s.records.offset.back() + static_cast<std::size_t>(c));
+  dem.restore_state(s);
+}
+
+}  // namespace fedem
