@@ -8,6 +8,58 @@
 
 namespace fedem {
 
+namespace {
+
+// A body's motion as one row of doubles (dataset dem/bodies).
+constexpr int kBodyWidth = 29;
+
+void put(std::vector<double> &row, Vec3 a) {
+  row.insert(row.end(), {a.x, a.y, a.z});
+}
+Vec3 take(const double *&p) {
+  const Vec3 a{p[0], p[1], p[2]};
+  p += 3;
+  return a;
+}
+
+void body_row(const Body &b, std::vector<double> &row) {
+  const BodyMotion &m = b.motion;
+  put(row, b.displacement);
+  put(row, b.velocity);
+  put(row, b.displacement_at_build);
+  row.push_back(static_cast<double>(m.kind));
+  put(row, m.velocity);
+  put(row, m.amplitude);
+  row.push_back(m.frequency);
+  put(row, m.axis);
+  row.insert(row.end(), {m.target, m.area, m.gain, m.max_step, b.motion_t0});
+  put(row, b.motion_x0);
+  row.push_back(b.active ? 1.0 : 0.0);
+}
+
+Body body_from_row(const double *p) {
+  Body b;
+  BodyMotion &m = b.motion;
+  b.displacement = take(p);
+  b.velocity = take(p);
+  b.displacement_at_build = take(p);
+  m.kind = static_cast<MotionKind>(static_cast<int>(*p++));
+  m.velocity = take(p);
+  m.amplitude = take(p);
+  m.frequency = *p++;
+  m.axis = take(p);
+  m.target = *p++;
+  m.area = *p++;
+  m.gain = *p++;
+  m.max_step = *p++;
+  b.motion_t0 = *p++;
+  b.motion_x0 = take(p);
+  b.active = *p++ != 0;
+  return b;
+}
+
+}  // namespace
+
 std::string write_dem_checkpoint(CheckpointWriter &w, const DemSystem &dem) {
   MPI_Comm comm = w.comm();
   int rank = 0, size = 1;
@@ -33,6 +85,10 @@ std::string write_dem_checkpoint(CheckpointWriter &w, const DemSystem &dem) {
   w.attribute("dem", "particles", total[0]);
   w.attribute("dem", "records", total[1]);
   w.write("dem/slab_bounds", rank == 0 ? s.slab_bounds : std::vector<double>());
+  std::vector<double> bodies;
+  if (rank == 0)
+    for (const Body &b : s.bodies) body_row(b, bodies);
+  w.write("dem/bodies", bodies, kBodyWidth);
   const std::string note = "dem: " + std::to_string(total[0]) + " particles, " + std::to_string(total[1]) +
                            " contact records, lists of step " + std::to_string(s.last_rebuild_step) +
                            ", rebuild pending: " + (s.need_rebuild ? "yes" : "no");
@@ -113,6 +169,10 @@ std::string write_dem_checkpoint(CheckpointWriter &w, const DemSystem &dem) {
 }
 
 void read_dem_checkpoint(const CheckpointReader &r, DemSystem &dem) {
+  dem.restore_state(read_dem_state(r));
+}
+
+DemState read_dem_state(const CheckpointReader &r) {
   MPI_Comm comm = r.comm();
   DemState s;
   s.step = r.int_attribute("dem", "step");
@@ -127,6 +187,9 @@ void read_dem_checkpoint(const CheckpointReader &r, DemSystem &dem) {
   const std::int64_t particles = r.int_attribute("dem", "particles");
   const std::int64_t records = r.int_attribute("dem", "records");
   r.read("dem/slab_bounds", 0, r.rows("dem/slab_bounds", 1), 1, s.slab_bounds);
+  std::vector<double> bodies;
+  r.read("dem/bodies", 0, r.rows("dem/bodies", kBodyWidth), kBodyWidth, bodies);
+  for (std::size_t k = 0; k + kBodyWidth <= bodies.size(); k += kBodyWidth) s.bodies.push_back(body_from_row(&bodies[k]));
   r.check(r.rows("dem/id", 1) != particles || r.rows("dem/record_partner", 1) != records
               ? "is corrupt: its 'dem' datasets disagree with its particle and record counts"
               : "");
@@ -169,7 +232,7 @@ void read_dem_checkpoint(const CheckpointReader &r, DemSystem &dem) {
   s.records.offset.assign(1, 0);
   s.records.offset.reserve(n + 1);
   for (int c : nrec) s.records.offset.push_back(s.records.offset.back() + static_cast<std::size_t>(c));
-  dem.restore_state(s);
+  return s;
 }
 
 }  // namespace fedem

@@ -12,6 +12,9 @@ namespace fedem {
 //   attributes step, time, dt, skin, max_radius, rebuilds, last_rebuild_step, need_rebuild,
 //              max_imbalance, ranks, particles (N), records (M)
 //   slab_bounds (ranks + 1)
+//   bodies (B x 29): each body's displacement, velocity, displacement at the last rebuild, motion
+//              law (kind, velocity, amplitude, frequency, axis, target, area, gain, max step), its
+//              start time and displacement, active flag; the faces are the study's
 //   id, material, radius (N); x, v, w, x_ref, x_build (N x 3)   sorted by id
 //   record_count (N); record_partner (M), record_history (M x 6: ft, roll)   each particle's
 //              records in turn, sorted by partner (contact_records.hpp: ids, walls, external keys)
@@ -20,5 +23,7 @@ std::string write_dem_checkpoint(CheckpointWriter &w, const DemSystem &dem);
 // Collective: each rank reads an even share of the particles and restore_state() sends them to
 // their owners. `dem` is constructed with the run's options and has no particles yet.
 void read_dem_checkpoint(const CheckpointReader &r, DemSystem &dem);
+// Collective: this rank's even share of the state in the file (what read_dem_checkpoint restores).
+DemState read_dem_state(const CheckpointReader &r);
 
 }  // namespace fedem

@@ -37,7 +37,7 @@ struct ParticleSpan {
 };
 
 struct FacetContactParams {
-  // Pair parameters by particle material: mix(particle material, interface_material()).
+  // Pair parameters by particle material: the interface material as given (material.hpp).
   std::vector<PairMaterial> material;
   // Facets sharing a vertex whose normals differ by less than this are one smooth patch (rad).
   double smoothing_angle = 0.5235987755982988;  // 30 deg

@@ -187,7 +187,7 @@ inline void select_facet_contacts(const FacetTouch *touch, const FacetVertexIds 
 
 // Contact law at a kept facet contact (Eq. 4-7): the particle is A, the facet B; Eq. 5 with the
 // particle's radius on the facet side ([ours], as for walls), no rolling resistance at facets
-// ([ours]). m = mix(particle material, interface material). surface_velocity is the facet's
+// ([ours]). m = as_given(interface material). surface_velocity is the facet's
 // velocity at the contact point (m/s). Returns the force and torque on the particle; the facet gets
 // -out.force at touch.cp.point.
 inline void sphere_facet_force(const PairMaterial &m, const FacetTouch &touch, Vec3 v, Vec3 w, double r,

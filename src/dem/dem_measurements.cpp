@@ -62,7 +62,7 @@ double DemSystem::unbalanced_force_ratio() {
   for (std::size_t m = 0; m < wl_i_.size(); ++m) {
     const std::uint32_t i = wl_i_[m];
     const Wall &wall = walls_[wl_w_[m]];
-    const double dn = ps_.r[i] - dot(ps_.x[i] - wall.point, wall.normal);
+    const double dn = ps_.r[i] - face_gap(wall, ps_.x[i]).distance;
     const PairMaterial &pm = wall_pair_[wl_w_[m] * mats_.count() + ps_.mat[i]];
     if (dn > 0) fn.push_back(normal_stiffness(pm.young_a, ps_.r[i], pm.young_b, ps_.r[i]) * dn);
   }
@@ -84,9 +84,9 @@ double DemSystem::unbalanced_force_ratio() {
 }
 
 Vec3 DemSystem::wall_force(int k) const {
-  double local[3] = {wall_force_[k].x, wall_force_[k].y, wall_force_[k].z}, g[3];
-  MPI_Allreduce(local, g, 3, MPI_DOUBLE, MPI_SUM, comm_);
-  return {g[0], g[1], g[2]};
+  ExactSum s[3] = {wall_sums_[k * kWallSums], wall_sums_[k * kWallSums + 1], wall_sums_[k * kWallSums + 2]};
+  sum_over_ranks(comm_, s, 3);
+  return {s[0].value(), s[1].value(), s[2].value()};
 }
 
 std::vector<DemSystem::ContactView> DemSystem::contacts() {

@@ -53,17 +53,138 @@ DemSystem::DemSystem(MPI_Comm comm, const DemParams &p, MaterialTable particle_m
       batch_(std::make_unique<ContactBatch>()) {
   MPI_Comm_rank(comm_, &rank_);
   MPI_Comm_size(comm_, &nranks_);
-  const int nm = mats_.count();
-  wall_pair_.resize(walls_.size() * nm);
+  // Body 0, the box: the walls given, fixed unless a study moves them (a shaking packing box).
+  Body box;
+  box.name = "box";
+  box.reference = p_.domain.lo;
   for (std::size_t w = 0; w < walls_.size(); ++w) {
     if (walls_[w].material < 0 || walls_[w].material >= static_cast<int>(wall_mats_.size()))
       throw Error("wall " + walls_[w].name + " has no material " + std::to_string(walls_[w].material), true);
-    for (int m = 0; m < nm; ++m) {
-      // The particle is A, the wall B.
-      wall_pair_[w * nm + m] = mix(mats_[m], wall_mats_[walls_[w].material]);
-    }
+    walls_[w].body = 0;
+    wall_origin_.push_back(walls_[w].point);
+    box.faces.push_back(static_cast<int>(w));
   }
-  wall_force_.assign(walls_.size(), Vec3{});
+  bodies_.push_back(box);
+  set_wall_pairs();
+}
+
+void DemSystem::set_wall_pairs() {
+  const int nm = mats_.count();
+  wall_pair_.resize(walls_.size() * nm);
+  // The particle is A, the wall B; the wall's material is used as given.
+  for (std::size_t w = 0; w < walls_.size(); ++w)
+    for (int m = 0; m < nm; ++m) wall_pair_[w * nm + m] = as_given(wall_mats_[walls_[w].material]);
+  wall_sums_.assign(walls_.size() * kWallSums, ExactSum{});
+  wall_contacts_count_.assign(walls_.size(), 0);
+}
+
+int DemSystem::add_body(const std::string &name, const std::vector<Wall> &faces, const Material &material,
+                        Vec3 reference) {
+  Body b;
+  b.name = name;
+  b.reference = reference;
+  const int index = static_cast<int>(bodies_.size());
+  const int mat = static_cast<int>(wall_mats_.size());
+  wall_mats_.push_back(material);
+  for (Wall w : faces) {
+    w.material = mat;
+    w.body = index;
+    w.velocity = Vec3{};
+    b.faces.push_back(static_cast<int>(walls_.size()));
+    walls_.push_back(w);
+    wall_origin_.push_back(w.point);
+  }
+  bodies_.push_back(b);
+  set_wall_pairs();
+  need_rebuild_ = true;
+  return index;
+}
+
+void DemSystem::set_body_motion(int body, const BodyMotion &motion) {
+  Body &b = bodies_.at(static_cast<std::size_t>(body));
+  b.motion = motion;
+  b.motion_t0 = time_;
+  b.motion_x0 = b.displacement;
+  if (motion.kind == MotionKind::fixed) {
+    b.velocity = Vec3{};
+    place_faces(body, b.displacement);
+  }
+}
+
+void DemSystem::set_body_material(int body, const Material &material) {
+  const int mat = static_cast<int>(wall_mats_.size());
+  wall_mats_.push_back(material);
+  for (int w : bodies_.at(static_cast<std::size_t>(body)).faces) walls_[w].material = mat;
+  set_wall_pairs();
+}
+
+void DemSystem::place_faces(int body, Vec3 displacement) {
+  const Body &b = bodies_[body];
+  for (int w : b.faces) {
+    walls_[w].point = wall_origin_[w] + displacement;
+    walls_[w].velocity = b.velocity;
+  }
+}
+
+void DemSystem::move_prescribed_bodies() {
+  // The law's position now, and the velocity that reaches the next step's position: the faces'
+  // contact velocity over this step.
+  for (std::size_t k = 0; k < bodies_.size(); ++k) {
+    Body &b = bodies_[k];
+    if (b.motion.kind != MotionKind::prescribed) continue;
+    const BodyMotion &m = b.motion;
+    auto at = [&](double t) {
+      const double tau = t - b.motion_t0, s = std::sin(2.0 * 3.14159265358979323846 * m.frequency * tau);
+      return b.motion_x0 + tau * m.velocity + s * m.amplitude;
+    };
+    b.displacement = at(time_);
+    b.velocity = (1.0 / dt_) * (at(time_ + dt_) - b.displacement);
+    place_faces(static_cast<int>(k), b.displacement);
+  }
+}
+
+void DemSystem::move_servo_bodies() {
+  // One reduction for every servo body: force (3), moment (3), stiffness of its faces' contacts.
+  std::vector<int> servo;
+  for (std::size_t k = 0; k < bodies_.size(); ++k)
+    if (bodies_[k].motion.kind == MotionKind::servo) servo.push_back(static_cast<int>(k));
+  if (servo.empty()) return;
+  std::vector<ExactSum> sums(servo.size() * kWallSums);
+  for (std::size_t s = 0; s < servo.size(); ++s)
+    for (int w : bodies_[servo[s]].faces)
+      for (int c = 0; c < kWallSums; ++c) sums[s * kWallSums + c].add(wall_sums_[w * kWallSums + c]);
+  sum_over_ranks(comm_, sums.data(), static_cast<int>(sums.size()));
+  for (std::size_t s = 0; s < servo.size(); ++s) {
+    Body &b = bodies_[servo[s]];
+    const BodyMotion &m = b.motion;
+    BodyLoad l;
+    l.force = {sums[s * kWallSums].value(), sums[s * kWallSums + 1].value(), sums[s * kWallSums + 2].value()};
+    l.stiffness = sums[s * kWallSums + 6].value();
+    // dz = gain (target - sigma) A / K along the axis, at most max_step; with no contact, max_step.
+    const double sigma = b.servo_pressure(l);
+    double dz = l.stiffness > 0 ? m.gain * (m.target - sigma) * m.area / l.stiffness : m.max_step;
+    dz = std::max(-m.max_step, std::min(m.max_step, dz));
+    b.velocity = (dz / dt_) * m.axis;
+    b.displacement += dz * m.axis;
+    place_faces(servo[s], b.displacement);
+  }
+}
+
+BodyLoad DemSystem::body_load(int k) const {
+  const Body &b = bodies_.at(static_cast<std::size_t>(k));
+  ExactSum s[kWallSums];
+  std::int64_t n = 0;
+  for (int w : b.faces) {
+    for (int c = 0; c < kWallSums; ++c) s[c].add(wall_sums_[w * kWallSums + c]);
+    n += wall_contacts_count_[w];
+  }
+  sum_over_ranks(comm_, s, kWallSums);
+  BodyLoad l;
+  l.force = {s[0].value(), s[1].value(), s[2].value()};
+  l.moment = {s[3].value(), s[4].value(), s[5].value()};
+  l.stiffness = s[6].value();
+  l.contacts = global_sum(comm_, n);
+  return l;
 }
 
 DemSystem::~DemSystem() = default;
@@ -180,6 +301,100 @@ void DemSystem::set_particles(const std::vector<ParticleInit> &mine) {
   rebuild();
 }
 
+void DemSystem::start_empty(double max_radius, double mean_radius, double min_radius) {
+  if (!(max_radius > 0) || !(mean_radius > 0) || !(min_radius > 0))
+    throw Error("start_empty: radii must be > 0 (internal error)", true);
+  rmax_ = max_radius;
+  skin_ = p_.skin > 0 ? p_.skin : 0.2 * mean_radius;
+  set_grid();
+  double rho_over_e = 0;
+  for (const Material &m : mats_.all()) rho_over_e = std::max(rho_over_e, m.density / m.young);
+  dt_ = p_.dt > 0 ? p_.dt : p_.dt_safety * min_radius * std::sqrt(1.0 / rho_over_e);
+  ps_.resize(0);
+  ps_.n_owned = 0;
+  records_.clear();
+  record_row_.clear();
+  pairs_.clear();
+  wl_i_.clear();
+  wl_w_.clear();
+  wl_ft_.clear();
+  order_.clear();
+  rebuild();
+}
+
+void DemSystem::add_particles(const std::vector<ParticleInit> &mine) {
+  std::string bad;
+  double rmax = 0;
+  for (const auto &q : mine) {
+    if (!bad.empty()) break;
+    bad = particle_problem(q.gid, q.mat, q.r, q.x, mats_.count(), p_.domain, 0.0);
+    rmax = std::max(rmax, q.r);
+  }
+  check_collective(comm_, bad);
+  if (global_sum(comm_, static_cast<std::int64_t>(mine.size())) == 0) return;
+  PhaseScope scope(t_migrate_);
+  build_records();  // the histories out of the lists, into the particles' records
+  check_domain();
+  ps_.resize(ps_.n_owned);
+  rmax = global_max(comm_, rmax);
+  if (rmax > rmax_) {  // a wider ghost layer and larger cells; the slabs stay where they are
+    const std::vector<double> bounds = slabs_->bounds();
+    rmax_ = rmax;
+    set_grid();
+    slabs_->set_bounds(bounds);
+  }
+  // Each new particle to the owner of its position, as set_particles sends them.
+  constexpr int per = 12;
+  std::vector<int> dest(mine.size()), counts(nranks_, 0), at(nranks_, 0);
+  for (std::size_t k = 0; k < mine.size(); ++k) counts[dest[k] = slabs_->owner(mine[k].x.x)] += per;
+  for (int r = 1; r < nranks_; ++r) at[r] = at[r - 1] + counts[r - 1];
+  std::vector<double> send(mine.size() * per);
+  for (std::size_t k = 0; k < mine.size(); ++k) {
+    const ParticleInit &q = mine[k];
+    const double row[per] = {bits_as_double(q.gid), static_cast<double>(q.mat), q.r, q.x.x, q.x.y, q.x.z,
+                             q.v.x, q.v.y, q.v.z, q.w.x, q.w.y, q.w.z};
+    std::copy(row, row + per, &send[at[dest[k]]]);
+    at[dest[k]] += per;
+  }
+  const std::vector<double> rbuf = exchange_all(comm_, send, counts);
+  const std::size_t added = rbuf.size() / per;
+  if (ps_.size() + added > ps_.x.capacity()) ps_.reserve((ps_.size() + added) * 11 / 10 + 64);
+  for (std::size_t k = 0; k < added; ++k) {
+    const double *in = &rbuf[k * per];
+    const std::size_t i = ps_.size();
+    ps_.resize(i + 1);
+    ps_.gid[i] = bits_as_int64(in[0]);
+    ps_.mat[i] = static_cast<int>(in[1]);
+    ps_.r[i] = in[2];
+    in += 3;
+    ps_.x[i] = get3(in);
+    ps_.v[i] = get3(in);
+    ps_.w[i] = get3(in);
+    ps_.x_ref[i] = ps_.x_build[i] = ps_.x[i];
+    ps_.f[i] = ps_.t[i] = Vec3{};
+    set_mass(i);
+    records_.close_particle();
+    record_row_.push_back(records_.offset.size() - 2);
+  }
+  ps_.n_owned = ps_.size();
+  finish_rebuild();
+}
+
+void DemSystem::set_particle_materials(const std::vector<Material> &materials) {
+  if (static_cast<int>(materials.size()) != mats_.count())
+    throw Error("set_particle_materials: " + std::to_string(materials.size()) + " materials for " +
+                    std::to_string(mats_.count()) + " (internal error)",
+                true);
+  mats_ = without_rolling_if(!p_.rolling, MaterialTable(materials));
+  for (std::size_t i = 0; i < ps_.size(); ++i) set_mass(i);
+  set_wall_pairs();
+  need_rebuild_ = true;  // the lists hold each pair's stiffness and material pair
+}
+
+void DemSystem::reset_reference_positions() {
+  for (std::size_t i = 0; i < ps_.n_owned; ++i) ps_.x_ref[i] = ps_.x[i];
+}
+
 void DemSystem::export_state(DemState &s) const {
   s.step = step_;
   s.time = time_;
@@ -191,6 +406,7 @@ void DemSystem::export_state(DemState &s) const {
   s.need_rebuild = need_rebuild_;
   s.max_imbalance = max_imbalance_;
   s.slab_bounds = slabs_->bounds();
+  s.bodies = bodies_;
   const std::size_t n = ps_.n_owned;
   s.id.assign(ps_.gid.begin(), ps_.gid.begin() + n);
   s.mat.assign(ps_.mat.begin(), ps_.mat.begin() + n);
@@ -211,9 +427,22 @@ void DemSystem::restore_state(const DemState &mine) {
   for (std::size_t k = 0; k < mine.size() && bad.empty(); ++k)
     bad = particle_problem(mine.id[k], mine.mat[k], mine.r[k], mine.x_build[k], mats_.count(), d,
                            p_.domain_margin);
+  if (bad.empty() && !mine.bodies.empty() && mine.bodies.size() != bodies_.size())
+    bad = "the state has " + std::to_string(mine.bodies.size()) + " bodies, the system " +
+          std::to_string(bodies_.size()) + " (a checkpoint of another study?)";
   check_collective(comm_, bad);
   if (global_sum(comm_, static_cast<std::int64_t>(mine.size())) == 0)
     throw Error("no particles to restore", true);
+  if (!mine.bodies.empty()) {
+    // The motion comes from the state; the faces are the study's (defined again identically).
+    for (std::size_t k = 0; k < bodies_.size(); ++k) {
+      const std::vector<int> faces = bodies_[k].faces;
+      const std::string name = bodies_[k].name;
+      bodies_[k] = mine.bodies[k];
+      bodies_[k].faces = faces;
+      bodies_[k].name = name;
+    }
+  }
   step_ = mine.step;
   time_ = mine.time;
   dt_ = p_.dt > 0 ? p_.dt : mine.dt;
@@ -286,7 +515,10 @@ void DemSystem::restore_state(const DemState &mine) {
   }
   {
     PhaseScope s(t_neigh_);
+    // The candidates of the interrupted run: its bodies where they were at the last rebuild.
+    for (std::size_t k = 0; k < bodies_.size(); ++k) place_faces(static_cast<int>(k), bodies_[k].displacement_at_build);
     sort_and_build_lists(true);
+    for (std::size_t k = 0; k < bodies_.size(); ++k) place_faces(static_cast<int>(k), bodies_[k].displacement);
   }
   need_rebuild_ = mine.need_rebuild;
   ghosts_current_ = true;  // the ghosts were sent with their current positions and velocities
@@ -296,12 +528,17 @@ void DemSystem::restore_state(const DemState &mine) {
 }
 
 void DemSystem::rebuild() {
+  PhaseScope s(t_migrate_);
+  build_records();
+  check_domain();  // before the balance, which bins the positions
+  if (p_.balance_every > 0 && nranks_ > 1 && rebuilds_ > 0 && rebuilds_ % p_.balance_every == 0) balance();
+  ps_.resize(ps_.n_owned);  // drop the ghosts
+  finish_rebuild();
+}
+
+void DemSystem::finish_rebuild() {
   {
     PhaseScope s(t_migrate_);
-    build_records();
-    if (p_.balance_every > 0 && nranks_ > 1 && rebuilds_ > 0 && rebuilds_ % p_.balance_every == 0) balance();
-    ps_.resize(ps_.n_owned);  // drop the ghosts
-    check_domain();
     migrate();
   }
   {
@@ -312,6 +549,7 @@ void DemSystem::rebuild() {
     PhaseScope s(t_neigh_);
     sort_and_build_lists(false);
   }
+  for (Body &b : bodies_) b.displacement_at_build = b.displacement;
   ++rebuilds_;
   last_rebuild_step_ = step_;
   need_rebuild_ = false;
@@ -383,12 +621,18 @@ void DemSystem::hand_histories_to_external() {
 }
 
 void DemSystem::step() {
+  move_prescribed_bodies();
   if (need_rebuild_)
     rebuild();
   else
     refresh_ghosts();
   compute_forces();
   integrate();
+  move_servo_bodies();
+  // A body that moved more than half the skin since the last rebuild (bodies are the same on every
+  // rank): with the particles' own half skin, a contact can then not have been missed.
+  for (const Body &b : bodies_)
+    if (norm2(b.displacement - b.displacement_at_build) > 0.25 * skin_ * skin_) need_rebuild_ = true;
   ++step_;
   time_ += dt_;
 }
@@ -425,7 +669,9 @@ void DemSystem::integrate() {
       w.y += dt * damp(al.y, w.y);
       w.z += dt * damp(al.z, w.z);
       const double d2 = norm2(x - xb[i]);
-      max_d2 = d2 > max_d2 ? d2 : max_d2;
+      // A NaN (a non-finite force or velocity) counts as infinitely far: the rebuild it asks for
+      // reports the particle (check_domain).
+      max_d2 = d2 <= max_d2 ? max_d2 : (d2 == d2 ? d2 : std::numeric_limits<double>::infinity());
     }
   }
   ghosts_current_ = false;

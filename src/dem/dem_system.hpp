@@ -25,12 +25,14 @@
 #include <memory>
 #include <vector>
 
+#include "dem/body.hpp"
 #include "dem/contact_records.hpp"
 #include "dem/external_interaction.hpp"
 #include "dem/material.hpp"
 #include "dem/pair_list.hpp"
 #include "dem/particle_store.hpp"
 #include "dem/wall.hpp"
+#include "mpi/exact_sum.hpp"
 #include "mpi/neighbor_exchange.hpp"
 #include "mpi/phase_timer.hpp"
 #include "mpi/slab_decomposition.hpp"
@@ -88,6 +90,10 @@ struct DemState {
   // Contact histories carried by particle k: [records.offset[k], records.offset[k + 1]), keyed by
   // partner (contact_records.hpp: particle ids, walls, the ExternalInteraction's keys).
   ContactRecords records;
+  // The bodies' motion (the same on every rank): displacement, velocity, displacement at the last
+  // rebuild, motion law. Empty: the bodies are left as the system has them (a packing read into a
+  // study that defines its own).
+  std::vector<Body> bodies;
 
   std::size_t size() const { return id.size(); }
   void clear();  // the particles and records (the scalars stay)
@@ -120,6 +126,41 @@ class DemSystem {
   // Collective: every rank gives any subset of the particles (for example rank 0 all of them);
   // they are sent to their owners, the slabs are balanced and the first neighbour list built.
   void set_particles(const std::vector<ParticleInit> &mine);
+  // Collective: a system that starts without particles (a packing adds them layer by layer): the
+  // cell grid and ghost width are set for particles up to `max_radius`, the skin from
+  // `mean_radius` (unless -dem_skin), the P-wave time step from `min_radius` (unless -dem_dt).
+  void start_empty(double max_radius, double mean_radius, double min_radius);
+  // Collective: adds particles (each rank any subset; ids must be new) to the running system,
+  // with no contact history; the lists are rebuilt at once. Particles larger than the largest so
+  // far enlarge the cell grid and the ghost width.
+  void add_particles(const std::vector<ParticleInit> &mine);
+  // Collective: removes the owned particles for which remove(id, x, r) is true, with their contact
+  // histories (their partners' records of them are dropped at the next rebuild); the lists are
+  // rebuilt at once. Returns how many were removed over all ranks.
+  std::int64_t remove_particles(const std::function<bool(std::int64_t, Vec3, double)> &remove);
+  // Collective: new particle materials (the same count; masses follow their density), e.g.
+  // Table 1 with friction after a frictionless packing. Histories are kept; the lists are rebuilt
+  // at the next step.
+  void set_particle_materials(const std::vector<Material> &materials);
+  // Collective: the reference positions of the displacement output become the current ones.
+  void reset_reference_positions();
+
+  // --- rigid bodies (body.hpp). Body 0 is the box: the walls given to the constructor. ---
+  // Collective (every rank the same call): a new body of `faces` (their current positions) with
+  // contact material `material` (used as given for its contacts with particles); moments are taken
+  // about `reference`. Returns its index. The next step rebuilds the lists.
+  int add_body(const std::string &name, const std::vector<Wall> &faces, const Material &material,
+               Vec3 reference);
+  // Collective: the body moves by `motion` from now on (its time and displacement now are the
+  // law's start).
+  void set_body_motion(int body, const BodyMotion &motion);
+  // Collective: the contact material of every face of the body.
+  void set_body_material(int body, const Material &material);
+  int body_count() const { return static_cast<int>(bodies_.size()); }
+  const Body &body(int k) const { return bodies_[k]; }
+  // Collective: what the particles exerted on body k in the last step (exact sums: the same bits
+  // at any rank count).
+  BodyLoad body_load(int k) const;
 
   // This rank's share of the state (its owned particles, in storage order, with the records of
   // their current contact histories: pairs in list order, then walls, then the ExternalInteraction's
@@ -188,7 +229,6 @@ class DemSystem {
   ParticleStore &particles() { return ps_; }
   const SlabDecomposition &slabs() const { return *slabs_; }
   const std::vector<Wall> &walls() const { return walls_; }
-  std::vector<Wall> &walls() { return walls_; }
   const MaterialTable &materials() const { return mats_; }
 
   // Collective measurements.
@@ -198,7 +238,7 @@ class DemSystem {
   // Mean |net force| over particles / mean normal contact force (particle and wall contacts;
   // YADE's unbalanced-force idea). Bitwise the same at any rank count.
   double unbalanced_force_ratio();
-  // Total force exerted by the particles on wall k during the last step, N.
+  // Total force exerted by the particles on wall k during the last step, N (collective; exact).
   Vec3 wall_force(int k) const;
   std::int64_t rebuild_count() const { return rebuilds_; }
   std::int64_t last_rebuild_step() const { return last_rebuild_step_; }
@@ -232,6 +272,15 @@ class DemSystem {
   void set_grid();
   void set_mass(std::size_t i);
   void rebuild();
+  // The rebuild after the records were collected and the ghosts dropped: domain check, migration,
+  // ghosts, lists.
+  void finish_rebuild();
+  // Bodies: faces placed at origin + displacement; prescribed motion before the forces, servos
+  // after the integration; the rebuild trigger of a body's motion.
+  void place_faces(int body, Vec3 displacement);
+  void move_prescribed_bodies();
+  void move_servo_bodies();
+  void set_wall_pairs();
   void collect_records(ContactRecords &out, std::vector<ExternalHistory> &ext_scratch) const;
   void build_records();
   void hand_histories_to_external();
@@ -244,6 +293,8 @@ class DemSystem {
   void reserve_for_received(bool with_ref);
   void append_particle(const double *&in, bool with_ref);
   void check_domain() const;
+  template <class Keep, class Drop>
+  std::size_t compact_owned(Keep keep, Drop drop);
   void migrate();
   void balance();
   void exchange_ghosts(bool at_build);
@@ -258,6 +309,8 @@ class DemSystem {
   std::vector<Material> wall_mats_;
   std::vector<Wall> walls_;
   std::vector<PairMaterial> wall_pair_;  // [wall * nmat + particle material]
+  std::vector<Vec3> wall_origin_;         // each wall's point where its body had zero displacement
+  std::vector<Body> bodies_;
   ParticleStore ps_;
   std::vector<char> permute_buffer_;
   ContactRecords records_;
@@ -297,7 +350,11 @@ class DemSystem {
 
   // Per-step sums for measurements (this rank's share).
   std::int64_t n_contacts_ = 0, n_wall_contacts_ = 0;
-  std::vector<Vec3> wall_force_;
+  // Per wall, this rank's share of the last step's load on it: force (3), moment about its body's
+  // reference (3), normal stiffness (1), as exact sums; and its contact count.
+  static constexpr int kWallSums = 7;
+  std::vector<ExactSum> wall_sums_;
+  std::vector<std::int64_t> wall_contacts_count_;
   ExternalInteraction *external_ = nullptr;
   std::vector<ExternalHistory> ext_hist_;  // scratch of a rebuild
   std::vector<double> acc2_;               // |net acceleration|^2 of the owned particles in the last step

@@ -137,7 +137,10 @@ void DemSystem::compute_forces() {
       ncontact += a < n_owned;
     }
   }
-  std::fill(wall_force_.begin(), wall_force_.end(), Vec3{});
+  // Walls and body faces: the particle's force, and the face's load (force, moment about its
+  // body's reference, contact stiffness) as exact sums, so that a servo moves the same at any np.
+  std::fill(wall_sums_.begin(), wall_sums_.end(), ExactSum{});
+  std::fill(wall_contacts_count_.begin(), wall_contacts_count_.end(), 0);
   std::int64_t nwall = 0;
   const int nm = mats_.count();
   WallForce wf;
@@ -147,7 +150,13 @@ void DemSystem::compute_forces() {
       continue;
     f[i] += wf.force;
     t[i] += wf.torque;
-    wall_force_[wi] -= wf.force;
+    const Body &body = bodies_[walls_[wi].body];
+    const Vec3 on_wall = -wf.force, arm = wf.contact - (body.reference + body.displacement);
+    const Vec3 moment = cross(arm, on_wall);
+    ExactSum *sums = &wall_sums_[wi * kWallSums];
+    const double terms[kWallSums] = {on_wall.x, on_wall.y, on_wall.z, moment.x, moment.y, moment.z, wf.kn};
+    for (int c = 0; c < kWallSums; ++c) sums[c].add(terms[c]);
+    ++wall_contacts_count_[wi];
     ++nwall;
   }
   n_contacts_ = ncontact;

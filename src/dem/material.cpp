@@ -15,6 +15,14 @@ PairMaterial mix(const Material &a, const Material &b) {
   return p;
 }
 
+PairMaterial as_given(const Material &body) {
+  PairMaterial p;
+  p.young_a = p.young_b = body.young;
+  p.kt_kn = body.kt_kn;
+  p.friction = body.friction;
+  return p;
+}
+
 MaterialTable::MaterialTable(std::vector<Material> m) : mats_(std::move(m)) {
   const int n = count();
   pairs_.resize(static_cast<size_t>(n) * n);

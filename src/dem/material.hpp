@@ -23,6 +23,11 @@ struct PairMaterial {
 };
 
 PairMaterial mix(const Material &a, const Material &b);
+// A particle against a body (a wall, the footing, a shear-box half, the interface facets): the
+// body states its contacts' modulus, KT/KN and friction, used as given (not mixed with the
+// particle's, so a rough footing of friction 1.0 is not capped by the particles' 0.68); no rolling
+// resistance. Eq. 5 then gives KN = E_body r with the particle's radius on both sides.
+PairMaterial as_given(const Material &body);
 
 class MaterialTable {
  public:

@@ -146,7 +146,9 @@ void DemSystem::check_domain() const {
     const Vec3 x = ps_.x[i];
     if (!std::isfinite(x.x) || !std::isfinite(x.y) || !std::isfinite(x.z))
       bad = "particle " + std::to_string(ps_.gid[i]) + " has a non-finite position at step " +
-            std::to_string(step_) + ": the time step is too large for the contact stiffness (-dem_dt)";
+            std::to_string(step_) + " (dt = " + std::to_string(dt_) +
+            " s): the time step is too large for the contact stiffness, or a force was not finite "
+            "(-dem_dt, -dem_dt_safety, -dem_young)";
     else if (x.x < d.lo.x - m || x.x > d.hi.x + m || x.y < d.lo.y - m || x.y > d.hi.y + m ||
              x.z < d.lo.z - m || x.z > d.hi.z + m)
       bad = "particle " + std::to_string(ps_.gid[i]) + " left the domain at step " + std::to_string(step_) +
@@ -160,39 +162,48 @@ void DemSystem::check_domain() const {
   check_collective(comm_, bad);
 }
 
+// Keeps the owned particles for which keep(i) is true, compacted in place with their records
+// (no second copy of the records: the peak memory of a rebuild); the others are handed to
+// drop(i) first. This needs record rows increasing with the particle index, as build_records()
+// and migrate() leave them: particle k's records then never overwrite records still to be read,
+// and offset[k + 1] is written only after the offsets of particle i >= k have been read. Returns
+// the particles kept.
+template <class Keep, class Drop>
+std::size_t DemSystem::compact_owned(Keep keep, Drop drop) {
+  std::size_t k = 0, kept_records = 0;
+  for (std::size_t i = 0; i < ps_.n_owned; ++i) {
+    if (!keep(i)) {
+      drop(i);
+      continue;
+    }
+    if (k != i) ps_.copy(i, k);
+    const std::size_t row = record_row_[i];
+    if (i > 0 && row <= record_row_[i - 1]) throw Error("migration: record rows out of order (internal error)");
+    const std::size_t begin = records_.offset[row], end = records_.offset[row + 1];
+    for (std::size_t q = begin; q < end; ++q, ++kept_records) {
+      records_.partner[kept_records] = records_.partner[q];
+      records_.hist[kept_records] = records_.hist[q];
+    }
+    records_.offset[k + 1] = kept_records;
+    ++k;
+  }
+  records_.offset.resize(k + 1);
+  records_.partner.resize(kept_records);
+  records_.hist.resize(kept_records);
+  return k;
+}
+
 void DemSystem::migrate() {
   for (int pass = 0; pass <= nranks_; ++pass) {
     buf_.send[0].clear();
     buf_.send[1].clear();
-    // The particles that stay, and their records, are compacted in place (no second copy of the
-    // records: the peak memory of a rebuild). This needs record rows increasing with the particle
-    // index, as build_records() and the previous pass leave them: particle k's records then never
-    // overwrite records still to be read, and offset[k + 1] is written only after the offsets of
-    // particle i >= k have been read.
-    std::size_t k = 0, kept_records = 0;
     std::int64_t sent = 0;
-    for (std::size_t i = 0; i < ps_.n_owned; ++i) {
-      const int o = slabs_->owner(ps_.x[i].x);
-      if (o == rank_) {
-        if (k != i) ps_.copy(i, k);
-        const std::size_t row = record_row_[i];
-        if (i > 0 && row <= record_row_[i - 1])
-          throw Error("migration: record rows out of order (internal error)");
-        const std::size_t begin = records_.offset[row], end = records_.offset[row + 1];
-        for (std::size_t q = begin; q < end; ++q, ++kept_records) {
-          records_.partner[kept_records] = records_.partner[q];
-          records_.hist[kept_records] = records_.hist[q];
-        }
-        records_.offset[k + 1] = kept_records;
-        ++k;
-      } else {
-        pack_particle(i, buf_.send[o < rank_ ? 0 : 1], true, true);
-        ++sent;
-      }
-    }
-    records_.offset.resize(k + 1);
-    records_.partner.resize(kept_records);
-    records_.hist.resize(kept_records);
+    const std::size_t k = compact_owned([&](std::size_t i) { return slabs_->owner(ps_.x[i].x) == rank_; },
+                                        [&](std::size_t i) {
+                                          const int o = slabs_->owner(ps_.x[i].x);
+                                          pack_particle(i, buf_.send[o < rank_ ? 0 : 1], true, true);
+                                          ++sent;
+                                        });
     if (global_sum(comm_, sent) == 0) break;
     if (pass == nranks_) throw Error("particle migration did not settle (internal error)", true);
     ps_.resize(k);
@@ -207,6 +218,22 @@ void DemSystem::migrate() {
     }
     ps_.n_owned = ps_.size();
   }
+}
+
+std::int64_t DemSystem::remove_particles(const std::function<bool(std::int64_t, Vec3, double)> &remove) {
+  PhaseScope scope(t_migrate_);
+  build_records();
+  check_domain();
+  ps_.resize(ps_.n_owned);
+  std::int64_t removed = 0;
+  const std::size_t k = compact_owned([&](std::size_t i) { return !remove(ps_.gid[i], ps_.x[i], ps_.r[i]); },
+                                      [&](std::size_t) { ++removed; });
+  ps_.resize(k);
+  ps_.n_owned = k;
+  record_row_.resize(k);
+  for (std::size_t i = 0; i < k; ++i) record_row_[i] = i;
+  finish_rebuild();
+  return global_sum(comm_, removed);
 }
 
 void DemSystem::balance() {

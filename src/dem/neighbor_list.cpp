@@ -90,6 +90,13 @@ void DemSystem::sort_and_build_lists(bool at_build) {
   pairs_.clear();
   pairs_.reserve(expect);
   const int nyz = ny_ * nz_, nm = mats_.count();
+  std::string deep;
+  auto deep_pair = [&](std::uint32_t i, std::uint32_t j, double d) {
+    deep = "particles " + std::to_string(ps_.gid[i]) + " and " + std::to_string(ps_.gid[j]) + " overlap by " +
+           std::to_string(ps_.r[i] + ps_.r[j] - d) + " m at step " + std::to_string(step_) +
+           ", more than a radius: the time step " + std::to_string(dt_) +
+           " s is far above the stable one for this stiffness (-dem_dt, -dem_dt_safety)";
+  };
   for (std::size_t p = 0; p < n; ++p) {
     const std::uint32_t i = order_[p];
     const std::uint32_t c = cell_of_[i];
@@ -103,8 +110,11 @@ void DemSystem::sort_and_build_lists(bool at_build) {
       for (std::uint32_t q = q_begin; q < q_end; ++q) {
         const std::uint32_t j = order_[q];
         if (i_ghost && j >= n_owned) continue;
-        const double cut = ri + ps_.r[j] + skin;
-        if (norm2(pos[j] - xi) >= cut * cut) continue;
+        const double cut = ri + ps_.r[j] + skin, d2 = norm2(pos[j] - xi);
+        if (d2 >= cut * cut) continue;
+        // A centre inside the other sphere: an overlap beyond a radius, which no stable step gives.
+        const double rbig = std::max(ri, ps_.r[j]);
+        if (d2 < rbig * rbig && deep.empty()) deep_pair(i, j, std::sqrt(d2));
         const bool i_is_a = gi < ps_.gid[j];
         const std::uint32_t a = i_is_a ? i : j, b = i_is_a ? j : i;
         const int ma = ps_.mat[a], mb = ps_.mat[b];
@@ -125,14 +135,18 @@ void DemSystem::sort_and_build_lists(bool at_build) {
         }
   }
 
-  // 5. Wall candidates of the owned particles.
+  check_collective(comm_, deep);
+
+  // 5. Wall candidates of the owned particles: the faces within the particle's radius plus the
+  // skin (bodies move less than half the skin between rebuilds, particles too).
   wl_i_.clear();
   wl_w_.clear();
   wl_ft_.clear();
   for (std::size_t i = 0; i < n_owned; ++i) {
     for (std::size_t w = 0; w < walls_.size(); ++w) {
-      const double gap = dot(pos[i] - walls_[w].point, walls_[w].normal);
-      if (gap >= ps_.r[i] + skin) continue;
+      if (!walls_[w].active || !bodies_[walls_[w].body].active) continue;
+      const double gap = face_gap(walls_[w], pos[i]).distance;
+      if (!(gap < ps_.r[i] + skin)) continue;
       wl_i_.push_back(static_cast<std::uint32_t>(i));
       wl_w_.push_back(static_cast<std::uint32_t>(w));
       const ContactHistory *h = records_.find(record_row_[i], wall_partner_id(static_cast<int>(w)));

@@ -34,7 +34,7 @@ namespace fedem {
 
 // Bump when a dataset changes meaning or layout: a reader refuses any other version.
 constexpr std::int64_t kCheckpointFormatVersion =
-    2;  // 2: the coupled section holds the FE relaxation's state
+    3;  // 2: the coupled section holds the FE relaxation's state; 3: the DEM section its bodies
 
 // "ckpt_000001000.h5": zero-padded, so that names sort like steps.
 std::string checkpoint_file_name(std::int64_t step);
