@@ -14,6 +14,7 @@
 #include "app/summary.hpp"
 #include "coupling/coupled_tools.hpp"
 #include "coupling/coupling.hpp"
+#include "coupling/coupling_options.hpp"
 #include "dem/dem_options.hpp"
 #include "dem/particle_io.hpp"
 #include "dem/particle_snapshot.hpp"
@@ -29,29 +30,11 @@ namespace {
 struct HeapOptions {
   double clamp_length = 0.0;  // m clamped at each x end of the grid; 0: the end faces only
   bool grid_gravity = true;
-  long long hold_steps = 0;
-  std::string facet_motion = "velocity";
-  double smoothing_deg = 30;
-  Material iface = interface_material();
 };
 
 PetscErrorCode read_heap_options(MPI_Comm comm, HeapOptions &o) {
   PetscFunctionBeginUser;
-  PetscOptionsBegin(comm, "", "Interface facets (-iface_) and the heap-on-geogrid study (-heap_)", "");
-  PetscCall(opt_real(PetscOptionsObject, "-iface_young", "Interface contact modulus E of Eq. 5 (Pa)",
-                     &o.iface.young));
-  PetscCall(opt_real(PetscOptionsObject, "-iface_kt_kn", "Interface KT/KN ratio (-)", &o.iface.kt_kn));
-  PetscCall(opt_real(PetscOptionsObject, "-iface_friction", "Interface friction coefficient (-)",
-                     &o.iface.friction));
-  PetscCall(opt_real(PetscOptionsObject, "-iface_smoothing_angle",
-                     "Facets sharing a vertex whose normals differ by less than this are one surface (deg)",
-                     &o.smoothing_deg));
-  PetscCall(
-      opt_choice(PetscOptionsObject, "-iface_facet_motion",
-                 "Facets between FE steps: move with the last FE velocity, or stay at the FE's new positions",
-                 {"velocity", "fixed"}, &o.facet_motion));
-  PetscCall(opt_int(PetscOptionsObject, "-iface_hold_steps",
-                    "DE steps during which the FE bodies are held rigid, then released (-)", &o.hold_steps));
+  PetscOptionsBegin(comm, "", "The heap-on-geogrid study (-heap_)", "");
   PetscCall(opt_real(PetscOptionsObject, "-heap_clamp_length",
                      "Length of grid clamped (all components fixed) at each x end (m); 0: the end faces",
                      &o.clamp_length));
@@ -66,6 +49,7 @@ PetscErrorCode read_heap_options(MPI_Comm comm, HeapOptions &o) {
 void run_heap_study(const StudyContext &ctx) {
   const DemOptions o = read_dem_options(ctx.comm);
   const FeOptions fe = read_fe_options(ctx.comm);
+  const CouplingOptions cpl = read_coupling_options(ctx.comm);
   HeapOptions h;
   FEDEM_PETSC_ALL(read_heap_options(ctx.comm, h));
   const CheckpointOptions co = read_checkpoint_options(ctx.comm);
@@ -73,11 +57,6 @@ void run_heap_study(const StudyContext &ctx) {
   check_leftover_options(ctx.comm);
   OptionErrors e;
   e.require(h.clamp_length >= 0, "-heap_clamp_length must be >= 0");
-  e.require(h.hold_steps >= 0, "-iface_hold_steps must be >= 0");
-  e.require(h.smoothing_deg >= 0 && h.smoothing_deg < 90, "-iface_smoothing_angle must be in [0, 90) deg");
-  e.require(h.iface.young > 0, "-iface_young must be > 0");
-  e.require(h.iface.kt_kn >= 0, "-iface_kt_kn must be >= 0");
-  e.require(h.iface.friction >= 0, "-iface_friction must be >= 0");
   e.require(fe.grid_layers >= 1 || fe.formation, "the heap needs an FE body: -fe_grid_layers >= 1");
   e.throw_if_any();
   if (o.particles_file.empty() && co.restart.empty())
@@ -99,11 +78,8 @@ void run_heap_study(const StudyContext &ctx) {
   const Vec3 g = o.params.gravity;
   if (h.grid_gravity) model.add_body_force({g.x, g.y, g.z});
   DynamicRelaxation dr(model, fe.dr);
-  CouplingParams cp;
+  CouplingParams cp = cpl.params;
   cp.substeps = fe.substeps;
-  cp.motion = parse_facet_motion(h.facet_motion);
-  cp.interface = h.iface;
-  cp.smoothing_angle = h.smoothing_deg * 3.14159265358979323846 / 180.0;
   Coupling coupling(dem, model, dr, cp, !checkpoints.restarting());
   if (checkpoints.restarting()) {
     read_coupled_checkpoint(checkpoints.restart_file(), model, dr, coupling);
@@ -139,7 +115,7 @@ void run_heap_study(const StudyContext &ctx) {
     return d + "; " + write_coupled_checkpoint(w, model, dr, coupling);
   };
   while (dem.step_count() < o.steps) {
-    coupling.hold(dem.step_count() < h.hold_steps);
+    coupling.hold(dem.step_count() < cpl.hold_steps);
     dem.step();
     coupling.after_dem_step();
     if (o.output_every > 0 && dem.step_count() % o.output_every == 0 && dem.step_count() < o.steps) {

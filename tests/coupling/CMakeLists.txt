@@ -3,6 +3,8 @@ fedem_add_mpi_test(NAME coupling_plate SOURCES test_plate_contact.cpp NP 1 TIMEO
 fedem_add_mpi_test(NAME coupling_rib SOURCES test_rib_contact.cpp NP 1 TIMEOUT 60)
 # Energy balance of free particles against facets, no damping.
 fedem_add_mpi_test(NAME coupling_energy SOURCES test_facet_energy.cpp NP 1 TIMEOUT 60)
+# The -iface_ options, read by the coupling module: values, defaults, collective range errors.
+fedem_add_mpi_test(NAME coupling_options SOURCES test_coupling_options.cpp NP 1 2 TIMEOUT 30)
 # The coupled cycle across ranks: facet distribution, reduction into the FE owners, multiple time
 # stepping, compared with a serial run of the same problem inside each test.
 fedem_add_mpi_test(NAME coupling_parallel SOURCES test_coupled.cpp NP 1 2 3 TIMEOUT 120)
