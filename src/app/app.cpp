@@ -19,7 +19,7 @@ struct AppOptions {
 };
 
 const std::vector<std::string> &study_names() {
-  static const std::vector<std::string> names{"dem", "geogrid_tension", "heap"};
+  static const std::vector<std::string> names{"dem", "geogrid_tension", "heap", "pack", "footing"};
   return names;
 }
 
@@ -59,12 +59,16 @@ int run_fedem(MPI_Comm comm) {
     run_dem_study(ctx);
     run_geogrid_tension_study(ctx);
     run_heap_study(ctx);
+    run_pack_study(ctx);
+    run_footing_study(ctx);
     return 0;
   }
   make_out_dir(comm, app.out_dir);
   if (app.study == "dem") run_dem_study(ctx);
   if (app.study == "geogrid_tension") run_geogrid_tension_study(ctx);
   if (app.study == "heap") run_heap_study(ctx);
+  if (app.study == "pack") run_pack_study(ctx);
+  if (app.study == "footing") run_footing_study(ctx);
   return 0;
 }
 

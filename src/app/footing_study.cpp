@@ -37,6 +37,7 @@
 #include "app/packing.hpp"
 #include "app/study.hpp"
 #include "app/study_run.hpp"
+#include "coupling/coupling_options.hpp"
 #include "dem/dem_options.hpp"
 #include "fem/fe_options.hpp"
 #include "io/json.hpp"
@@ -632,7 +633,8 @@ void FootingStudy::finish(StudyRun &run) {
 void run_footing_study(const StudyContext &ctx) {
   const DemOptions o = read_dem_options(ctx.comm);
   const FeOptions fe = read_fe_options(ctx.comm);
-  const CouplingParams cp = read_coupling_options(ctx.comm, fe);
+  CouplingParams cp = read_coupling_options(ctx.comm).params;
+  cp.substeps = fe.substeps;
   const PackOptions po = read_pack_options(ctx.comm);
   const FootingOptions f = read_footing_options(ctx.comm);
   const CheckpointOptions co = read_checkpoint_options(ctx.comm);

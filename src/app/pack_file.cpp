@@ -2,6 +2,7 @@
 
 #include <cstdio>
 
+#include "app/checkpoint_options.hpp"
 #include "app/dem_checkpoint.hpp"
 #include "app/packing.hpp"
 #include "app/study_run.hpp"

@@ -54,7 +54,8 @@ class PackStudy : public Study {
 void run_pack_study(const StudyContext &ctx) {
   const DemOptions o = read_dem_options(ctx.comm);
   const FeOptions fe = read_fe_options(ctx.comm);
-  const CouplingParams cp = read_coupling_options(ctx.comm, fe);
+  CouplingParams cp = read_coupling_options(ctx.comm).params;
+  cp.substeps = fe.substeps;
   const PackOptions po = read_pack_options(ctx.comm);
   const CheckpointOptions co = read_checkpoint_options(ctx.comm);
   const MeasureOptions mo = Measurements::read(ctx.comm);

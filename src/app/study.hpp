@@ -15,7 +15,9 @@ struct StudyContext {
 
 void run_dem_study(const StudyContext &ctx);
 void run_geogrid_tension_study(const StudyContext &ctx);  // one SS-0 sheet pulled to 2 % strain
-void run_heap_study(const StudyContext &ctx);             // particles on a clamped geogrid strip (coupled)
+void run_heap_study(const StudyContext &ctx);
+void run_pack_study(const StudyContext &ctx);     // the multilayer gravitational packing
+void run_footing_study(const StudyContext &ctx);  // the strip footing (experiments.md A)             // particles on a clamped geogrid strip (coupled)
 
 // Runs the program: app options, then the chosen study. Returns the exit code.
 int run_fedem(MPI_Comm comm);
