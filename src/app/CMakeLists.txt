@@ -1,3 +1,3 @@
 target_sources(libfedem PRIVATE app.cpp dem_study.cpp geogrid_tension_study.cpp progress.cpp summary.cpp heap_study.cpp
                                 coupled_checkpoint.cpp)
-target_sources(libfedem PRIVATE checkpointing.cpp)
+target_sources(libfedem PRIVATE checkpointing.cpp measurements.cpp)

@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "app/checkpointing.hpp"
+#include "app/measurements.hpp"
 #include "app/progress.hpp"
 #include "app/study.hpp"
 #include "app/summary.hpp"
@@ -20,6 +21,7 @@ namespace fedem {
 void run_dem_study(const StudyContext &ctx) {
   const DemOptions o = read_dem_options(ctx.comm);
   const CheckpointOptions co = read_checkpoint_options(ctx.comm);
+  const MeasureOptions mo = Measurements::read(ctx.comm);
   if (ctx.help) return;
   check_leftover_options(ctx.comm);
   if (o.particles_file.empty() && co.restart.empty())
@@ -29,6 +31,7 @@ void run_dem_study(const StudyContext &ctx) {
   const std::size_t rss_before = current_rss_bytes();
   double t0 = MPI_Wtime();
   Checkpointing checkpoints(ctx.comm, co, ctx.out_dir, o.steps);
+  Measurements measurements(ctx.comm, mo, ctx.out_dir, o.params.domain);
   DemSystem dem(ctx.comm, o.params, MaterialTable(o.materials), o.wall_materials, o.walls);
   if (checkpoints.restarting()) {
     const double r0 = MPI_Wtime();
@@ -56,6 +59,9 @@ void run_dem_study(const StudyContext &ctx) {
                 o.params.dt > 0 ? "fixed" : "P-wave", dem.skin(), dem.slabs().size());
   std::fflush(stdout);  // the stepping starts: a pipe (mpirun, a batch log) shows it now
 
+  // Until the stage-based run loop: two stages, "initial" (the particles as read; not on a
+  // resume) and "final".
+  if (!checkpoints.restarting()) measurements.at_stage_end("initial", dem);
   ParticleSnapshots snapshots(ctx.out_dir);
   if (checkpoints.restarting()) snapshots.resume(ctx.comm, dem.step_count());
   Progress progress(ctx.comm, "dem", o.steps, 5.0);
@@ -87,6 +93,7 @@ void run_dem_study(const StudyContext &ctx) {
   snapshots.write(dem);
   if (!o.export_file.empty()) export_particles_text(dem, o.export_file);
   output_seconds += MPI_Wtime() - t0;
+  measurements.at_stage_end("final", dem);
 
   const DemCounts c = dem.counts();
   const std::int64_t steps_run = o.steps - first_step;
@@ -94,6 +101,7 @@ void run_dem_study(const StudyContext &ctx) {
   summary.phase("stepping", loop_seconds);
   summary.phase("output", output_seconds);
   checkpoints.summarize(summary);
+  measurements.summarize(summary);
   for (const PhaseTimer *t : dem.timers()) summary.phase(t->name(), t->seconds(), true);
   summary.set("study", "dem");
   summary.set("dt", dem.dt());

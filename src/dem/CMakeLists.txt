@@ -1,2 +1,5 @@
 target_sources(libfedem PRIVATE material.cpp particle_store.cpp dem_system.cpp particle_io.cpp
                                 dem_options.cpp particle_snapshot.cpp)
+# Measurements (model.md section 4).
+target_sources(libfedem PRIVATE measured_contacts.cpp fabric.cpp box_stress.cpp box_porosity.cpp
+                                particle_displacement.cpp contact_network.cpp)

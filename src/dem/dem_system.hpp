@@ -224,6 +224,29 @@ class DemSystem {
     Vec3 ft;      // tangential force on B, N
   };
   std::vector<ContactView> contacts();
+  // Owned particles' wall contacts, as contacts() reports pairs: the normal force kn*overlap at
+  // the current positions, the tangential force of the last step's history. Not collective.
+  struct WallContactView {
+    std::int64_t id;
+    int wall;
+    Vec3 point;  // the middle of the overlap, m
+    Vec3 force;  // on the particle, N
+  };
+  std::vector<WallContactView> wall_contacts() const {
+    std::vector<WallContactView> out;
+    for (std::size_t m = 0; m < wl_i_.size(); ++m) {
+      const std::uint32_t i = wl_i_[m], wi = wl_w_[m];
+      const Wall &wall = walls_[wi];
+      const double dn = ps_.r[i] - dot(ps_.x[i] - wall.point, wall.normal);
+      if (dn <= 0) continue;
+      const PairMaterial &pm = wall_pair_[wi * mats_.count() + ps_.mat[i]];
+      const double fn = normal_stiffness(pm.young_a, ps_.r[i], pm.young_b, ps_.r[i]) * dn;
+      // sphere_wall: the force on the particle is -(fn n + ft) with n = -normal, ft on the wall.
+      out.push_back({ps_.gid[i], static_cast<int>(wi), ps_.x[i] - (ps_.r[i] - 0.5 * dn) * wall.normal,
+                     fn * wall.normal - wl_ft_[m]});
+    }
+    return out;
+  }
 
   const std::vector<PhaseTimer *> &timers() const { return timer_list_; }
   std::size_t memory_bytes() const;  // this rank's particle, list and history arrays

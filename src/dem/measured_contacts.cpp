@@ -1,0 +1,35 @@
+#include "dem/measured_contacts.hpp"
+
+#include <algorithm>
+
+#include "mpi/error.hpp"
+
+namespace fedem {
+
+ContactSet measured_contacts(DemSystem &dem) {
+  const auto views = dem.contacts();  // refreshes the ghosts
+  const ParticleStore &ps = dem.particles();
+  // Storage index of every particle held here (owned and ghosts), by id: O(n log n) once.
+  std::vector<std::pair<std::int64_t, std::uint32_t>> by_id(ps.size());
+  for (std::size_t i = 0; i < ps.size(); ++i) by_id[i] = {ps.gid[i], static_cast<std::uint32_t>(i)};
+  std::sort(by_id.begin(), by_id.end());
+  auto index_of = [&](std::int64_t id) {
+    const auto it = std::lower_bound(by_id.begin(), by_id.end(), std::make_pair(id, std::uint32_t{0}));
+    if (it == by_id.end() || it->first != id)
+      throw Error("measured_contacts: particle " + std::to_string(id) + " of a contact is not held here");
+    return it->second;
+  };
+  ContactSet out;
+  out.pairs.reserve(views.size());
+  for (const auto &c : views) {
+    const std::uint32_t a = index_of(c.id_a), b = index_of(c.id_b);
+    out.pairs.push_back({c.id_a, c.id_b, ps.x[a], ps.x[b], ps.r[a], ps.r[b], c.fn, c.ft});
+  }
+  for (const auto &w : dem.wall_contacts()) {
+    const std::uint32_t i = index_of(w.id);
+    out.boundary.push_back({w.id, ps.x[i], w.point, w.force});
+  }
+  return out;
+}
+
+}  // namespace fedem
