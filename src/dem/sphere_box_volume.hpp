@@ -13,7 +13,8 @@
 // with T(a, rho) = integral_0^min(a, rho) sqrt(rho^2 - x^2) dx (a quarter disc once a >= rho).
 // Its integral over z has the antiderivative (h^2 = 1 - a^2, q = sqrt(h^2 - z^2), 0 <= z <= h)
 //   U(a, z) = a z q / 3 + a (h^2 / 6 + 1 / 3) asin(z / h) + (z - z^3 / 3) / 2 asin(a / sqrt(1 - z^2))
-//             - atan(a z / q) / 3,
+//             - atan(a z / q) / 3
+// (where asin(z / h) = atan2(z, q) and asin(a / sqrt(1 - z^2)) = atan2(a, q))
 // (integration by parts of the asin term), and pi/4 (z - z^3 / 3) beyond z = h. The formula is
 // checked against adaptive quadrature, the spherical cap and the halves, quarters and eighths of a
 // sphere in tests/dem/test_sphere_box_volume.cpp (agreement to 1e-14 of the sphere's volume).
@@ -33,14 +34,15 @@ inline double cubic(double z) {  // integral_0^z (1 - t^2) dt
   return z - z * z * z / 3.0;
 }
 
-// integral_0^z T(a, sqrt(1 - t^2)) dt for 0 <= z <= h = sqrt(1 - a^2), 0 < a < 1.
+// integral_0^z T(a, sqrt(1 - t^2)) dt for 0 <= z <= h = sqrt(1 - a^2), 0 < a < 1. The three
+// angles are written as atan2 of q = sqrt(h^2 - z^2), which is exactly 0 at z = h: as asin(z / h)
+// and asin(a / sqrt(1 - z^2)) they would lose half their digits there (asin(1 - e) = pi/2 -
+// sqrt(2 e)).
 inline double u_term(double a, double h, double z) {
   if (z <= 0.0) return 0.0;
-  const double q = std::sqrt(std::max(h * h - z * z, 0.0));
-  const double s1 = std::min(z / h, 1.0);
-  const double s2 = std::min(a / std::sqrt(1.0 - z * z), 1.0);
-  return a * z * q / 3.0 + a * (h * h / 6.0 + 1.0 / 3.0) * std::asin(s1) + 0.5 * cubic(z) * std::asin(s2) -
-         std::atan2(a * z, q) / 3.0;
+  const double q = std::sqrt(std::max((h - z) * (h + z), 0.0));
+  return a * z * q / 3.0 + a * (h * h / 6.0 + 1.0 / 3.0) * std::atan2(z, q) +
+         0.5 * cubic(z) * std::atan2(a, q) - std::atan2(a * z, q) / 3.0;
 }
 
 // integral_0^z T(a, sqrt(1 - t^2)) dt for 0 <= a, z <= 1.
