@@ -29,6 +29,7 @@
 #include <limits>
 
 #include "app/coupled_checkpoint.hpp"
+#include "app/dem_checkpoint.hpp"
 #include "app/equilibrium.hpp"
 #include "app/fe_bodies.hpp"
 #include "app/footing.hpp"

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "dem/dem_system.hpp"
+#include "mpi/error.hpp"
 
 namespace fedem {
 

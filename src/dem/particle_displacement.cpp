@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <numeric>
 
-#include "io/checkpoint_sort.hpp"
+#include "mpi/all_to_all.hpp"
+#include "mpi/bit_cast.hpp"
+#include "mpi/sort_owners.hpp"
 
 namespace fedem {
 

@@ -15,19 +15,19 @@ enum class FaceShape : int { plane = 0, rectangle = 1, cuboid = 2 };
 
 struct Wall {
   std::string name;  // e.g. "z0" for the floor of the box, "footing"
-  FaceShape shape = FaceShape::plane;
   // plane: a point of the plane; rectangle and cuboid: the centre. Current position (m).
   Vec3 point;
   // plane and rectangle: unit normal pointing to the particles' side (into the domain).
   Vec3 normal;
+  Vec3 velocity;     // m/s (rigid translation of the body)
+  int material = 0;  // index into the wall material list
+  FaceShape shape = FaceShape::plane;
   // rectangle: unit axis in its plane; the other in-plane axis is normal x axis_u.
   Vec3 axis_u;
   // rectangle: half sizes along axis_u and along normal x axis_u (x, y); cuboid: half sizes along
   // the coordinate axes (m).
   Vec3 half;
-  Vec3 velocity;     // m/s (rigid translation of the body)
-  int material = 0;  // index into the wall material list
-  int body = -1;     // the body it belongs to
+  int body = -1;  // the body it belongs to
   bool active = true;
 };
 
