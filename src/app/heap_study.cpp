@@ -12,9 +12,9 @@
 #include "app/progress.hpp"
 #include "app/study.hpp"
 #include "app/summary.hpp"
-#include "coupling/coupled_tools.hpp"
 #include "coupling/coupling.hpp"
 #include "coupling/coupling_options.hpp"
+#include "coupling/fe_supports.hpp"
 #include "dem/dem_options.hpp"
 #include "dem/particle_io.hpp"
 #include "dem/particle_snapshot.hpp"
@@ -134,7 +134,7 @@ void run_heap_study(const StudyContext &ctx) {
 
   // 3. Measurements and output.
   const double reaction = support_reaction(model, 2);
-  const double weight = particle_weight(dem);
+  const double weight = dem.weight();
   const double grid_weight = h.grid_gravity ? -g.z * model.total_physical_mass() : 0.0;
   const Vec3 iface = coupling.last_interval_force();
   t0 = MPI_Wtime();

@@ -1,5 +1,5 @@
-// DemSystem's collective measurements: counts, momentum, kinetic energy, the unbalanced force
-// ratio, wall forces, the contacts for output, and the memory the engine holds.
+// DemSystem's collective measurements: counts, momentum, kinetic energy, weight, the unbalanced
+// force ratio, wall forces, the contacts for output, and the memory the engine holds.
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -44,6 +44,12 @@ double DemSystem::kinetic_energy() const {
   FixedPointSum sum(mx * static_cast<double>(n));
   for (std::size_t i = 0; i < ps_.n_owned; ++i) sum.add(energy(i));
   return sum.finish(comm_);
+}
+
+double DemSystem::weight() const {
+  ExactSum s;
+  for (std::size_t i = 0; i < ps_.n_owned; ++i) s.add(-p_.gravity.z / ps_.inv_mass[i]);
+  return global_sum_value(comm_, s);
 }
 
 double DemSystem::unbalanced_force_ratio() {

@@ -15,7 +15,7 @@
 // Sources: dem_system.cpp (set-up, state export and restore, rebuild, step, integration),
 // neighbor_list.cpp (cell grid, sort, lists), migration.cpp (packing, migration, load balance,
 // ghosts, domain check), force_loop.cpp (pair, wall and external forces; contact_batch.hpp),
-// dem_measurements.cpp (counts, energies, unbalanced force, wall forces, contacts, memory).
+// dem_measurements.cpp (counts, energy, weight, unbalanced force, wall forces, contacts, memory).
 #pragma once
 #include <mpi.h>
 
@@ -195,6 +195,7 @@ class DemSystem {
   DemCounts counts() const;
   Vec3 total_momentum() const;
   double kinetic_energy() const;  // translational + rotational, J; the same bits at any np
+  double weight() const;          // of all particles along -gravity.z, N; an exact sum (any np)
   // Mean |net force| over particles / mean normal contact force (particle and wall contacts;
   // YADE's unbalanced-force idea). Bitwise the same at any rank count.
   double unbalanced_force_ratio();

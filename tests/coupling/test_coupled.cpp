@@ -8,8 +8,8 @@
 #include <memory>
 #include <vector>
 
-#include "coupling/coupled_tools.hpp"
 #include "coupling/coupling.hpp"
+#include "coupling/fe_supports.hpp"
 #include "coupling_test_util.hpp"
 #include "dem/particle_io.hpp"
 #include "fem/fe_mesh.hpp"
@@ -261,7 +261,7 @@ TEST(Coupled, GrainsRestingOnAPlateLoadItWithTheirWeightAtAnyNp) {
     Coupled c(comm, 0, 1000, FacetMotion::velocity, &grains, &plate);
     c.coupling->hold(true);
     for (int k = 0; k < 7; ++k) c.step();
-    weight = particle_weight(*c.dem);
+    weight = c.dem->weight();
     EXPECT_EQ(c.coupling->contact_count(), 24);
     return gather(c);
   };
@@ -327,7 +327,7 @@ TEST(Coupled, HeapOnClampedStripIsCarriedByTheClamps) {
     }
     EXPECT_GT(c.coupling->fe_steps(), 3000);
     reaction = support_reaction(*c.model, 2);
-    weight = particle_weight(*c.dem);
+    weight = c.dem->weight();
     grid = 9.81 * c.model->total_physical_mass();
     iface = c.coupling->step_force_on_particles().z;
     EXPECT_LT(c.dem->kinetic_energy(), 1e-12);  // J: at rest

@@ -1,7 +1,7 @@
-// Set-up and measurements shared by the coupled studies and their tests (collective; sums are
-// exact, so the results are the same bits at any rank count).
+// Supports of the FE bodies in the coupled studies and their tests: a strip clamped at its two
+// ends, and the reaction the supports carry (collective; the sum is exact, so the result is the
+// same bits at any rank count).
 #pragma once
-#include "dem/dem_system.hpp"
 #include "fem/fe_model.hpp"
 
 namespace fedem {
@@ -13,8 +13,5 @@ void clamp_x_ends(FeModel &model, double length);
 // Support reaction along `component` (0, 1, 2 = x, y, z): the sum over the constrained dofs of
 // f_int - P for the current displacement (N). Computes the internal force.
 double support_reaction(FeModel &model, int component);
-
-// Weight of all particles along -gravity.z (N).
-double particle_weight(const DemSystem &dem);
 
 }  // namespace fedem

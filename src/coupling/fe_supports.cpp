@@ -1,4 +1,4 @@
-#include "coupling/coupled_tools.hpp"
+#include "coupling/fe_supports.hpp"
 
 #include <algorithm>
 #include <limits>
@@ -39,13 +39,6 @@ double support_reaction(FeModel &model, int component) {
   FEDEM_PETSC(VecRestoreArrayRead(model.internal_force(), &fi));
   FEDEM_PETSC(VecRestoreArrayRead(model.external_force(), &p));
   return global_sum_value(model.comm(), s);
-}
-
-double particle_weight(const DemSystem &dem) {
-  const ParticleStore &ps = dem.particles();
-  ExactSum s;
-  for (std::size_t i = 0; i < ps.n_owned; ++i) s.add(-dem.params().gravity.z / ps.inv_mass[i]);
-  return global_sum_value(dem.comm(), s);
 }
 
 }  // namespace fedem
