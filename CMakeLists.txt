@@ -13,9 +13,11 @@ if(FEDEM_NATIVE)
   add_compile_options($<$<CONFIG:Release>:-march=native>)
 endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
-# No FMA contraction: a contact computed in a vector lane and in a scalar remainder iteration must
-# give the same bits (rank-count independence). No errno from sqrt, so that loops using it
-# vectorise (results are unchanged).
+# No FMA contraction: the compiler would fuse a * b + c differently in each place a kernel is
+# inlined (the vectorised force loop, the scalar wall and facet loops, the tests' direct calls) and
+# only on CPUs with FMA (-march=native), so the same contact could round differently and the
+# stored bitwise references would depend on the build machine. No errno from sqrt, so that loops
+# using it vectorise (results are unchanged).
 add_compile_options(-ffp-contract=off -fno-math-errno)
 
 find_package(PkgConfig REQUIRED)

@@ -26,8 +26,8 @@
 // larger motion asks the DEM for a rebuild), so every contact is among the candidates.
 //
 // Rigid hold (a geogrid during packing): while held, the FE solver does not step and the facets
-// stay where they are; the gathered reactions are still reduced (held_reaction()) and then
-// dropped, so a release starts from the forces of the released state only.
+// stay where they are; the gathered reactions are still reduced (last_interval_force() reports
+// them) and then dropped, so a release starts from the forces of the released state only.
 //
 // Bitwise rank independence: facet positions are the FE owners' bits; a particle's facet forces
 // are summed in facet-id order (FacetContacts); nodal forces are exact sums. With the FE solver's

@@ -26,7 +26,7 @@ inline double normal_stiffness(double ea, double ra, double eb, double rb) {
 
 // The kernels below are branch-free (selects instead of ifs, safe denominators), so that a loop
 // over pairs vectorises; with FMA contraction off (CMakeLists) a pair gives the same bits in a
-// vector lane and in a scalar remainder iteration.
+// vector lane of the force loop as in a direct (scalar) call.
 inline double select(bool c, double a, double b) {
   return c ? a : b;
 }

@@ -308,7 +308,7 @@ class DemSystem {
   std::vector<PhaseTimer *> timer_list_{&t_neigh_, &t_force_, &t_integ_, &t_migrate_, &t_ghost_, &t_sync_};
 };
 
-// Mass and moment of inertia of a sphere (0.4 m r^2).
+// Mass of a sphere (its moment of inertia is 0.4 m r^2: DemSystem::set_mass).
 inline double sphere_mass(double r, double density) {
   return density * (4.0 / 3.0) * 3.14159265358979323846 * r * r * r;
 }

@@ -29,8 +29,9 @@ class MaterialTable {
   explicit MaterialTable(std::vector<Material> m);
   int count() const { return static_cast<int>(mats_.size()); }
   const Material &operator[](int k) const { return mats_[k]; }
+  // mix(material a, material b), a being body A of the contact.
   const PairMaterial &pair(int a, int b) const { return pairs_[a * count() + b]; }
-  // Wall (or facet) material w against particle material p: indices into `walls`.
+  // Every particle material, by index.
   const std::vector<Material> &all() const { return mats_; }
 
  private:

@@ -4,7 +4,8 @@
 // neighbouring slabs' particles, refreshed every step). Every array has size() entries; the
 // per-step force arrays of ghosts are scratch and never read back.
 // Memory: 8 (gid) + 4 (mat) + 3*8 (r, 1/m, 1/I) + 7*24 (x, v, w, f, t, x_ref, x_build) = 204 B per
-// particle; the neighbour list adds 66 B per pair (ids, stiffness, material pair, history).
+// particle; the neighbour list adds 67 B per pair (pair_list.hpp: ids, stiffness, material pair,
+// history, live flag) and the contact records 56 B per record (contact_records.hpp).
 #pragma once
 #include <cstdint>
 #include <vector>
