@@ -195,14 +195,21 @@ Measurements::Measurements(MPI_Comm comm, Options o, std::string out_dir, const 
   const char *stress_where = o_.stress_region.empty() ? "the DEM box (-dem_box)" : "-measure_stress_region";
   const char *porosity_where =
       o_.porosity_region.empty() ? "the DEM box (-dem_box)" : "-measure_porosity_region";
+  // Only the grids of requested measurements must tile their regions (the defaults need not fit
+  // every domain).
   OptionErrors e;
-  std::string why = make_box_grid(stress_region_, sb, stress_grid_);
-  e.require(why.empty(),
-            "-measure_stress_box: " + why + " of " + stress_where + "; give a box that tiles it");
-  why = make_box_grid(porosity_region_, pb, porosity_grid_);
-  e.require(why.empty(),
-            "-measure_porosity_box: " + why + " of " + porosity_where + "; give a box that tiles it");
-  profile_ = !o_.stress_profile.empty();
+  std::string why;
+  if (!o_.stress_at.empty()) {
+    why = make_box_grid(stress_region_, sb, stress_grid_);
+    e.require(why.empty(),
+              "-measure_stress_box: " + why + " of " + stress_where + "; give a box that tiles it");
+  }
+  if (!o_.porosity_at.empty() || !o_.porosity_change.empty()) {
+    why = make_box_grid(porosity_region_, pb, porosity_grid_);
+    e.require(why.empty(),
+              "-measure_porosity_box: " + why + " of " + porosity_where + "; give a box that tiles it");
+  }
+  profile_ = !o_.stress_profile.empty() && !o_.stress_at.empty();
   if (profile_) {
     const double x = o_.stress_profile[0], y = o_.stress_profile[1];
     const Box column{{x - 0.5 * sb.x, y - 0.5 * sb.y, stress_region_.lo.z},
@@ -430,12 +437,16 @@ void Measurements::at_stage_end(const std::string &label, DemSystem &dem) {
     h5.attribute("time", dem.time());
     h5.close();
     const std::string file = name + ".h5";
-    write_text(name + ".xdmf",
-               xdmf_document(name,
+    // Two documents, as the snapshot series (contacts.xdmf beside particles.xdmf): ParaView then
+    // colours each by its own fields.
+    write_text(name + "_particles.xdmf",
+               xdmf_document(name + "_particles",
                              xdmf_points_grid("particles", file, np, "position",
-                                              {{"radius", "radius", 1}, {"id", "id", 1, true, 8}}) +
-                                 (nc > 0 ? contact_network_grid("contacts", file, nc) : std::string()),
+                                              {{"radius", "radius", 1}, {"id", "id", 1, true, 8}}),
                              false));
+    write_text(
+        name + ".xdmf",
+        xdmf_document(name, nc > 0 ? contact_network_grid("contacts", file, nc) : std::string(), false));
     done += " network (" + std::to_string(nc) + " contacts)";
   }
   if (rank_ == 0)

@@ -11,7 +11,8 @@
 //   -measure_porosity_at L      porosity_<L>.csv exact porosity of a grid of boxes
 //   -measure_porosity_change A,B  porosity_change_<A>_to_<B>.csv (both stages' porosity files too)
 //   -measure_displacement A,B,..  displacement_<A>_to_<B>.h5/.xdmf: every particle, id order
-//   -measure_network_at L       network_<L>.h5/.xdmf: particles and contact force network
+//   -measure_network_at L       network_<L>.h5, network_<L>.xdmf (the contact force network as
+//                               lines) and network_<L>_particles.xdmf (the particles)
 //
 // CSV files start with '#' comment lines (what, where, which stage), then a header whose columns
 // carry their units. How contacts are assigned to regions and boxes: dem/fabric.hpp (by the

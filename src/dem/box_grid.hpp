@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdio>
 #include <string>
 
 #include "dem/dem_system.hpp"
@@ -65,9 +66,13 @@ inline std::string make_box_grid(const Box &region, Vec3 size, BoxGrid &out) {
     if (!(edge[a] > 0)) return std::string("the box edge along ") + axis[a] + " must be > 0";
     const double q = extent[a] / edge[a];
     const double whole = std::round(q);
-    if (whole < 1 || std::fabs(whole * edge[a] - extent[a]) > 1e-9 * extent[a])
-      return std::string("the box edge ") + std::to_string(edge[a]) + " m does not divide the region's " +
-             std::to_string(extent[a]) + " m along " + axis[a] + " into whole boxes";
+    if (whole < 1 || std::fabs(whole * edge[a] - extent[a]) > 1e-9 * extent[a]) {
+      char msg[160];
+      std::snprintf(msg, sizeof msg,
+                    "the box edge %.9g m does not divide the %.9g m along %c into whole boxes", edge[a],
+                    extent[a], axis[a]);
+      return msg;
+    }
     out.n[a] = static_cast<int>(whole);
   }
   return "";

@@ -2,3 +2,5 @@ fedem_add_mpi_test(NAME dem_contact_law SOURCES test_contact_law.cpp NP 1 TIMEOU
 fedem_add_mpi_test(NAME dem_mpi_invariants SOURCES test_mpi_invariants.cpp NP 1 2 3 TIMEOUT 180)
 fedem_add_mpi_test(NAME dem_measure_kernels SOURCES test_measure_kernels.cpp NP 1 TIMEOUT 60)
 fedem_add_mpi_test(NAME dem_love_weber SOURCES test_love_weber.cpp NP 1 3 TIMEOUT 60)
+fedem_add_mpi_test(NAME dem_measure_rank_invariance SOURCES test_measure_rank_invariance.cpp NP 1 2 3 TIMEOUT 120)
+target_compile_definitions(dem_measure_rank_invariance PRIVATE FEDEM_TEST_DATA="${CMAKE_SOURCE_DIR}/tests/data")
