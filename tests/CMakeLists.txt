@@ -72,7 +72,7 @@ function(fedem_add_error_test)
     list(REMOVE_AT T_ARGS 0)
   endif()
   add_test(NAME bad_input_${T_NAME}
-           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect_error.sh "${T_REGEX}" ${out}
+           COMMAND ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/cli/expect_error.sh "${T_REGEX}" ${out}
                    ${FEDEM_MPIEXEC} --oversubscribe -np ${T_NP} $<TARGET_FILE:fedem> ${deck} -out_dir ${out} ${T_ARGS}
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
   set_tests_properties(bad_input_${T_NAME} PROPERTIES TIMEOUT 30 PROCESSORS ${T_NP}
@@ -129,3 +129,4 @@ fedem_add_error_test(NAME fe_step_unstable NP 2 REGEX "multiple time stepping: t
 add_test(NAME fedem_help COMMAND $<TARGET_FILE:fedem> -help)
 set_tests_properties(fedem_help PROPERTIES TIMEOUT 30
                      PASS_REGULAR_EXPRESSION "-dem_young <3\\.8e\\+07 : 3\\.8e\\+07>: Particle contact modulus E of Eq\\. 5 \\(Pa\\).*-fe_grid_young <1\\.4e\\+09")
+add_subdirectory(measure)

@@ -7,7 +7,8 @@ build=${FEDEM_BUILD_DIR:-$here/build}
 prefix=${FEDEM_PREFIX:-/usr/local}
 
 packages=(build-essential cmake pkg-config git petsc-dev libopenmpi-dev openmpi-bin libeigen3-dev
-          libhdf5-openmpi-dev libmetis-dev libgtest-dev clang-format python3 python3-numpy python3-h5py)
+          libhdf5-openmpi-dev libmetis-dev libgtest-dev clang-format python3 python3-numpy python3-h5py
+          python3-matplotlib)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
