@@ -132,9 +132,11 @@ std::vector<double> xyz(const std::vector<Vec3> &v) {
   return out;
 }
 
+// Seconds of a measurement, added to `total` at the end of the scope. It starts after a barrier, so
+// that a rank's wait for the others' previous work is not counted as this measurement's.
 class Stopwatch {
  public:
-  explicit Stopwatch(double &total) : total_(total), t0_(MPI_Wtime()) {}
+  Stopwatch(MPI_Comm comm, double &total) : total_(total), t0_((MPI_Barrier(comm), MPI_Wtime())) {}
   ~Stopwatch() { total_ += MPI_Wtime() - t0_; }
 
  private:
@@ -245,7 +247,7 @@ std::vector<BoxPorosity> Measurements::porosity_of(const std::string &label, Dem
   const ParticleStore &ps = dem.particles();
   std::vector<BoxPorosity> p;
   {
-    Stopwatch w(seconds_["porosity"]);
+    Stopwatch w(comm_, seconds_["porosity"]);
     p = box_porosity(comm_, porosity_grid_, ps.x.data(), ps.r.data(), ps.n_owned);
   }
   porosity_[label] = p;
@@ -308,13 +310,13 @@ void Measurements::at_stage_end(const std::string &label, DemSystem &dem) {
 
   ContactSet contacts;
   if (fabric || stress || network) {
-    Stopwatch w(seconds_["contacts"]);
+    Stopwatch w(comm_, seconds_["contacts"]);
     contacts = measured_contacts(dem);
   }
   if (fabric) {
     Fabric f;
     {
-      Stopwatch w(seconds_["fabric"]);
+      Stopwatch w(comm_, seconds_["fabric"]);
       f = reduce_fabric(comm_, fabric_sums(contacts.pairs, fabric_region_, static_cast<int>(o_.rose_bins)));
     }
     std::string t =
@@ -345,7 +347,7 @@ void Measurements::at_stage_end(const std::string &label, DemSystem &dem) {
   if (stress) {
     std::vector<BoxStress> s;
     {
-      Stopwatch w(seconds_["stress"]);
+      Stopwatch w(comm_, seconds_["stress"]);
       s = reduce_box_stress(comm_, stress_grid_, stress_sums(stress_grid_, contacts));
     }
     const std::string about =
@@ -360,7 +362,7 @@ void Measurements::at_stage_end(const std::string &label, DemSystem &dem) {
     done += " stress";
     if (profile_) {
       {
-        Stopwatch w(seconds_["stress_profile"]);
+        Stopwatch w(comm_, seconds_["stress_profile"]);
         s = reduce_box_stress(comm_, profile_grid_, stress_sums(profile_grid_, contacts));
       }
       t = "# vertical Love-Weber stress profile (Eq. 14) under the line x = " + num(o_.stress_profile[0]) +
@@ -396,7 +398,7 @@ void Measurements::at_stage_end(const std::string &label, DemSystem &dem) {
   if (displacement_out) {
     const std::string from = o_.displacement[0];
     const std::string name = "displacement_" + stage_file_name(from) + "_to_" + stage;
-    Stopwatch w(seconds_["displacement"]);
+    Stopwatch w(comm_, seconds_["displacement"]);
     const ParticleRows rows = particle_rows_by_id(dem);
     std::vector<Vec3> u(rows.size());
     for (std::size_t k = 0; k < rows.size(); ++k) u[k] = rows.x[k] - rows.x_ref[k];
@@ -424,7 +426,7 @@ void Measurements::at_stage_end(const std::string &label, DemSystem &dem) {
     done += " displacement_reference";
   }
   if (network) {
-    Stopwatch w(seconds_["network"]);
+    Stopwatch w(comm_, seconds_["network"]);
     const std::string name = "network_" + stage;
     const ParticleStore &ps = dem.particles();
     const std::vector<Vec3> x(ps.x.begin(), ps.x.begin() + ps.n_owned);

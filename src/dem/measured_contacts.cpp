@@ -9,15 +9,36 @@ namespace fedem {
 ContactSet measured_contacts(DemSystem &dem) {
   const auto views = dem.contacts();  // refreshes the ghosts
   const ParticleStore &ps = dem.particles();
-  // Storage index of every particle held here (owned and ghosts), by id: O(n log n) once.
-  std::vector<std::pair<std::int64_t, std::uint32_t>> by_id(ps.size());
-  for (std::size_t i = 0; i < ps.size(); ++i) by_id[i] = {ps.gid[i], static_cast<std::uint32_t>(i)};
-  std::sort(by_id.begin(), by_id.end());
+  // Storage index of every particle held here (owned and ghosts), by id: a table over the id range
+  // when the ids are dense enough (they are for packings numbered 1..N), else a sorted list.
+  std::int64_t lo = 0, hi = -1;
+  if (ps.size() > 0) {
+    const auto [mn, mx] = std::minmax_element(ps.gid.begin(), ps.gid.end());
+    lo = *mn, hi = *mx;
+  }
+  const bool dense = hi - lo < 4 * static_cast<std::int64_t>(ps.size()) + 64;
+  constexpr std::uint32_t kNone = ~std::uint32_t{0};
+  std::vector<std::uint32_t> table;
+  std::vector<std::pair<std::int64_t, std::uint32_t>> by_id;
+  if (dense) {
+    table.assign(static_cast<std::size_t>(hi - lo + 1), kNone);
+    for (std::size_t i = 0; i < ps.size(); ++i) table[ps.gid[i] - lo] = static_cast<std::uint32_t>(i);
+  } else {
+    by_id.resize(ps.size());
+    for (std::size_t i = 0; i < ps.size(); ++i) by_id[i] = {ps.gid[i], static_cast<std::uint32_t>(i)};
+    std::sort(by_id.begin(), by_id.end());
+  }
   auto index_of = [&](std::int64_t id) {
-    const auto it = std::lower_bound(by_id.begin(), by_id.end(), std::make_pair(id, std::uint32_t{0}));
-    if (it == by_id.end() || it->first != id)
+    std::uint32_t i = kNone;
+    if (dense) {
+      if (id >= lo && id <= hi) i = table[id - lo];
+    } else {
+      const auto it = std::lower_bound(by_id.begin(), by_id.end(), std::make_pair(id, std::uint32_t{0}));
+      if (it != by_id.end() && it->first == id) i = it->second;
+    }
+    if (i == kNone)
       throw Error("measured_contacts: particle " + std::to_string(id) + " of a contact is not held here");
-    return it->second;
+    return i;
   };
   ContactSet out;
   out.pairs.reserve(views.size());

@@ -92,7 +92,8 @@ TEST(MeasureRankInvariance, SameBitsAsSerial) {
   EXPECT_GT(par.fabric.contacts, 300);
   EXPECT_EQ(par.rows.size(), 4000u);
   double moved = 0;
-  for (std::size_t k = 0; k < par.rows.size(); ++k) moved = std::max(moved, norm(par.rows.x[k] - par.rows.x_ref[k]));
+  for (std::size_t k = 0; k < par.rows.size(); ++k)
+    moved = std::max(moved, norm(par.rows.x[k] - par.rows.x_ref[k]));
   EXPECT_GT(moved, 1e-6);
   for (std::size_t k = 1; k < par.rows.size(); ++k) EXPECT_LT(par.rows.id[k - 1], par.rows.id[k]);
 
