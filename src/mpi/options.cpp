@@ -114,7 +114,7 @@ PetscErrorCode opt_reals(PetscOptionItems *PetscOptionsObject, const char *name,
                          std::vector<double> *value, PetscBool *set) {
   PetscFunctionBeginUser;
   register_option(name);
-  PetscReal buf[64];
+  PetscReal buf[64] = {};  // -help prints buf[0] of an empty list
   PetscInt n = 64;
   PetscBool s = PETSC_FALSE;
   for (std::size_t k = 0; k < value->size() && k < 64; ++k) buf[k] = (*value)[k];
