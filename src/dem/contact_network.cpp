@@ -10,7 +10,7 @@ std::int64_t write_contact_datasets(Hdf5Writer &h5, MPI_Comm comm, const std::ve
   MPI_Comm_rank(comm, &rank);
   if (rank == 0) first = 0;  // MPI_Exscan leaves rank 0's result undefined
   std::vector<std::int64_t> ids(2 * n), cells(2 * n);
-  std::vector<double> branch(3 * n), fn(n), ft(3 * n), points(6 * n);
+  std::vector<double> fn(n), ft(3 * n), points(6 * n);
   auto put = [](std::vector<double> &v, std::size_t at, Vec3 a) {
     v[at] = a.x;
     v[at + 1] = a.y;
@@ -20,7 +20,6 @@ std::int64_t write_contact_datasets(Hdf5Writer &h5, MPI_Comm comm, const std::ve
     const PairContact &p = contacts[c];
     ids[2 * c] = p.id_a;
     ids[2 * c + 1] = p.id_b;
-    put(branch, 3 * c, p.branch());
     fn[c] = p.fn;
     put(ft, 3 * c, p.ft);
     put(points, 6 * c, p.xa);
@@ -29,7 +28,6 @@ std::int64_t write_contact_datasets(Hdf5Writer &h5, MPI_Comm comm, const std::ve
     cells[2 * c + 1] = cells[2 * c] + 1;
   }
   const std::int64_t total = h5.write("contact_ids", ids, 2);
-  h5.write("contact_branch", branch, 3);
   h5.write("contact_fn", fn);
   h5.write("contact_ft", ft, 3);
   h5.write("contact_points", points, 3);

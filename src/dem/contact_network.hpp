@@ -3,11 +3,13 @@
 //
 // Datasets (rows of this rank after the lower ranks', as Hdf5Writer places them):
 //   contact_ids    (Nc x 2, int64)  ids of A (the lower) and B
-//   contact_branch (Nc x 3, m)      xB - xA
 //   contact_fn     (Nc, N)          normal force magnitude (compression positive)
 //   contact_ft     (Nc x 3, N)      tangential force on B
 //   contact_points (2Nc x 3, m)     xA and xB of each contact: the end points of its line
 //   contact_cells  (Nc x 2, int64)  the rows of contact_points that contact c joins (2c, 2c + 1)
+// The branch vector xB - xA is the difference of a contact's two points (the snapshots' former
+// contact_branch dataset, which they no longer write: it would add 24 bytes per contact to what
+// the points hold already).
 #pragma once
 #include <cstdint>
 #include <string>
