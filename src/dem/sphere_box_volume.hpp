@@ -17,7 +17,7 @@
 // (where asin(z / h) = atan2(z, q) and asin(a / sqrt(1 - z^2)) = atan2(a, q))
 // (integration by parts of the asin term), and pi/4 (z - z^3 / 3) beyond z = h. The formula is
 // checked against adaptive quadrature, the spherical cap and the halves, quarters and eighths of a
-// sphere in tests/dem/test_sphere_box_volume.cpp (agreement to 1e-14 of the sphere's volume).
+// sphere in tests/dem/test_measure_kernels.cpp (agreement to 1e-13 of the sphere's volume).
 #pragma once
 #include <algorithm>
 #include <cmath>
