@@ -1,6 +1,8 @@
 #include "mpi/options.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <set>
 
 #include "mpi/error.hpp"
@@ -78,13 +80,23 @@ PetscErrorCode opt_int(PetscOptionItems *PetscOptionsObject, const char *name, c
                        long long *value, PetscBool *set) {
   PetscFunctionBeginUser;
   register_option(name);
-  // Read as a real so that 64-bit counts and "2e6" both work; integers are checked.
+  // Read as a real so that "2e6" works; whole numbers up to 2^53 in size (a double holds every
+  // one of them exactly) are accepted. Anything else (a fraction, NaN, inf, beyond 2^53) is an
+  // error and never converted to an integer (out of range, that is undefined behaviour).
   PetscReal v = static_cast<PetscReal>(*value);
   PetscBool s = PETSC_FALSE;
   PetscCall(bad_value(PetscOptionsReal(name, help, "", v, &v, &s), name, "a whole number"));
-  if (s && v != static_cast<PetscReal>(static_cast<long long>(v)) && pending_error().empty())
-    pending_error() = std::string("option ") + name + " needs a whole number, got " + std::to_string(v);
-  *value = static_cast<long long>(v);
+  const bool whole = std::fabs(v) <= 0x1p53 && v == std::floor(v);  // false for NaN and inf
+  if (s && !whole) {
+    if (pending_error().empty()) {
+      char got[32];
+      std::snprintf(got, sizeof got, "%.17g", v);
+      pending_error() =
+          std::string("option ") + name + " needs a whole number (at most 2^53 in size), got " + got;
+    }
+  } else {
+    *value = static_cast<long long>(v);
+  }
   if (set) *set = s;
   PetscFunctionReturn(0);
 }

@@ -3,6 +3,7 @@
 #pragma once
 #include <mpi.h>
 
+#include <cmath>
 #include <cstdint>
 
 #include "mpi/exact_sum.hpp"
@@ -27,15 +28,30 @@ void max_over_ranks(MPI_Comm comm, double *v, int n);
 // Accumulates terms locally in fixed point against a scale agreed beforehand (`bound` is an upper
 // bound of the sum of |terms| over all ranks). Exact, associative, so any order gives the same
 // bits; finish() sums over ranks.
+//
+// A term that is not finite, or that would carry the sum beyond the bound, is never converted to
+// an integer (that would be undefined behaviour): add() records it, and finish() throws a
+// collective fedem::Error on every rank naming `what` (a NaN or infinite state has no sum).
 class FixedPointSum {
  public:
-  explicit FixedPointSum(double bound);
-  void add(double v) { acc_ += static_cast<std::int64_t>(v * scale_ + (v >= 0 ? 0.5 : -0.5)); }
+  explicit FixedPointSum(double bound, const char *what = "a fixed-point sum");
+  void add(double v) {
+    const double s = v * scale_;
+    // |s| <= 2^61 for any term within the bound; the test is false for NaN.
+    if (!(std::fabs(s) <= 0x1p61)) {
+      bad_ = true;
+      return;
+    }
+    bad_ |= __builtin_add_overflow(acc_, static_cast<std::int64_t>(s + (v >= 0 ? 0.5 : -0.5)), &acc_);
+  }
+  // Collective. Throws a collective Error if any rank met a bad term.
   double finish(MPI_Comm comm) const;
 
  private:
   double scale_;
+  const char *what_;
   std::int64_t acc_ = 0;
+  bool bad_ = false;
 };
 
 }  // namespace fedem

@@ -1,6 +1,7 @@
 // ExactSum (mpi/exact_sum.hpp): the same words for the same terms in any order and however they are
 // split over the ranks (integer MPI_SUM of the words); value() against exact and long-double
-// references; negative terms, zero, sub-resolution terms, the range and the lo word's capacity.
+// references; negative terms, zero, sub-resolution terms, the range, 10^8 terms (the carry of lo
+// into hi) and reductions whose partial sums overflow on the way.
 #include <gtest/gtest.h>
 #include <mpi.h>
 
@@ -13,6 +14,7 @@
 #include <vector>
 
 #include "mpi/exact_sum.hpp"
+#include "mpi/reduce.hpp"
 
 using fedem::ExactSum;
 
@@ -102,14 +104,21 @@ TEST(ExactSum, SplitOverRanksGivesTheSameWords) {
   ExactSum total;
   MPI_Allreduce(&part.hi, &total.hi, 1, MPI_INT64_T, MPI_SUM, MPI_COMM_WORLD);
   MPI_Allreduce(&part.lo, &total.lo, 1, MPI_INT64_T, MPI_SUM, MPI_COMM_WORLD);
+  total.normalize();  // the lo words of several ranks add up beyond 2^40
   EXPECT_EQ(total.hi, serial.hi);
   EXPECT_EQ(total.lo, serial.lo);
   EXPECT_TRUE(same_bits(total.value(), serial.value()));
   // The two words reduced at once, as one array of int64 (how the FE module reduces them).
   ExactSum both = part;
   MPI_Allreduce(MPI_IN_PLACE, &both, 2, MPI_INT64_T, MPI_SUM, MPI_COMM_WORLD);
+  both.normalize();
   EXPECT_EQ(both.hi, serial.hi);
   EXPECT_EQ(both.lo, serial.lo);
+  // And through sum_over_ranks, which normalises itself.
+  ExactSum reduced = part;
+  fedem::sum_over_ranks(MPI_COMM_WORLD, &reduced, 1);
+  EXPECT_EQ(reduced.hi, serial.hi);
+  EXPECT_EQ(reduced.lo, serial.lo);
 }
 
 TEST(ExactSum, ValueMatchesExactAndLongDoubleReferences) {
@@ -175,23 +184,82 @@ TEST(ExactSum, RangeLimitAndTermCount) {
   EXPECT_FALSE(fedem::exact_sum_accepts(HUGE_VAL));
   EXPECT_FALSE(fedem::exact_sum_accepts(-HUGE_VAL));
   EXPECT_FALSE(fedem::exact_sum_accepts(std::nan("")));
-  // Sums up to the range 2^42 (4.4e12), of terms at the accepted maximum, exactly.
+  // Sums up to the top of the range, 2^43 (8.8e12), of terms at the accepted maximum, exactly.
   const double big = ExactSum::kMaxTerm;
-  const double top = 0x1p42 - 0x1p-10;  // the largest double below 2^42
-  for (auto terms : {std::vector<double>{big, top - big}, std::vector<double>{-big, -(top - big)},
-                     std::vector<double>{big, -big, big, top - big, -big, big}}) {
+  const double top = 0x1p43 - 0x1p-10;  // the largest double below 2^43
+  const double rest = top - 2 * big;    // exact
+  for (auto terms : {std::vector<double>{big, big, rest}, std::vector<double>{-big, -big, -rest},
+                     std::vector<double>{big, -big, big, rest, -big, big, big, -big},
+                     // partial sums beyond the range (3 kMaxTerm = 1.2e13) that come back into it
+                     std::vector<double>{big, big, big, -big, -big, 0.75}}) {
     double expect = 0;
-    for (double t : terms) expect += t;  // exact: every partial sum is a multiple of 2^-10 below 2^43
+    for (double t : terms) expect += t;  // exact: every partial sum is a multiple of 2^-10 below 2^44
     for (std::uint64_t seed = 0; seed < 4; ++seed) {
       const ExactSum s = sum_in_order(terms, shuffled(terms.size(), seed));
-      EXPECT_EQ(s.value(), expect);
+      EXPECT_EQ(s.value(), expect) << "seed " << seed;
     }
   }
-  // The lo word holds 2^23 terms whose fraction (below 2^-20) is as large as it gets.
-  const double x = 1 - 0x1p-53;  // s = x 2^20 has fraction 1 - 2^-33: adds 2^40 - 2^7 to lo
-  const std::int64_t n = std::int64_t{1} << 23;
+  // The lower end of the range, -2^43, is held too.
+  ExactSum low;
+  for (double t : {-big, -big, -(0x1p43 - 2 * big)}) low.add(t);
+  EXPECT_EQ(low.value(), -0x1p43);
+  EXPECT_EQ(low.hi, INT64_MIN);
+}
+
+// The lo word used to overflow after 2^23 terms of large fraction (2^63 / 2^40): 10^8 of them
+// must sum exactly. x = 1 - 2^-53 gives s = x 2^20 with fraction 1 - 2^-33, so each term adds
+// 2^40 - 2^7 to lo (the largest remainder there is) and 2^20 - 1 to hi.
+TEST(ExactSum, HundredMillionTermsCarryIntoHi) {
+  const double x = 1 - 0x1p-53;
+  const std::int64_t n = 100000000;
   ExactSum s;
   for (std::int64_t k = 0; k < n; ++k) s.add(x);
-  EXPECT_GT(s.lo, 0);                                // no overflow
-  EXPECT_EQ(s.value(), static_cast<double>(n) * x);  // exact: 2^23 (1 - 2^-53) is a double
+  const __int128 exact = static_cast<__int128>(n) * ((static_cast<__int128>(1) << 60) - 128);  // n x 2^60
+  EXPECT_TRUE(static_cast<__int128>(s.hi) * (static_cast<__int128>(1) << 40) + s.lo == exact);
+  EXPECT_GE(s.lo, 0);
+  EXPECT_LE(s.lo, ExactSum::kLoMask);
+  EXPECT_TRUE(same_bits(s.value(), static_cast<double>(exact) * 0x1p-60));
+  // The same total from ten partial sums added together (the carry of add(ExactSum)).
+  ExactSum parts[10], joined;
+  for (int p = 0; p < 10; ++p)
+    for (std::int64_t k = 0; k < n / 100; ++k) parts[p].add(x);
+  for (int rep = 0; rep < 10; ++rep)
+    for (const ExactSum &p : parts) joined.add(p);
+  EXPECT_EQ(joined.hi, s.hi);
+  EXPECT_EQ(joined.lo, s.lo);
+}
+
+// Over the ranks: each rank's share is large (10^7 terms of the largest fraction) and its
+// partial sum sits at the edge of the range with alternating signs, so that the ranks' hi words
+// overflow int64 on the way (at np = 3, +8e12 + 8e12) while the total is in range.
+TEST(ExactSum, ReductionCarriesAndWraps) {
+  int rank = 0, size = 1;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  const double sign = rank % 2 ? -1.0 : 1.0;
+  ExactSum s;
+  for (int k = 0; k < 2; ++k) s.add(sign * ExactSum::kMaxTerm);
+  const double x = 1 - 0x1p-53;
+  const std::int64_t n = 10000000;
+  for (std::int64_t k = 0; k < n; ++k) s.add(x);
+  fedem::sum_over_ranks(MPI_COMM_WORLD, &s, 1);
+  const int plus = (size + 1) / 2, minus = size / 2;
+  const __int128 big = static_cast<__int128>(ExactSum::kMaxTerm) << 60;  // 4e12 is an integer
+  const __int128 exact =
+      2 * (plus - minus) * big + size * static_cast<__int128>(n) * ((static_cast<__int128>(1) << 60) - 128);
+  EXPECT_TRUE(static_cast<__int128>(s.hi) * (static_cast<__int128>(1) << 40) + s.lo == exact);
+  EXPECT_TRUE(same_bits(s.value(), static_cast<double>(exact) * 0x1p-60));
+  EXPECT_GE(s.lo, 0);
+  EXPECT_LE(s.lo, ExactSum::kLoMask);
+}
+
+// A term that cannot be held is not added (never cast to an integer): the caller checks
+// exact_sum_accepts and reports it.
+TEST(ExactSum, TermsOutsideTheRangeAreNotAdded) {
+  for (double bad : {std::nan(""), HUGE_VAL, -HUGE_VAL, 1e300, -5e12}) {
+    ExactSum s;
+    s.add(1.5);
+    s.add(bad);
+    EXPECT_EQ(s.value(), 1.5) << bad;
+  }
 }
