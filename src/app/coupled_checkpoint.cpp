@@ -108,8 +108,10 @@ std::string write_coupled_checkpoint(CheckpointWriter &w, FeModel &model, const 
 
 void read_coupled_checkpoint(const CheckpointReader &r, FeModel &model, DynamicRelaxation &dr,
                              Coupling &coupling) {
-  if (!r.has("coupled"))
-    r.check("has no coupled (FE and coupling) section: it was written by a DEM-only run (-study dem)");
+  r.check(r.has("coupled")
+              ? ""
+              : "has no coupled (FE and coupling) section: it was written by a DEM-only run (-study "
+                "dem)");
   const std::int64_t nodes = r.int_attribute("coupled", "nodes");
   r.check(nodes != model.mesh().global_nodes()
               ? "holds " + std::to_string(nodes) + " FE nodes, this run's mesh has " +

@@ -246,15 +246,19 @@ void CheckpointReader::read_rows(const std::string &name, std::int64_t first, st
   const bool ok = h5_->read(name, first, count, width, out);
   check(ok ? "" : "is corrupt: dataset '" + name + "' cannot be read");
   const std::uint64_t mine = rows_checksum(out, sizeof(T) * width, first, count);
-  if (count == total) {  // every rank reads all of a small dataset: each verifies for itself
-    check(as_int64(mine) != stored ? "is corrupt: dataset '" + name + "' fails its checksum" : "");
-    return;
-  }
-  // [rows read, checksum]: sums over the ranks, verified when their shares make up the dataset.
-  std::uint64_t local[2] = {static_cast<std::uint64_t>(count), mine}, global[2] = {0, 0};
-  MPI_Allreduce(local, global, 2, MPI_UINT64_T, MPI_SUM, comm_);
-  if (global[0] == static_cast<std::uint64_t>(total) && as_int64(global[1]) != stored)
-    check("is corrupt: dataset '" + name + "' fails its checksum");
+  // One reduction on every rank, whatever its share: [rows read, checksum, ranks that read less
+  // than all]. Which verdict applies is decided from its result, the same on every rank: a rank
+  // whose share happens to be the whole dataset (every contact record in the first ids' share)
+  // must not take another path than the ranks that read nothing.
+  std::uint64_t local[3] = {static_cast<std::uint64_t>(count), mine, count == total ? 0u : 1u},
+                global[3] = {0, 0, 0};
+  MPI_Allreduce(local, global, 3, MPI_UINT64_T, MPI_SUM, comm_);
+  bool damaged = false;
+  if (global[2] == 0)  // every rank read all of a small dataset: each verifies its own copy
+    damaged = as_int64(mine) != stored;
+  else if (global[0] == static_cast<std::uint64_t>(total))  // the shares make up the dataset
+    damaged = as_int64(global[1]) != stored;
+  check(damaged ? "is corrupt: dataset '" + name + "' fails its checksum" : "");
 }
 
 void CheckpointReader::read(const std::string &name, std::int64_t first, std::int64_t count, int width,

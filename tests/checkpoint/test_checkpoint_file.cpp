@@ -2,6 +2,7 @@
 // split; the parallel sort by key; and every kind of damage rejected on every rank with a
 // message naming the file (collective errors, no hang).
 #include <gtest/gtest.h>
+#include <hdf5.h>
 #include <petscsys.h>
 #include <unistd.h>
 
@@ -174,6 +175,59 @@ TEST(CheckpointFile, DamageIsRejectedOnEveryRank) {
     EXPECT_EQ(found[1].second, dir + "/ckpt_000000020.h5");
   }
   MPI_Barrier(PETSC_COMM_WORLD);
+}
+
+// Shares that are not an even split: one rank reads the whole dataset and the others nothing
+// (what the DEM's contact records give when every record belongs to the first ids, early in a
+// pluviation). Every rank must take the same path to the same reductions: the rank with the
+// whole dataset once verified it alone, in another collective than the other ranks' (a hang, or
+// a verdict from mismatched buffers). Then with a wrong checksum: rejected on every rank.
+TEST(CheckpointFile, OneRanksShareIsTheWholeDataset) {
+  const std::string dir = scratch();
+  const std::string path = dir + "/one_share.h5", bad = dir + "/one_share_bad_checksum.h5";
+  const int rank = rank_of(), size = size_of();
+  std::vector<double> rows;
+  if (rank == 0)
+    for (int k = 0; k < 5; ++k) rows.insert(rows.end(), {1.0 * k, -2.0 * k});
+  {
+    CheckpointWriter w(PETSC_COMM_WORLD, path, 1, 0.0);
+    w.write("records", rows, 2);
+    w.commit();
+  }
+  if (rank == 0) {
+    copy_file(path, bad);
+    // The same file with another checksum attribute (HDF5 on this rank alone).
+    const hid_t f = H5Fopen(bad.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    const hid_t d = H5Dopen2(f, "records", H5P_DEFAULT);  // (H5Aopen_by_name cannot write)
+    const hid_t a = H5Aopen(d, "checksum", H5P_DEFAULT);
+    std::int64_t sum = 0;
+    EXPECT_GE(H5Aread(a, H5T_NATIVE_INT64, &sum), 0);
+    ++sum;
+    EXPECT_GE(H5Awrite(a, H5T_NATIVE_INT64, &sum), 0);
+    H5Aclose(a);
+    H5Dclose(d);
+    H5Fclose(f);
+  }
+  MPI_Barrier(PETSC_COMM_WORLD);
+  for (int holder : {0, size - 1}) {
+    CheckpointReader r(PETSC_COMM_WORLD, path);
+    const std::int64_t n = r.rows("records", 2);
+    EXPECT_EQ(n, 5);
+    std::vector<double> got;
+    r.read("records", 0, rank == holder ? n : 0, 2, got);
+    EXPECT_EQ(got.size(), rank == holder ? 10u : 0u);
+    for (std::size_t k = 0; k < got.size() / 2; ++k) EXPECT_EQ(got[2 * k + 1], -2.0 * k);
+    CheckpointReader rb(PETSC_COMM_WORLD, bad);
+    try {
+      rb.read("records", 0, rank == holder ? n : 0, 2, got);
+      ADD_FAILURE() << "a wrong checksum was accepted (holder rank " << holder << ")";
+    } catch (const Error &e) {
+      EXPECT_TRUE(e.collective());
+      EXPECT_NE(std::string(e.what()).find("is corrupt: dataset 'records' fails its checksum"),
+                std::string::npos)
+          << e.what();
+    }
+  }
 }
 
 TEST(CheckpointSort, EveryRankGetsAContiguousRunOfTheKeyOrder) {

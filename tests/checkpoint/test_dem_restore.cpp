@@ -1,7 +1,8 @@
 // DemSystem::export_state / restore_state at np = 1, 2, 3: a run restored from its state goes on
 // bitwise like the uninterrupted run, whether the state was taken with a rebuild pending or not,
 // whether each rank restores its own share, one rank gives everything, or rank 0 alone restores
-// the whole state on MPI_COMM_SELF (another rank count).
+// the whole state on MPI_COMM_SELF (another rank count); and through a checkpoint file whose
+// contact records all lie in one rank's share.
 #include <gtest/gtest.h>
 #include <petscsys.h>
 
@@ -9,6 +10,7 @@
 #include <map>
 
 #include "../dem/dem_test_util.hpp"
+#include "app/checkpointing.hpp"
 #include "dem/dem_system.hpp"
 #include "dem/particle_io.hpp"
 #include "io/checkpoint_sort.hpp"
@@ -192,5 +194,66 @@ TEST(DemRestore, ExportChangesNothing) {
   const auto plain = run(false), exported = run(true);
   if (rank_of(world) == 0) {
     EXPECT_TRUE(plain == exported);
+  }
+}
+
+// The DEM section through a real checkpoint file, when every contact record lies in one rank's
+// even share of the ids: 30 particles on a line along x, only particles 1 and 2 touching (a
+// frictional contact, sliding, so its record carries a tangential force). Rank 0's share of the
+// ids (1-15 at np = 2, 1-10 at np = 3) then holds all the records and the other ranks read none:
+// the read took two different collectives before (a hang or a false verdict). Restored, the state
+// is the writer's bit for bit.
+TEST(DemRestore, ThroughAFileWhoseRecordsAllLieInOneRanksShare) {
+  const MPI_Comm world = PETSC_COMM_WORLD;
+  const Box box{{0, 0, 0}, {0.3, 0.05, 0.05}};
+  DemParams p;
+  p.dt = 1e-6;
+  p.domain = box;
+  p.domain_margin = 0.05;
+  p.gravity = {0, 0, 0};
+  auto make_line = [&] {
+    return std::make_unique<DemSystem>(world, p, MaterialTable({Material{}}),
+                                       std::vector<Material>{Material{}}, std::vector<Wall>{});
+  };
+  std::vector<ParticleInit> line;
+  if (rank_of(world) == 0)
+    for (int k = 0; k < 30; ++k) {
+      ParticleInit q;
+      q.gid = k + 1;
+      q.r = 0.004;
+      q.x = {0.005 + 0.0099 * k, 0.025, 0.025};
+      if (k == 1) q.x.x = 0.005 + 0.0079;  // 0.1 mm of overlap with particle 1
+      if (k == 1) q.v = {0, 0.05, 0};      // sliding past it
+      line.push_back(q);
+    }
+  auto a = make_line();
+  a->set_particles(line);
+  a->run(20);
+  int size = 1;
+  MPI_Comm_size(world, &size);
+  const std::string path = "dem_restore_one_share_np" + std::to_string(size) + ".h5";
+  {
+    CheckpointWriter w(world, path, a->step_count(), a->time());
+    write_dem_checkpoint(w, *a);
+    w.commit();
+  }
+  DemState sa;
+  a->export_state(sa);
+  const auto expected = canonical(gather(world, sa));
+  if (rank_of(world) == 0) {
+    std::size_t records = 0;
+    for (const auto &[id, v] : expected) records += (v.size() - 17) / 7;
+    EXPECT_EQ(records, 1u) << "one contact, between particles 1 and 2";
+  }
+  auto b = make_line();
+  {
+    CheckpointReader r(world, path);
+    read_dem_checkpoint(r, *b);
+  }
+  DemState sb;
+  b->export_state(sb);
+  const auto got = canonical(gather(world, sb));
+  if (rank_of(world) == 0) {
+    EXPECT_TRUE(got == expected);
   }
 }
