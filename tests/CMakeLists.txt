@@ -59,9 +59,9 @@ set_tests_properties(dem_bed_rank_invariance PROPERTIES TIMEOUT 120 PROCESSORS 2
 
 # Bad input: a clear one-line message, non-zero exit on every rank (never a hang: the TIMEOUT
 # catches one), and no output written.
-#   fedem_add_error_test(NAME n NP k REGEX r ARGS ...)
+#   fedem_add_error_test(NAME n NP k REGEX r [ENV VAR=value...] ARGS ...)
 function(fedem_add_error_test)
-  cmake_parse_arguments(T "" "NAME;NP;REGEX" "ARGS" ${ARGN})
+  cmake_parse_arguments(T "" "NAME;NP;REGEX" "ARGS;ENV" ${ARGN})
   set(out ${CMAKE_CURRENT_BINARY_DIR}/bad_input/${T_NAME})
   # An options file stays the first argument; the test's own -out_dir comes before the test's
   # options so that a test may override it.
@@ -76,7 +76,7 @@ function(fedem_add_error_test)
                    ${FEDEM_MPIEXEC} --oversubscribe -np ${T_NP} $<TARGET_FILE:fedem> ${deck} -out_dir ${out} ${T_ARGS}
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
   set_tests_properties(bad_input_${T_NAME} PROPERTIES TIMEOUT 30 PROCESSORS ${T_NP}
-                       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+                       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1;${T_ENV}")
 endfunction()
 
 set(bad ${CMAKE_CURRENT_SOURCE_DIR}/data/bad)
@@ -117,6 +117,18 @@ fedem_add_error_test(NAME particle_jumps_a_slab NP 2 REGEX "particle 1 moved 0.2
                      ARGS -dem_particles_file ${bad}/too_fast.txt -dem_dt 2e-5 -dem_steps 5)
 fedem_add_error_test(NAME unwritable_out_dir NP 2 REGEX "cannot create output directory '.*empty.txt/out'"
                      ARGS ${bed} -out_dir ${bad}/empty.txt/out)
+
+# A failure on one rank inside collective HDF5 output (io/hdf5_file.hpp's test hook) ends the run
+# on every rank within seconds, never a hang: a write that fails on rank 1 (a full disk) is one
+# collective error naming the rank (and the temporary file is removed); a local error on rank 1
+# while a file is open ends in that rank's message and MPI_Abort. Both hung before (the rank with
+# the error waited in the collective H5Fclose of the file's destructor).
+fedem_add_error_test(NAME io_write_fails_on_one_rank NP 2 ENV FEDEM_TEST_IO_FAILURE=1:write
+                     REGEX "^fedem: HDF5: writing dataset 'options' of '.*/ckpt_000000005.h5' failed on rank 1$"
+                     ARGS ${bed} -checkpoint_every 5)
+fedem_add_error_test(NAME io_local_error_while_writing NP 2 ENV FEDEM_TEST_IO_FAILURE=1:throw
+                     REGEX "^\\[rank 1\\] fedem: test hook FEDEM_TEST_IO_FAILURE: a local error while '.*/particles_000000010.h5.tmp' is open$"
+                     ARGS ${bed})
 
 # Bad coupling input.
 set(heap_deck ${CMAKE_SOURCE_DIR}/inputs/heap-on-geogrid.opts)

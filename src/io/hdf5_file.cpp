@@ -4,6 +4,8 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
+#include <exception>
 
 #include "mpi/error.hpp"
 
@@ -35,10 +37,29 @@ std::string parent_dir(const std::string &path) {
   const auto slash = path.find_last_of('/');
   return slash == std::string::npos ? "." : (slash == 0 ? "/" : path.substr(0, slash));
 }
+
+// FEDEM_TEST_IO_FAILURE=<rank>:write|throw (hdf5_file.hpp): 'w' or 't' on that rank, else 0.
+char test_failure_on(int rank) {
+  const char *hook = std::getenv("FEDEM_TEST_IO_FAILURE");
+  if (!hook) return 0;
+  const std::string h = hook;
+  const auto colon = h.find(':');
+  if (colon == std::string::npos || std::atoi(h.c_str()) != rank) return 0;
+  const std::string kind = h.substr(colon + 1);
+  return kind == "write" ? 'w' : kind == "throw" ? 't' : 0;
+}
+// Whether a file may be closed now: not while an exception unwinds the stack unless every rank
+// is known to be unwinding from the same one (or the file is this rank's alone).
+bool may_close(int comm_size, bool failed_together) {
+  return comm_size == 1 || failed_together || std::uncaught_exceptions() == 0;
+}
 }  // namespace
 
 Hdf5Writer::Hdf5Writer(MPI_Comm comm, const std::string &path, Hdf5WriterOptions options)
     : comm_(comm), path_(path), options_(options) {
+  MPI_Comm_rank(comm_, &rank_);
+  MPI_Comm_size(comm_, &size_);
+  test_failure_ = test_failure_on(rank_);
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors are reported by fedem, not printed by HDF5
   hid_t fapl = checked(H5Pcreate(H5P_FILE_ACCESS), "file access list");
   check(H5Pset_fapl_mpio(fapl, comm, MPI_INFO_NULL), "MPI-IO driver");
@@ -53,17 +74,30 @@ Hdf5Writer::Hdf5Writer(MPI_Comm comm, const std::string &path, Hdf5WriterOptions
 }
 
 Hdf5Writer::~Hdf5Writer() {
-  if (file_ >= 0) H5Fclose(file_);
+  if (file_ < 0 || !may_close(size_, failed_together_)) return;
+  H5Fclose(file_);
+  if (failed_together_ && rank_ == 0) std::remove(temporary_path().c_str());
+}
+
+void Hdf5Writer::agree(bool ok, const std::string &what) {
+  try {
+    check_collective(comm_, ok ? "" : "HDF5: " + what + " failed on rank " + std::to_string(rank_));
+  } catch (const Error &) {
+    failed_together_ = true;
+    throw;
+  }
 }
 
 template <class T>
 std::int64_t Hdf5Writer::write_any(const std::string &name, const T *data, std::int64_t rows, int width,
                                    hid_t type) {
+  const char failure = test_failure_;
+  test_failure_ = 0;  // the first dataset of the file only
+  if (failure == 't')
+    throw Error("test hook FEDEM_TEST_IO_FAILURE: a local error while '" + temporary_path() + "' is open");
   long long mine = rows, before = 0, total = 0;
   MPI_Exscan(&mine, &before, 1, MPI_LONG_LONG, MPI_SUM, comm_);
-  int rank = 0;
-  MPI_Comm_rank(comm_, &rank);
-  if (rank == 0) before = 0;
+  if (rank_ == 0) before = 0;
   MPI_Allreduce(&mine, &total, 1, MPI_LONG_LONG, MPI_SUM, comm_);
   const int rank_dims = width == 1 ? 1 : 2;
   hsize_t gdims[2] = {static_cast<hsize_t>(total), static_cast<hsize_t>(width)};
@@ -88,12 +122,13 @@ std::int64_t Hdf5Writer::write_any(const std::string &name, const T *data, std::
   }
   hid_t xfer = checked(H5Pcreate(H5P_DATASET_XFER), what);
   check(H5Pset_dxpl_mpio(xfer, H5FD_MPIO_COLLECTIVE), what);
-  const herr_t rc = H5Dwrite(dset, type, mspace, fspace, xfer, data);
+  herr_t rc = H5Dwrite(dset, type, mspace, fspace, xfer, data);
+  if (failure == 'w') rc = -1;
   H5Pclose(xfer);
   H5Sclose(mspace);
   H5Dclose(dset);
   H5Sclose(fspace);
-  check(rc, "writing " + what);
+  agree(rc >= 0, "writing " + what);
   return total;
 }
 
@@ -114,7 +149,7 @@ void Hdf5Writer::group(const std::string &name) {
   hid_t lcpl = intermediate_groups();
   const hid_t g = H5Gcreate2(file_, name.c_str(), lcpl, H5P_DEFAULT, H5P_DEFAULT);
   H5Pclose(lcpl);
-  check(H5Gclose(checked(g, "group '" + name + "' of '" + path_ + "'")), "group " + name);
+  agree(g >= 0 && H5Gclose(g) >= 0, "creating group '" + name + "' of '" + path_ + "'");
 }
 
 void Hdf5Writer::write_attribute(const std::string &object, const std::string &name, hid_t type,
@@ -124,10 +159,9 @@ void Hdf5Writer::write_attribute(const std::string &object, const std::string &n
   hid_t attr = H5Acreate_by_name(file_, object.c_str(), name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT,
                                  H5P_DEFAULT);
   H5Sclose(space);
-  checked(attr, what);
-  const herr_t rc = H5Awrite(attr, type, value);
-  H5Aclose(attr);
-  check(rc, what);
+  const bool ok = attr >= 0 && H5Awrite(attr, type, value) >= 0;
+  if (attr >= 0) H5Aclose(attr);
+  agree(ok, "writing " + what);
 }
 
 void Hdf5Writer::attribute(const std::string &name, double value) {
@@ -154,15 +188,12 @@ void Hdf5Writer::attribute(const std::string &object, const std::string &name, c
 
 void Hdf5Writer::close() {
   // A durable file is flushed by every rank first (MPI_File_sync under the MPI-IO driver).
-  if (options_.durable) check(H5Fflush(file_, H5F_SCOPE_GLOBAL), "flushing '" + temporary_path() + "'");
+  if (options_.durable) agree(H5Fflush(file_, H5F_SCOPE_GLOBAL) >= 0, "flushing '" + temporary_path() + "'");
   const herr_t rc = H5Fclose(file_);
   file_ = -1;
-  check(rc, "closing '" + temporary_path() + "'");
-  MPI_Barrier(comm_);
-  int rank = 0;
-  MPI_Comm_rank(comm_, &rank);
+  agree(rc >= 0, "closing '" + temporary_path() + "'");  // a reduction: also the barrier before the rename
   int ok = 1;
-  if (rank == 0) {
+  if (rank_ == 0) {
     // Durable: the data reaches the disk before the new name does, and the name after.
     if (options_.durable) ok = sync_path(temporary_path(), false);
     ok = ok && std::rename(temporary_path().c_str(), path_.c_str()) == 0;
@@ -173,6 +204,7 @@ void Hdf5Writer::close() {
 }
 
 Hdf5Reader::Hdf5Reader(MPI_Comm comm, const std::string &path) {
+  MPI_Comm_size(comm, &size_);
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
   if (fapl < 0) return;
@@ -181,7 +213,9 @@ Hdf5Reader::Hdf5Reader(MPI_Comm comm, const std::string &path) {
 }
 
 Hdf5Reader::~Hdf5Reader() {
-  if (file_ >= 0) H5Fclose(file_);
+  // Its own errors are collective verdicts of the caller (io/checkpoint.hpp), so an exception
+  // unwinding it may be one rank's alone: then the file is left to MPI_Finalize or MPI_Abort.
+  if (file_ >= 0 && may_close(size_, false)) H5Fclose(file_);
 }
 
 bool Hdf5Reader::has(const std::string &object) const {

@@ -2,9 +2,25 @@
 //
 // Hdf5Writer writes collectively: each rank contributes its rows of a dataset, placed after the
 // rows of the lower ranks. The file is written to "<path>.tmp" and renamed to <path> by close(),
-// so a reader never sees a half-written file. Every H5 call is checked; a failure is a
-// fedem::Error naming the file and dataset. Names may hold groups ("dem/x"): they are created
+// so a reader never sees a half-written file. Names may hold groups ("dem/x"): they are created
 // on the way.
+//
+// Failures never leave a rank waiting (under MPI-IO, H5Fclose and the dataset writes are
+// collective):
+//   - every H5 call is checked, and the ranks agree on the outcome of each write, attribute,
+//     group, flush and close (one small reduction): a failure on any rank (a full disk, a
+//     read-only directory) is a collective fedem::Error naming the file, the dataset and the
+//     rank, thrown on every rank; the writer then closes the file on every rank and removes the
+//     temporary file;
+//   - a local error unwinding through a writer or reader (an exception on one rank while the
+//     file is open, from fedem or from the caller) leaves the file open: closing it would wait
+//     for ranks that never come, and main() ends the job with MPI_Abort after printing the
+//     error. A collective error thrown by the caller leaves it open too; HDF5 closes it in
+//     MPI_Finalize, which every rank reaches.
+// Test hook: FEDEM_TEST_IO_FAILURE=<rank>:write makes the first dataset write of every file on
+// that rank report a failure after the write (what a full disk does); <rank>:throw makes that
+// rank throw a local Error there instead, before the write's collectives (a computation that
+// fails while the file is open).
 //
 // Hdf5Reader reads on every rank. Its reads are independent (no collective MPI-IO inside), so a
 // rank that gives up early never leaves another waiting; its methods return false instead of
@@ -32,7 +48,7 @@ struct Hdf5WriterOptions {
 class Hdf5Writer {
  public:
   Hdf5Writer(MPI_Comm comm, const std::string &path, Hdf5WriterOptions options = {});
-  ~Hdf5Writer();
+  ~Hdf5Writer();  // collective if the file is still open (see the top of this file for errors)
   Hdf5Writer(const Hdf5Writer &) = delete;
   Hdf5Writer &operator=(const Hdf5Writer &) = delete;
 
@@ -56,17 +72,22 @@ class Hdf5Writer {
   template <class T>
   std::int64_t write_any(const std::string &name, const T *data, std::int64_t rows, int width, hid_t type);
   void write_attribute(const std::string &object, const std::string &name, hid_t type, const void *value);
+  // Collective: every rank's outcome of `what`; a collective Error on every rank if one failed.
+  void agree(bool ok, const std::string &what);
   MPI_Comm comm_;
+  int rank_ = 0, size_ = 1;
   std::string path_;
   Hdf5WriterOptions options_;
   hid_t file_ = -1;
+  bool failed_together_ = false;  // agree() threw: every rank is unwinding from the same error
+  char test_failure_ = 0;         // FEDEM_TEST_IO_FAILURE on this rank: 'w'rite or 't'hrow, 0: none
 };
 
 class Hdf5Reader {
  public:
   // Collective (every rank opens the file). ok() says whether HDF5 could open it.
   Hdf5Reader(MPI_Comm comm, const std::string &path);
-  ~Hdf5Reader();  // collective
+  ~Hdf5Reader();  // collective (not while an exception unwinds it: see the top of this file)
   Hdf5Reader(const Hdf5Reader &) = delete;
   Hdf5Reader &operator=(const Hdf5Reader &) = delete;
   bool ok() const { return file_ >= 0; }
@@ -93,6 +114,7 @@ class Hdf5Reader {
                 void *out) const;
   hid_t open_attribute(const std::string &object, const std::string &name) const;  // -1 if missing
   bool read_attribute(const std::string &object, const std::string &name, hid_t type, void *value) const;
+  int size_ = 1;
   hid_t file_ = -1;
   mutable bool damaged_ = false;
 };
