@@ -53,7 +53,7 @@ int run_fedem(MPI_Comm comm) {
   FEDEM_PETSC_ALL(read_app_options(comm, app));
   OptionErrors().throw_if_any();
   PetscBool help = PETSC_FALSE;
-  FEDEM_PETSC(PetscOptionsHasName(nullptr, nullptr, "-help", &help));
+  FEDEM_PETSC(PetscOptionsHasHelp(nullptr, &help));  // -help or -h, as PETSc itself reads them
   StudyContext ctx{comm, app.out_dir, help == PETSC_TRUE};
   if (ctx.help) {  // every study lists its options
     run_dem_study(ctx);

@@ -6,6 +6,7 @@
 
 #include <cstdio>
 
+#include "fedem_version.hpp"
 #include "mpi/error.hpp"
 
 namespace fedem {
@@ -56,7 +57,7 @@ void RunSummary::write() {
   phase("total", MPI_Wtime() - start_);
   if (rank_ != 0) return;
   JsonObject root;
-  root.set("fedem_version", "0.1.0");
+  root.set("fedem_version", kVersion);
   root.set("ranks", size_);
   root.set("options", options);
   root.set("wall_seconds", phases_);

@@ -37,8 +37,9 @@ void check_material(OptionErrors &e, const std::string &p, const Material &m) {
 }
 
 PetscErrorCode read_all(MPI_Comm comm, DemOptions &o, long long &nmat, std::vector<double> &box,
-                        std::vector<std::string> &wall_names, Material &wall, std::vector<double> &gravity,
-                        long long &steps, long long &pmax, long long &out_every, long long &balance_every) {
+                        std::vector<std::string> &wall_names, Material &wall, PetscBool (&wall_set)[2],
+                        std::vector<double> &gravity, long long &steps, long long &pmax, long long &out_every,
+                        long long &balance_every) {
   PetscFunctionBeginUser;
   PetscOptionsBegin(comm, "", "fedem DEM engine options (model.md section 1)", "");
   PetscCall(
@@ -74,9 +75,9 @@ PetscErrorCode read_all(MPI_Comm comm, DemOptions &o, long long &nmat, std::vect
   PetscCall(opt_strings(PetscOptionsObject, "-dem_walls", "Box faces that are walls, from x0,x1,y0,y1,z0,z1",
                         &wall_names));
   PetscCall(opt_real(PetscOptionsObject, "-dem_wall_young",
-                     "Wall contact modulus (Pa); default: the particles'", &wall.young));
+                     "Wall contact modulus (Pa); default: the particles'", &wall.young, &wall_set[0]));
   PetscCall(opt_real(PetscOptionsObject, "-dem_wall_kt_kn", "Wall KT/KN ratio (-); default: the particles'",
-                     &wall.kt_kn));
+                     &wall.kt_kn, &wall_set[1]));
   PetscCall(opt_real(PetscOptionsObject, "-dem_wall_friction",
                      "Wall friction coefficient (-); 0: polished container", &wall.friction));
   PetscCall(
@@ -111,15 +112,13 @@ DemOptions read_dem_options(MPI_Comm comm) {
   Material wall = o.materials[0];
   wall.friction = 0.0;
   o.params.domain_margin = -1;
-  bool young_default = true, kt_default = true;
-  const double young0 = wall.young, kt0 = wall.kt_kn;
-  FEDEM_PETSC_ALL(
-      read_all(comm, o, nmat, box, wall_names, wall, gravity, steps, pmax, out_every, balance_every));
-  // Wall stiffness follows the particles' unless it was given.
-  young_default = wall.young == young0;
-  kt_default = wall.kt_kn == kt0;
-  if (young_default) wall.young = o.materials[0].young;
-  if (kt_default) wall.kt_kn = o.materials[0].kt_kn;
+  PetscBool wall_set[2] = {PETSC_FALSE, PETSC_FALSE};  // -dem_wall_young, -dem_wall_kt_kn given
+  FEDEM_PETSC_ALL(read_all(comm, o, nmat, box, wall_names, wall, wall_set, gravity, steps, pmax, out_every,
+                           balance_every));
+  // Wall stiffness follows the particles' unless it was given (PETSc's flag, not the value: an
+  // explicit value equal to the default counts as given).
+  if (!wall_set[0]) wall.young = o.materials[0].young;
+  if (!wall_set[1]) wall.kt_kn = o.materials[0].kt_kn;
   wall.rolling_beta = 0;
 
   OptionErrors e;

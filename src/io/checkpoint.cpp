@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <cstring>
 
+#include "fedem_version.hpp"
 #include "mpi/error.hpp"
 
 namespace fedem {
@@ -133,7 +134,7 @@ CheckpointWriter::CheckpointWriter(MPI_Comm comm, const std::string &path, std::
     : comm_(comm), h5_(comm, path, Hdf5WriterOptions{true, true}), step_(step) {
   if (const char *hook = std::getenv("FEDEM_TEST_CHECKPOINT_ABORT")) abort_step_ = std::atoll(hook);
   h5_.attribute("/", kVersionAttribute, kCheckpointFormatVersion);
-  h5_.attribute("/", "fedem_version", std::string("0.1.0"));
+  h5_.attribute("/", "fedem_version", std::string(kVersion));
   h5_.attribute("/", "step", step);
   h5_.attribute("/", "time", time);
 }
