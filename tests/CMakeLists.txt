@@ -21,26 +21,37 @@ function(fedem_add_mpi_test)
   endforeach()
 endfunction()
 
-#   fedem_add_cli_test(NAME n NP k ARGS ... [PASS_REGEX r] [FAIL_REGEX r] [WILL_FAIL] [TIMEOUT s])
-# runs the real fedem program.
+#   fedem_add_cli_test(NAME n NP k ARGS ... [REGEX r...] [SUMMARY file expression]... [TIMEOUT s])
+# runs the real fedem program through tests/cli/expect_success.sh: it must exit 0, print a line
+# matching every REGEX and satisfy every SUMMARY expression (Python, on summary.json's keys).
 function(fedem_add_cli_test)
-  cmake_parse_arguments(T "WILL_FAIL" "NAME;NP;TIMEOUT;PASS_REGEX" "ARGS" ${ARGN})
+  cmake_parse_arguments(T "" "NAME;NP;TIMEOUT" "ARGS;REGEX;SUMMARY" ${ARGN})
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 60)
   endif()
   if(NOT T_NP)
     set(T_NP 1)
   endif()
-  add_test(NAME ${T_NAME} COMMAND ${FEDEM_MPIEXEC} --oversubscribe -np ${T_NP} $<TARGET_FILE:fedem> ${T_ARGS}
+  set(checks "")
+  foreach(r ${T_REGEX})
+    list(APPEND checks -e "${r}")
+  endforeach()
+  list(LENGTH T_SUMMARY n)
+  if(n GREATER 0)
+    math(EXPR last "${n} - 1")
+    foreach(k RANGE 0 ${last} 2)
+      math(EXPR k1 "${k} + 1")
+      list(GET T_SUMMARY ${k} file)
+      list(GET T_SUMMARY ${k1} expression)
+      list(APPEND checks -s ${file} "${expression}")
+    endforeach()
+  endif()
+  add_test(NAME ${T_NAME}
+           COMMAND ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/cli/expect_success.sh ${checks} --
+                   ${FEDEM_MPIEXEC} --oversubscribe -np ${T_NP} $<TARGET_FILE:fedem> ${T_ARGS}
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   set_tests_properties(${T_NAME} PROPERTIES TIMEOUT ${T_TIMEOUT} PROCESSORS ${T_NP}
                        ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
-  if(T_PASS_REGEX)
-    set_tests_properties(${T_NAME} PROPERTIES PASS_REGULAR_EXPRESSION "${T_PASS_REGEX}")
-  endif()
-  if(T_WILL_FAIL)
-    set_tests_properties(${T_NAME} PROPERTIES WILL_FAIL TRUE)
-  endif()
 endfunction()
 
 add_subdirectory(mpi)
@@ -137,7 +148,12 @@ fedem_add_error_test(NAME facet_motion_choice NP 2 REGEX "option -iface_facet_mo
 fedem_add_error_test(NAME fe_step_unstable NP 2 REGEX "multiple time stepping: the FE step n x dt_DE = 10 x .* cannot be stable"
                      ARGS ${heap_deck} -dem_particles_file ${CMAKE_SOURCE_DIR}/inputs/data/heap_cloud.txt -fe_mass_scaling none)
 
-# The front door works: -help lists the options with their units, the demo deck runs.
-add_test(NAME fedem_help COMMAND $<TARGET_FILE:fedem> -help)
-set_tests_properties(fedem_help PROPERTIES TIMEOUT 30
-                     PASS_REGULAR_EXPRESSION "-dem_young <3\\.8e\\+07 : 3\\.8e\\+07>: Particle contact modulus E of Eq\\. 5 \\(Pa\\).*-fe_grid_young <1\\.4e\\+09")
+# The front door works: -help lists the options with their units, under the version that
+# CMake's project() states (src/fedem_version.hpp.in); fedem alone prints its usage and the decks.
+fedem_add_cli_test(NAME fedem_help ARGS -help TIMEOUT 30
+                   REGEX "^fedem ${PROJECT_VERSION}: coupled finite-discrete element"
+                         "-dem_young <3\\.8e\\+07 : 3\\.8e\\+07>: Particle contact modulus E of Eq\\. 5 \\(Pa\\)"
+                         "-fe_grid_young <1\\.4e\\+09")
+fedem_add_cli_test(NAME fedem_no_arguments TIMEOUT 30
+                   REGEX "^Usage: mpirun -np K fedem FILE.opts" "^  inputs/demo.opts$" "^  inputs/heap-on-geogrid.opts$"
+                         "^      A heap of 2,000 sand particles")

@@ -90,9 +90,9 @@ ck_error_test(NAME beyond_last_step NP 1 REQUIRES ck_np2
               ARGS -restart ${ck_1000} -dem_steps 500)
 # ... unless the user allows it: then warnings, and the run goes on.
 add_test(NAME checkpoint_restart_allow_changes
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_success.sh
-                 "^\\[checkpoint\\] warning: option -dem_friction: 0.5 now, not set in the checkpoint '.*' \\(-restart_allow_changes\\)$"
-                 ${FEDEM_MPIEXEC} --oversubscribe -np 2 $<TARGET_FILE:fedem> ${ck_deck}
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/../cli/expect_success.sh
+                 -e "^\\[checkpoint\\] warning: option -dem_friction: 0.5 now, not set in the checkpoint '.*' \\(-restart_allow_changes\\)$"
+                 -- ${FEDEM_MPIEXEC} --oversubscribe -np 2 $<TARGET_FILE:fedem> ${ck_deck}
                  -out_dir ${CMAKE_CURRENT_BINARY_DIR}/allow_changes -restart ${ck_1000} -dem_friction 0.5
                  -restart_allow_changes -dem_steps 1020)
 set_tests_properties(checkpoint_restart_allow_changes PROPERTIES TIMEOUT 60 PROCESSORS 2 ENVIRONMENT "${ck_env}"
@@ -127,3 +127,8 @@ foreach(pair 2:2 2:1)
   set_tests_properties(checkpoint_coupled_adaptive_np${to}_from_np${from} PROPERTIES
                        ENVIRONMENT "${ck_env};CK_STEP=1005")
 endforeach()
+
+# The state comparison of the restart tests cannot pass without comparing (no h5py: a failure).
+add_test(NAME checkpoint_same_state_needs_h5py
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/same_state_needs_h5py.sh ${CMAKE_CURRENT_BINARY_DIR}/no_h5py)
+set_tests_properties(checkpoint_same_state_needs_h5py PROPERTIES TIMEOUT 30)

@@ -21,7 +21,8 @@ same_state() {
   shift 3
   local rc=0
   "$python" "$here/compare_state.py" "$a" "$b" "$@" || rc=$?
-  [ $rc -eq 77 ] && { echo "skip: $what: no h5py, final states not compared"; return 0; }
+  # Not comparing is not passing: without h5py the test cannot show what it claims.
+  [ $rc -eq 77 ] && fail "$what: $python has no h5py (Debian: python3-h5py), the final states were not compared"
   [ $rc -eq 0 ] || fail "$what: final states differ"
   echo "ok: $what: final DEM state (x, v, w, x_ref, x_build, contact histories) bitwise identical"
 }

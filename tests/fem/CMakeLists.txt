@@ -12,10 +12,10 @@ fedem_add_mpi_test(NAME fe_rank_invariance SOURCES test_rank_invariance.cpp NP 1
 # ParaView would. "tension. converged" and not "converged": a run that stops short prints
 # "NOT converged".
 set(fe_deck_out ${CMAKE_CURRENT_BINARY_DIR}/deck_geogrid_tension)
-fedem_add_cli_test(NAME fe_deck_geogrid_tension_paper_np1 NP 1 TIMEOUT 120 PASS_REGEX "tension. converged after"
+fedem_add_cli_test(NAME fe_deck_geogrid_tension_paper_np1 NP 1 TIMEOUT 120 REGEX "tension. converged after"
                    ARGS inputs/geogrid-tension.opts -out_dir ${fe_deck_out}_paper -fe_grid_segment_elements 4
                         -fe_grid_width_elements 1)
-fedem_add_cli_test(NAME fe_deck_geogrid_tension_np2 NP 2 TIMEOUT 240 PASS_REGEX "tension. converged after"
+fedem_add_cli_test(NAME fe_deck_geogrid_tension_np2 NP 2 TIMEOUT 240 REGEX "tension. converged after"
                    ARGS inputs/geogrid-tension.opts -out_dir ${fe_deck_out})
 set_tests_properties(fe_deck_geogrid_tension_np2 PROPERTIES FIXTURES_SETUP fe_deck_output)
 # Debian's python3 has h5py (python3-h5py); another python3 first on PATH may not.
