@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cfloat>
 #include <cmath>
 #include <cstdio>
 #include <set>
@@ -169,8 +170,10 @@ struct SlideStats {
 // A particle pressed dn into the top of the plate, moved at constant velocity along a straight
 // path (the DEM would hold it there with a servo); candidates rebuilt every 50 steps (50 um of
 // travel, less than the 100 um skin).
+constexpr double kSlideRadius = 2e-3, kSlideOverlap = 1e-5;  // m
+
 SlideStats slide(const Plate &p, Vec3 start, Vec3 direction, double length) {
-  const double r = 2e-3, dn = 1e-5, speed = 0.5, dt = 2e-6, skin = 1e-4;
+  const double r = kSlideRadius, dn = kSlideOverlap, speed = 0.5, dt = 2e-6, skin = 1e-4;
   const int rebuild_every = 50;
   FacetGrid grid;
   grid.build(p.facets, r + skin, 5e-3);
@@ -219,10 +222,15 @@ void expect_steady(const char *name, const SlideStats &st) {
       name, st.steps, st.visited, st.switches, st.features[2], st.features[1], st.features[0], st.worst_fn,
       st.worst_ft, st.saturated, st.worst_sum);
   EXPECT_EQ(st.not_one, 0) << name;  // never two contacts, never none
-  EXPECT_LT(st.worst_fn, 0.01) << name;
+  // FN = KN (r - distance to the facet): the distance, about r, carries a few ulps of r of
+  // round-off whichever facet, edge or vertex it is measured to, so FN's relative error is a few
+  // eps r / dn; 16 of them is 7.1e-13 (measured 2.7e-15). A jump at an edge would be of order 1.
+  EXPECT_LT(st.worst_fn, 16 * DBL_EPSILON * kSlideRadius / kSlideOverlap) << name;
   // At the Coulomb limit all along, also right after each switch to a new facet (the spring is
-  // handed over, not rebuilt from zero), and opposing the motion.
-  EXPECT_LT(st.worst_ft, 1e-6) << name;
+  // handed over, not rebuilt from zero), and opposing the motion: the capped force is FT scaled
+  // to mu FN and turned into the new tangent plane, a handful of roundings of eps each; 1e-13 is
+  // 450 eps (measured 5.9e-15). A spring rebuilt from zero would be off by order 1.
+  EXPECT_LT(st.worst_ft, 1e-13) << name;
   EXPECT_EQ(st.wrong_direction, 0) << name;
   EXPECT_LT(st.worst_sum, 1e-14) << name;
 }

@@ -63,7 +63,12 @@ TEST(ContactLaw, HeadOnCollisionMatchesSpringPeriod) {
   const double ke = dem.kinetic_energy();
   const double v_after = std::sqrt(ke / m);
   std::printf("head-on: rebound speed / impact speed = %.8f\n", v_after / v0);
-  EXPECT_NEAR(v_after / v0, 1.0, 1e-3) << "rebound speed " << v_after;
+  // Leapfrog keeps the energy of a linear spring up to O((omega dt)^2), omega = sqrt(KN/m*) (here
+  // 1.65e4 1/s, (omega dt)^2 = 2.7e-6): the spring switches on and off at whole steps, within dt
+  // of the true contact, and the energy of the missed or extra stretch is of that order.
+  // Measured 3.2e-7.
+  const double omega_dt = std::sqrt(kn / (0.5 * m)) * dt;
+  EXPECT_NEAR(v_after / v0, 1.0, omega_dt * omega_dt) << "rebound speed " << v_after;
 }
 
 // Tangential spring: |FT| = KT * accumulated slip while it sticks, then exactly FN*tan(phi).
