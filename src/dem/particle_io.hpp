@@ -1,10 +1,16 @@
 // Plain-text particle files, so that packings from YADE, LIGGGHTS or LAMMPS can be read and
 // results compared.
 //
-// Reading: one particle per line, SI units, '#' starts a comment. Columns are named by an optional
-// header comment "# columns: id x y z r mat vx vy vz" (any order, a subset that contains x y z r);
-// without it, 4 numbers are "x y z r", 5 are "x y z r mat" and 8 are "id x y z r vx vy vz" (the
-// export format). Ids default to the particle's 1-based rank in the file.
+// Reading, two forms (told apart by the first line):
+//  - fedem's text (and YADE's export.text): one particle per line, SI units, '#' starts a
+//    comment. Columns are named by an optional header comment "# columns: id x y z r mat vx vy vz
+//    wx wy wz" (any order, a subset that contains x y z r; "radius" for r); without it, 4 numbers
+//    are "x y z r", 5 are "x y z r mat" and 8 are "id x y z r vx vy vz" (the export format).
+//    Ids default to the particle's 1-based rank in the file.
+//  - a LAMMPS or LIGGGHTS `dump custom` text file, unedited ("ITEM: TIMESTEP" ... "ITEM: ATOMS id
+//    type x y z radius vx vy vz omegax omegay omegaz ..."): the last frame, columns by name (x or
+//    xu, radius or diameter, omega* or w* for spins, type t as material t - 1; other columns are
+//    ignored, scaled coordinates refused), sorted by id; a truncated frame is an error.
 // Writing: "id x y z r vx vy vz", sorted by id, 17 significant digits, with the header comment.
 #pragma once
 #include <mpi.h>
