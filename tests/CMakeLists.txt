@@ -157,3 +157,10 @@ fedem_add_cli_test(NAME fedem_help ARGS -help TIMEOUT 30
 fedem_add_cli_test(NAME fedem_no_arguments TIMEOUT 30
                    REGEX "^Usage: mpirun -np K fedem FILE.opts" "^  inputs/demo.opts$" "^  inputs/heap-on-geogrid.opts$"
                          "^      A heap of 2,000 sand particles")
+
+# Two particles apart: the unbalanced-force ratio has no contact force to compare with, and the
+# progress line says so (it printed "inf").
+fedem_add_cli_test(NAME dem_no_contacts_unbalanced TIMEOUT 30
+                   ARGS -dem_particles_file ${CMAKE_CURRENT_SOURCE_DIR}/data/bad/tiny.txt -dem_box 0,0.03,0,0.03,0,0.03
+                        -dem_steps 10 -out_dir ${CMAKE_CURRENT_BINARY_DIR}/no_contacts
+                   REGEX "^\\[dem\\] step 10/10 .* unbalanced force = none \\(no contact forces\\)  ")

@@ -198,9 +198,9 @@ void run_heap_study(const StudyContext &ctx) {
   if (!summary.rank())
     std::printf(
         "[heap] done: clamps carry %.6g N; particles weigh %.6g N, the grid %.6g N (ratio %.6f); interface "
-        "%.6g N; unbalanced force %.3e; %s/summary.json\n",
-        reaction, weight, grid_weight, reaction / (weight + grid_weight), -iface.z, unbalanced,
-        ctx.out_dir.c_str());
+        "%.6g N; unbalanced force %s; %s/summary.json\n",
+        reaction, weight, grid_weight, reaction / (weight + grid_weight), -iface.z,
+        unbalanced_text(unbalanced).c_str(), ctx.out_dir.c_str());
 }
 
 }  // namespace fedem

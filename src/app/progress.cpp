@@ -1,5 +1,6 @@
 #include "app/progress.hpp"
 
+#include <cmath>
 #include <cstdio>
 
 namespace fedem {
@@ -23,6 +24,13 @@ void Progress::finish(std::int64_t step, double time, double unbalanced) {
   print(step, time, unbalanced);
 }
 
+std::string unbalanced_text(double ratio) {
+  if (std::isinf(ratio)) return "none (no contact forces)";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3e", ratio);
+  return b;
+}
+
 void Progress::print(std::int64_t step, double time, double unbalanced) {
   const double now = MPI_Wtime();
   last_ = now;
@@ -30,12 +38,12 @@ void Progress::print(std::int64_t step, double time, double unbalanced) {
   const double rate = (step - std::max<std::int64_t>(first_step_, 0)) / std::max(1e-9, now - start_);
   if (total_ > 0) {
     const double eta = rate > 0 ? (total_ - step) / rate : 0.0;
-    std::printf("[%s] step %lld/%lld  t = %.6e s  unbalanced force = %.3e  %.0f steps/s  ETA %.0f s\n",
+    std::printf("[%s] step %lld/%lld  t = %.6e s  unbalanced force = %s  %.0f steps/s  ETA %.0f s\n",
                 stage_.c_str(), static_cast<long long>(step), static_cast<long long>(total_), time,
-                unbalanced, rate, eta);
+                unbalanced_text(unbalanced).c_str(), rate, eta);
   } else {
-    std::printf("[%s] step %lld  t = %.6e s  residual = %.3e  %.0f steps/s\n", stage_.c_str(),
-                static_cast<long long>(step), time, unbalanced, rate);
+    std::printf("[%s] step %lld  t = %.6e s  residual = %s  %.0f steps/s\n", stage_.c_str(),
+                static_cast<long long>(step), time, unbalanced_text(unbalanced).c_str(), rate);
   }
   std::fflush(stdout);
 }

@@ -10,6 +10,10 @@
 
 namespace fedem {
 
+// The unbalanced-force ratio as printed: "%.3e", or what an infinite ratio means (no contact
+// force to compare the net forces with: the particles are apart, or none has stepped yet).
+std::string unbalanced_text(double ratio);
+
 class Progress {
  public:
   // total_steps = 0: the stage ends on a criterion (convergence); no ETA is printed.
