@@ -1,33 +1,40 @@
 #!/usr/bin/env bash
 # DEM benchmark: fedem (and LIGGGHTS 3.8 beside it, when `liggghts` is installed) on the first N
-# particles of the shared settled packing, 2,000 steps, at each rank count; prints particle-steps
-# per second of the stepping loop, contacts per particle, memory per particle, fedem's per-phase
-# split, the fedem/LIGGGHTS ratio measured side by side, and fedem's scaling within each repeat.
-# Usage: tools/bench.sh [N=80000] [NP list="1 2"] [repeats=1]
-#   FEDEM (default: build/src/fedem), FEDEM_BENCH_DIR (default: ../shared/bench)
+# particles of a settled bed, 2,000 steps, at each rank count; prints particle-steps per second of
+# the stepping loop, contacts per particle, memory per particle, fedem's per-phase split, the
+# fedem/LIGGGHTS ratio measured side by side, and fedem's scaling within each repeat.
+# Usage: tools/bench.sh [BED] [N=80000] [NP list="1 2"] [repeats=1]
+#   BED: a particle file sorted by height ("x y z r" per line, may be .gz), so that its first N
+#        lines are a settled bed; by default $FEDEM_BENCH_DIR/packing_245k.txt.gz, or the
+#        project's shared packing when it is present beside the repository.
+#   FEDEM (default: build/src/fedem). The peer's input is tools/peer/bench.liggghts.
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+source "$here/tools/bench_bed.sh"
+bed=""
+if [ $# -gt 0 ] && ! [[ $1 =~ ^[0-9]+$ ]]; then
+  bed=$1
+  shift
+fi
+bed=$(bench_bed bench.sh "$bed")
 n=${1:-80000}
 nps=${2:-"1 2"}
 repeats=${3:-1}
 fedem=${FEDEM:-$here/build/src/fedem}
-bench=${FEDEM_BENCH_DIR:-$here/../shared/bench}
-packing=$bench/packing_245k.txt.gz
 [ -x "$fedem" ] || { echo "bench.sh: no fedem at $fedem (run tools/setup.sh)" >&2; exit 1; }
-[ -f "$packing" ] || { echo "bench.sh: no packing at $packing (set FEDEM_BENCH_DIR)" >&2; exit 1; }
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 out=$here/out/bench
 mkdir -p "$out"
 # The first N particles (the file is sorted by height: a settled bed).
-(zcat "$packing" 2>/dev/null || true) | awk -v n="$n" '/^#/ {next} {print; if (++k == n) exit}' > "$work/bed.txt"
+(zcat -f "$bed" 2>/dev/null || true) | awk -v n="$n" '/^#/ {next} {print; if (++k == n) exit}' > "$work/bed.txt"
 [ "$(wc -l < "$work/bed.txt")" -eq "$n" ] || { echo "bench.sh: the packing has fewer than $n particles" >&2; exit 1; }
 have_lig=0
 if command -v liggghts >/dev/null 2>&1; then
   have_lig=1
-  python3 "$bench/packing2data.py" "$packing" "$n" "$work/bench.data" >/dev/null
-  cp "$bench/in.bench.lig" "$work/"
+  python3 "$here/tools/peer/bed_to_data.py" "$bed" "$n" "$work/bench.data"
+  cp "$here/tools/peer/bench.liggghts" "$work/"
 else
   echo "bench.sh: liggghts is not installed (apt-get install liggghts): fedem runs alone, no ratio"
 fi
@@ -47,7 +54,7 @@ print(r['particle_steps_per_second'], r['contacts_per_particle'], r['memory_trac
       r['memory_resident_growth_bytes_per_particle'])")
     lig="-"
     if [ $have_lig -eq 1 ]; then
-      (cd "$work" && mpirun --oversubscribe -np "$np" liggghts -in in.bench.lig -var datafile bench.data \
+      (cd "$work" && mpirun --oversubscribe -np "$np" liggghts -in bench.liggghts -var datafile bench.data \
         -var nsteps 2000 > "$dir.liggghts.log" 2>&1)
       loop=$(grep "Loop time of .* for 2000 steps" "$dir.liggghts.log" | awk '{print $4}')
       lig=$(python3 -c "print('%.2f M/s (fedem %.2fx)' % ($n * 2000 / $loop / 1e6, $psps / ($n * 2000 / $loop)))")

@@ -1,29 +1,33 @@
 #!/usr/bin/env bash
-# Checkpoint benchmark (issue 5; not a test): size per particle, write seconds and read seconds of
-# a checkpoint of the shared settled packing (all 245k particles by default), at each rank count,
+# Checkpoint benchmark (not a test): size per particle, write seconds and read seconds of a
+# checkpoint of a settled bed (all 245k particles of the benchmark packing by default), at each rank count,
 # against the cost of 100 DE steps of the same packing (the write must cost less).
 #   - write: 200 steps of inputs/bench.opts with -checkpoint_every 100 (two checkpoints; the
 #     stepping seconds exclude them), so the particles carry contacts and histories;
 #   - read: -restart of the step-100 checkpoint at every rank count (open, checks, read, send to
 #     the owners, rebuild the lists), from the "read and restored" line.
-# Usage: tools/bench_checkpoint.sh [N=0: all] [NP list="1 2"]
-#   FEDEM (default: build/src/fedem), FEDEM_BENCH_DIR (default: ../shared/bench)
+# Usage: tools/bench_checkpoint.sh [BED] [N=0: all] [NP list="1 2"]
+#   BED: the packing (tools/bench_bed.sh says what and the default). FEDEM (default: build/src/fedem)
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+source "$here/tools/bench_bed.sh"
+bed=""
+if [ $# -gt 0 ] && ! [[ $1 =~ ^[0-9]+$ ]]; then
+  bed=$1
+  shift
+fi
+packing=$(bench_bed bench_checkpoint.sh "$bed")
 n=${1:-0}
 nps=${2:-"1 2"}
 fedem=${FEDEM:-$here/build/src/fedem}
-bench=${FEDEM_BENCH_DIR:-$here/../shared/bench}
-packing=$bench/packing_245k.txt.gz
 [ -x "$fedem" ] || { echo "bench_checkpoint.sh: no fedem at $fedem (run tools/setup.sh)" >&2; exit 1; }
-[ -f "$packing" ] || { echo "bench_checkpoint.sh: no packing at $packing (set FEDEM_BENCH_DIR)" >&2; exit 1; }
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 out=$here/out/bench_checkpoint
 rm -rf "$out"
 mkdir -p "$out"
-(zcat "$packing" 2>/dev/null || true) | awk -v n="$n" '/^#/ {next} {print; if (++k == n) exit}' > "$work/bed.txt"
+(zcat -f "$packing" 2>/dev/null || true) | awk -v n="$n" '/^#/ {next} {print; if (++k == n) exit}' > "$work/bed.txt"
 deck=("$here/inputs/bench.opts" -dem_particles_file "$work/bed.txt")
 field() {  # field FILE KEY...: a number from summary.json
   python3 -c "

@@ -1,29 +1,33 @@
 #!/usr/bin/env bash
-# Coupling benchmark (issue 4): the paper's geogrid (Tensar SS-0, 760 x 300 mm, 4/1/1 bricks per rib
-# segment, ~1,950 bricks, ~30,000 interface triangles) inside the footing-sized packing of the
-# shared benchmark (245k particles, 1.1 x 0.3 m box). The particles within a rib thickness of the
+# Coupling benchmark: the paper's geogrid (Tensar SS-0, 760 x 300 mm, 4/1/1 bricks per rib
+# segment, ~1,950 bricks, ~30,000 interface triangles) inside a footing-sized bed (the
+# benchmark's 245k-particle packing, 1.1 x 0.3 m box). The particles within a rib thickness of the
 # grid plane are removed, the grid is clamped at its two end ribs and the bed runs 1,000 DE steps
 # with an FE step every 10. Prints, per rank count, the cost per DE step of the particle-particle
 # contacts and of the particle-facet contacts (detection + contact law + Eq. 12 transfer), the
 # exchange (facet distribution, PetscSF reductions and broadcasts) and the FE step.
-# Usage: tools/bench_coupling.sh [NP list="1 2"] [grid height z (m)=0.45]
-#   FEDEM (default: build/src/fedem), FEDEM_BENCH_DIR (default: ../shared/bench)
+# Usage: tools/bench_coupling.sh [BED] [NP list="1 2"] [grid height z (m)=0.45]
+#   BED: the packing (tools/bench_bed.sh says what and the default). FEDEM (default: build/src/fedem)
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+source "$here/tools/bench_bed.sh"
+bed=""
+if [ $# -gt 0 ] && [ -f "$1" ]; then
+  bed=$1
+  shift
+fi
+packing=$(bench_bed bench_coupling.sh "$bed")
 nps=${1:-"1 2"}
 zg=${2:-0.45}
 fedem=${FEDEM:-$here/build/src/fedem}
-bench=${FEDEM_BENCH_DIR:-$here/../shared/bench}
-packing=$bench/packing_245k.txt.gz
 [ -x "$fedem" ] || { echo "bench_coupling.sh: no fedem at $fedem (run tools/setup.sh)" >&2; exit 1; }
-[ -f "$packing" ] || { echo "bench_coupling.sh: no packing at $packing (set FEDEM_BENCH_DIR)" >&2; exit 1; }
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 out=$here/out/bench_coupling
 mkdir -p "$out"
 # Drop the particles that would cut through the sheet (rib thickness 1.3 mm, 0.5 mm of clearance).
-zcat "$packing" | awk -v zg="$zg" '/^#/ {next} {d = $3 - zg; if (d < 0) d = -d; if (d >= $4 + 0.00115) print}' \
+zcat -f "$packing" | awk -v zg="$zg" '/^#/ {next} {d = $3 - zg; if (d < 0) d = -d; if (d >= $4 + 0.00115) print}' \
   > "$work/bed.txt"
 n=$(wc -l < "$work/bed.txt")
 echo "$n particles, geogrid mid-plane at z = $zg m"
