@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Write a loose cloud of non-overlapping spheres (random sequential addition, O(N) with a cell
-hash) for demos: radii from a normal distribution truncated to mean +- 2 SD (experiments.md:
-the footing sand, mean diameter 10.2 mm, SD 2.0 mm by default).
+hash) for demos: radii from a normal distribution truncated to mean +- 2 SD (the
+footing sand of the paper's studies, mean diameter 10.2 mm, SD 2.0 mm by default).
 
 Usage: make_cloud.py OUT N xlo xhi ylo yhi zlo zhi [--mean-d 0.0102] [--sd-d 0.002] [--seed 1]
 """

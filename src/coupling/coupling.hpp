@@ -1,4 +1,4 @@
-// The coupled FE-DE cycle (design.md "One cycle", model.md sections 2-3): particles touch the FE
+// The coupled FE-DE cycle (docs/design.md "One step", docs/model.md section 3.4): particles touch the FE
 // surface through interface facets; the facet reactions are summed into the FE nodes and the FE
 // solver advances once every n DE steps (multiple time stepping) with the reactions averaged over
 // those n steps.

@@ -1,6 +1,6 @@
-// The parallel plumbing of the interface (design.md "Coupling"): which DEM rank holds which facets,
-// node data from the FE owners to the facet holders, and facet forces from the holders back into
-// the owning FE nodes.
+// The parallel plumbing of the interface (docs/design.md, "Decomposition"): which DEM rank holds which
+// facets, node data from the FE owners to the facet holders, and facet forces from the holders back into the
+// owning FE nodes.
 //
 // Holders. The FE mesh lives in METIS parts, the particles in x-slabs, on the same ranks; the two
 // partitions are unrelated. distribute() sends every surface quad of a rank's FE part to each rank

@@ -1,4 +1,4 @@
-// Force transfer from a facet contact to the FE nodes (model.md section 3, Eq. 12): the force on
+// Force transfer from a facet contact to the FE nodes (docs/model.md section 3.3, Eq. 12): the force on
 // the facet is distributed by the linear shape functions of the triangle at the contact point (its
 // barycentric coordinates w_a, w_b, w_c); the centre node has no dofs, so its share w_c is split
 // equally among the quad's four corners (the transpose of Eq. 11's averaging, which keeps the

@@ -1,4 +1,4 @@
-// Interface facets (model.md section 3, Eq. 11): every exposed quadrilateral face of the FE mesh
+// Interface facets (docs/model.md section 3.1, Eq. 11): every exposed quadrilateral face of the FE mesh
 // is covered by four triangles around its centre node x_O = (x1 + x2 + x3 + x4)/4. The centre node
 // carries no degrees of freedom: it is recomputed from the four corners whenever the corners move.
 //

@@ -1,4 +1,4 @@
-// Particle-facet contact (model.md section 3) as pure kernels: the closest point of a triangle to a
+// Particle-facet contact (docs/model.md section 3.2) as pure kernels: the closest point of a triangle to a
 // sphere centre, the geometric contact, the rule that keeps one contact per smooth surface patch,
 // and the contact law (Eq. 4-7 with the interface material).
 //
@@ -195,7 +195,7 @@ inline void sphere_facet_force(const PairMaterial &m, const FacetTouch &touch, V
   sphere_surface(m, touch.n, r - touch.dist, v, w, r, surface_velocity, dt, ft_history, out);
 }
 
-// The interface material of model.md section 3 (E = 38 MPa, KT/KN = 0.25, friction 0.42); no
+// The interface material of docs/model.md section 3.2 (E = 38 MPa, KT/KN = 0.25, friction 0.42); no
 // rolling resistance at facets, so beta_r and eta_r are unused.
 inline Material interface_material() {
   Material m;

@@ -1,4 +1,4 @@
-// Contact laws of model.md section 1 (Eq. 4-10) as pure kernels: inputs in, result out.
+// Contact laws of docs/model.md section 1 (Eq. 4-10) as pure kernels: inputs in, result out.
 //
 // Conventions: body A and body B; n is the unit normal from A to B; the stored history is in the
 // frame of the pair (the tangential force acting on B, the accumulated rolling angle of B

@@ -41,7 +41,7 @@ PetscErrorCode read_all(MPI_Comm comm, DemOptions &o, long long &nmat, std::vect
                         std::vector<double> &gravity, long long &steps, long long &pmax, long long &out_every,
                         long long &balance_every) {
   PetscFunctionBeginUser;
-  PetscOptionsBegin(comm, "", "fedem DEM engine options (model.md section 1)", "");
+  PetscOptionsBegin(comm, "", "fedem DEM engine options (docs/model.md section 1)", "");
   PetscCall(
       opt_string(PetscOptionsObject, "-dem_particles_file",
                  "Particle file: 'x y z r' per line, SI units, '#' comments; optional columns (see README)",

@@ -1,4 +1,4 @@
-// Contact materials (model.md section 1, Table 1) and the per-pair parameters derived from them.
+// Contact materials (docs/model.md section 1.1, Table 1) and the per-pair parameters derived from them.
 #pragma once
 #include <string>
 #include <vector>

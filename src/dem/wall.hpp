@@ -1,4 +1,4 @@
-// Planar walls with their own material (model.md section 1, "Walls and rigid bodies").
+// Planar walls with their own material (docs/model.md section 1.3).
 #pragma once
 #include <string>
 

@@ -1,4 +1,4 @@
-// fedem's error model (two zones, as in conventions.md):
+// fedem's error model (two zones; docs/design.md, "Errors"):
 //  - C++ code throws fedem::Error; PETSc calls made from C++ go through FEDEM_PETSC, which turns a
 //    non-zero PetscErrorCode into that exception.
 //  - An Error is either *collective* (every rank of the communicator detected it, with the same

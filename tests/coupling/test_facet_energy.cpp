@@ -1,5 +1,5 @@
 // Energy balance of a free particle against the interface facets of a held brick plate, with no
-// damping: the facet contact law (model.md section 3) must not create energy. Serial (np = 1).
+// damping: the facet contact law (docs/model.md section 3) must not create energy. Serial (np = 1).
 //   - Frictionless normal impacts on a face, a quad edge and a corner where 8 facets meet
 //     rebound at the impact speed.
 //   - Frictionless hops across the plate under gravity keep their energy from flight to flight.

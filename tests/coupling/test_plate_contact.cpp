@@ -1,4 +1,4 @@
-// A particle on a plate of bricks (model.md section 3): one contact wherever it sits, the nodal
+// A particle on a plate of bricks (docs/model.md section 3): one contact wherever it sits, the nodal
 // forces summing to its weight and split by Eq. 12, a constant force while it slides across many
 // facets, and the candidate grid finding every touching facet. Serial (np = 1).
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// Sharp features of a geogrid rib (model.md section 3): a particle on a rib's edge and on its
+// Sharp features of a geogrid rib (docs/model.md section 3): a particle on a rib's edge and on its
 // corner is caught as one edge / vertex contact, one that rolls over the edge from the top face to
 // the side face keeps a constant force, and one in a concave corner is pushed by both walls.
 // Also the closest-point kernel region by region. Serial (np = 1).

@@ -1,4 +1,4 @@
-// Analytic checks of the DEM contact laws, damping and integrator (model.md section 1).
+// Analytic checks of the DEM contact laws, damping and integrator (docs/model.md section 1).
 #include <gtest/gtest.h>
 #include <petscsys.h>
 
