@@ -11,6 +11,7 @@
 
 #include "../dem/dem_test_util.hpp"
 #include "app/checkpointing.hpp"
+#include "app/dem_checkpoint.hpp"
 #include "dem/dem_system.hpp"
 #include "dem/particle_io.hpp"
 #include "mpi/bit_cast.hpp"
