@@ -21,26 +21,37 @@ function(fedem_add_mpi_test)
   endforeach()
 endfunction()
 
-#   fedem_add_cli_test(NAME n NP k ARGS ... [PASS_REGEX r] [FAIL_REGEX r] [WILL_FAIL] [TIMEOUT s])
-# runs the real fedem program.
+#   fedem_add_cli_test(NAME n NP k ARGS ... [REGEX r...] [SUMMARY file expression]... [TIMEOUT s])
+# runs the real fedem program through tests/cli/expect_success.sh: it must exit 0, print a line
+# matching every REGEX and satisfy every SUMMARY expression (Python, on summary.json's keys).
 function(fedem_add_cli_test)
-  cmake_parse_arguments(T "WILL_FAIL" "NAME;NP;TIMEOUT;PASS_REGEX" "ARGS" ${ARGN})
+  cmake_parse_arguments(T "" "NAME;NP;TIMEOUT" "ARGS;REGEX;SUMMARY" ${ARGN})
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 60)
   endif()
   if(NOT T_NP)
     set(T_NP 1)
   endif()
-  add_test(NAME ${T_NAME} COMMAND ${FEDEM_MPIEXEC} --oversubscribe -np ${T_NP} $<TARGET_FILE:fedem> ${T_ARGS}
+  set(checks "")
+  foreach(r ${T_REGEX})
+    list(APPEND checks -e "${r}")
+  endforeach()
+  list(LENGTH T_SUMMARY n)
+  if(n GREATER 0)
+    math(EXPR last "${n} - 1")
+    foreach(k RANGE 0 ${last} 2)
+      math(EXPR k1 "${k} + 1")
+      list(GET T_SUMMARY ${k} file)
+      list(GET T_SUMMARY ${k1} expression)
+      list(APPEND checks -s ${file} "${expression}")
+    endforeach()
+  endif()
+  add_test(NAME ${T_NAME}
+           COMMAND ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/cli/expect_success.sh ${checks} --
+                   ${FEDEM_MPIEXEC} --oversubscribe -np ${T_NP} $<TARGET_FILE:fedem> ${T_ARGS}
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   set_tests_properties(${T_NAME} PROPERTIES TIMEOUT ${T_TIMEOUT} PROCESSORS ${T_NP}
                        ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
-  if(T_PASS_REGEX)
-    set_tests_properties(${T_NAME} PROPERTIES PASS_REGULAR_EXPRESSION "${T_PASS_REGEX}")
-  endif()
-  if(T_WILL_FAIL)
-    set_tests_properties(${T_NAME} PROPERTIES WILL_FAIL TRUE)
-  endif()
 endfunction()
 
 add_subdirectory(mpi)
@@ -59,9 +70,9 @@ set_tests_properties(dem_bed_rank_invariance PROPERTIES TIMEOUT 120 PROCESSORS 2
 
 # Bad input: a clear one-line message, non-zero exit on every rank (never a hang: the TIMEOUT
 # catches one), and no output written.
-#   fedem_add_error_test(NAME n NP k REGEX r ARGS ...)
+#   fedem_add_error_test(NAME n NP k REGEX r [ENV VAR=value...] ARGS ...)
 function(fedem_add_error_test)
-  cmake_parse_arguments(T "" "NAME;NP;REGEX" "ARGS" ${ARGN})
+  cmake_parse_arguments(T "" "NAME;NP;REGEX" "ARGS;ENV" ${ARGN})
   set(out ${CMAKE_CURRENT_BINARY_DIR}/bad_input/${T_NAME})
   # An options file stays the first argument; the test's own -out_dir comes before the test's
   # options so that a test may override it.
@@ -72,11 +83,11 @@ function(fedem_add_error_test)
     list(REMOVE_AT T_ARGS 0)
   endif()
   add_test(NAME bad_input_${T_NAME}
-           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect_error.sh "${T_REGEX}" ${out}
+           COMMAND ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/cli/expect_error.sh "${T_REGEX}" ${out}
                    ${FEDEM_MPIEXEC} --oversubscribe -np ${T_NP} $<TARGET_FILE:fedem> ${deck} -out_dir ${out} ${T_ARGS}
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
   set_tests_properties(bad_input_${T_NAME} PROPERTIES TIMEOUT 30 PROCESSORS ${T_NP}
-                       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+                       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1;${T_ENV}")
 endfunction()
 
 set(bad ${CMAKE_CURRENT_SOURCE_DIR}/data/bad)
@@ -118,6 +129,18 @@ fedem_add_error_test(NAME particle_jumps_a_slab NP 2 REGEX "particle 1 moved 0.2
 fedem_add_error_test(NAME unwritable_out_dir NP 2 REGEX "cannot create output directory '.*empty.txt/out'"
                      ARGS ${bed} -out_dir ${bad}/empty.txt/out)
 
+# A failure on one rank inside collective HDF5 output (io/hdf5_file.hpp's test hook) ends the run
+# on every rank within seconds, never a hang: a write that fails on rank 1 (a full disk) is one
+# collective error naming the rank (and the temporary file is removed); a local error on rank 1
+# while a file is open ends in that rank's message and MPI_Abort. Both hung before (the rank with
+# the error waited in the collective H5Fclose of the file's destructor).
+fedem_add_error_test(NAME io_write_fails_on_one_rank NP 2 ENV FEDEM_TEST_IO_FAILURE=1:write
+                     REGEX "^fedem: HDF5: writing dataset 'options' of '.*/ckpt_000000005.h5' failed on rank 1$"
+                     ARGS ${bed} -checkpoint_every 5)
+fedem_add_error_test(NAME io_local_error_while_writing NP 2 ENV FEDEM_TEST_IO_FAILURE=1:throw
+                     REGEX "^\\[rank 1\\] fedem: test hook FEDEM_TEST_IO_FAILURE: a local error while '.*/particles_000000010.h5.tmp' is open$"
+                     ARGS ${bed})
+
 # Bad coupling input.
 set(heap_deck ${CMAKE_SOURCE_DIR}/inputs/heap-on-geogrid.opts)
 fedem_add_error_test(NAME facet_motion_choice NP 2 REGEX "option -iface_facet_motion: 'wobbly' is not one of velocity, fixed"
@@ -125,7 +148,39 @@ fedem_add_error_test(NAME facet_motion_choice NP 2 REGEX "option -iface_facet_mo
 fedem_add_error_test(NAME fe_step_unstable NP 2 REGEX "multiple time stepping: the FE step n x dt_DE = 10 x .* cannot be stable"
                      ARGS ${heap_deck} -dem_particles_file ${CMAKE_SOURCE_DIR}/inputs/data/heap_cloud.txt -fe_mass_scaling none)
 
-# The front door works: -help lists the options with their units, the demo deck runs.
-add_test(NAME fedem_help COMMAND $<TARGET_FILE:fedem> -help)
-set_tests_properties(fedem_help PROPERTIES TIMEOUT 30
-                     PASS_REGULAR_EXPRESSION "-dem_young <3\\.8e\\+07 : 3\\.8e\\+07>: Particle contact modulus E of Eq\\. 5 \\(Pa\\).*-fe_grid_young <1\\.4e\\+09")
+# The front door works: -help lists the options with their units, under the version that
+# CMake's project() states (src/fedem_version.hpp.in); fedem alone prints its usage and the decks.
+fedem_add_cli_test(NAME fedem_help ARGS -help TIMEOUT 30
+                   REGEX "^fedem ${PROJECT_VERSION}: coupled finite-discrete element"
+                         "-dem_young <3\\.8e\\+07 : 3\\.8e\\+07>: Particle contact modulus E of Eq\\. 5 \\(Pa\\)"
+                         "-fe_grid_young <1\\.4e\\+09")
+fedem_add_cli_test(NAME fedem_no_arguments TIMEOUT 30
+                   REGEX "^Usage: mpirun -np K fedem FILE.opts" "^  inputs/demo.opts$" "^  inputs/heap-on-geogrid.opts$"
+                         "^      A heap of 2,000 sand particles")
+
+# Two particles apart: the unbalanced-force ratio has no contact force to compare with, and the
+# progress line says so (it printed "inf").
+fedem_add_cli_test(NAME dem_no_contacts_unbalanced TIMEOUT 30
+                   ARGS -dem_particles_file ${CMAKE_CURRENT_SOURCE_DIR}/data/bad/tiny.txt -dem_box 0,0.03,0,0.03,0,0.03
+                        -dem_steps 10 -out_dir ${CMAKE_CURRENT_BINARY_DIR}/no_contacts
+                   REGEX "^\\[dem\\] step 10/10 .* unbalanced force = none \\(no contact forces\\)  ")
+
+# Non-finite state and overlaps beyond a radius: written now, DISABLED until the engine checks
+# exist (the lead adds them in the DEM integrator). Each must become a one-line error naming the
+# step, the particle and a hint, on every rank, after a final checkpoint of the last good state:
+#  - FEDEM_TEST_NAN_VELOCITY=<id>:<step> (a test hook to add in the integrator) makes particle
+#    <id>'s velocity NaN at that step;
+#  - -dem_dt 1e-3 is 130 times the bed's P-wave step (7.5e-6 s): two particles overlap by more
+#    than the smaller radius within the first steps (today the run stops later, on "particle 89
+#    moved 0.022882 m ... more than a slab").
+foreach(np 1 2)
+  fedem_add_error_test(NAME particle_velocity_nan_np${np} NP ${np} ENV FEDEM_TEST_NAN_VELOCITY=17:6
+                       REGEX "^fedem: step 6: particle 17 has a velocity that is not finite .*-dem_dt"
+                       ARGS ${bed})
+  fedem_add_error_test(NAME overlap_beyond_radius_np${np} NP ${np}
+                       REGEX "^fedem: step [0-9]+: particles [0-9]+ and [0-9]+ overlap by .* m, more than the smaller radius .*-dem_dt"
+                       ARGS ${bed} -dem_dt 1e-3 -dem_steps 50)
+  set_tests_properties(bad_input_particle_velocity_nan_np${np} bad_input_overlap_beyond_radius_np${np}
+                       PROPERTIES DISABLED TRUE)
+endforeach()
+add_subdirectory(measure)

@@ -132,9 +132,11 @@ std::vector<double> xyz(const std::vector<Vec3> &v) {
   return out;
 }
 
+// Seconds of a measurement, added to `total` at the end of the scope. It starts after a barrier, so
+// that a rank's wait for the others' previous work is not counted as this measurement's.
 class Stopwatch {
  public:
-  explicit Stopwatch(double &total) : total_(total), t0_(MPI_Wtime()) {}
+  Stopwatch(MPI_Comm comm, double &total) : total_(total), t0_((MPI_Barrier(comm), MPI_Wtime())) {}
   ~Stopwatch() { total_ += MPI_Wtime() - t0_; }
 
  private:
@@ -195,14 +197,21 @@ Measurements::Measurements(MPI_Comm comm, Options o, std::string out_dir, const 
   const char *stress_where = o_.stress_region.empty() ? "the DEM box (-dem_box)" : "-measure_stress_region";
   const char *porosity_where =
       o_.porosity_region.empty() ? "the DEM box (-dem_box)" : "-measure_porosity_region";
+  // Only the grids of requested measurements must tile their regions (the defaults need not fit
+  // every domain).
   OptionErrors e;
-  std::string why = make_box_grid(stress_region_, sb, stress_grid_);
-  e.require(why.empty(),
-            "-measure_stress_box: " + why + " of " + stress_where + "; give a box that tiles it");
-  why = make_box_grid(porosity_region_, pb, porosity_grid_);
-  e.require(why.empty(),
-            "-measure_porosity_box: " + why + " of " + porosity_where + "; give a box that tiles it");
-  profile_ = !o_.stress_profile.empty();
+  std::string why;
+  if (!o_.stress_at.empty()) {
+    why = make_box_grid(stress_region_, sb, stress_grid_);
+    e.require(why.empty(),
+              "-measure_stress_box: " + why + " of " + stress_where + "; give a box that tiles it");
+  }
+  if (!o_.porosity_at.empty() || !o_.porosity_change.empty()) {
+    why = make_box_grid(porosity_region_, pb, porosity_grid_);
+    e.require(why.empty(),
+              "-measure_porosity_box: " + why + " of " + porosity_where + "; give a box that tiles it");
+  }
+  profile_ = !o_.stress_profile.empty() && !o_.stress_at.empty();
   if (profile_) {
     const double x = o_.stress_profile[0], y = o_.stress_profile[1];
     const Box column{{x - 0.5 * sb.x, y - 0.5 * sb.y, stress_region_.lo.z},
@@ -238,7 +247,7 @@ std::vector<BoxPorosity> Measurements::porosity_of(const std::string &label, Dem
   const ParticleStore &ps = dem.particles();
   std::vector<BoxPorosity> p;
   {
-    Stopwatch w(seconds_["porosity"]);
+    Stopwatch w(comm_, seconds_["porosity"]);
     p = box_porosity(comm_, porosity_grid_, ps.x.data(), ps.r.data(), ps.n_owned);
   }
   porosity_[label] = p;
@@ -301,13 +310,13 @@ void Measurements::at_stage_end(const std::string &label, DemSystem &dem) {
 
   ContactSet contacts;
   if (fabric || stress || network) {
-    Stopwatch w(seconds_["contacts"]);
+    Stopwatch w(comm_, seconds_["contacts"]);
     contacts = measured_contacts(dem);
   }
   if (fabric) {
     Fabric f;
     {
-      Stopwatch w(seconds_["fabric"]);
+      Stopwatch w(comm_, seconds_["fabric"]);
       f = reduce_fabric(comm_, fabric_sums(contacts.pairs, fabric_region_, static_cast<int>(o_.rose_bins)));
     }
     std::string t =
@@ -338,7 +347,7 @@ void Measurements::at_stage_end(const std::string &label, DemSystem &dem) {
   if (stress) {
     std::vector<BoxStress> s;
     {
-      Stopwatch w(seconds_["stress"]);
+      Stopwatch w(comm_, seconds_["stress"]);
       s = reduce_box_stress(comm_, stress_grid_, stress_sums(stress_grid_, contacts));
     }
     const std::string about =
@@ -353,7 +362,7 @@ void Measurements::at_stage_end(const std::string &label, DemSystem &dem) {
     done += " stress";
     if (profile_) {
       {
-        Stopwatch w(seconds_["stress_profile"]);
+        Stopwatch w(comm_, seconds_["stress_profile"]);
         s = reduce_box_stress(comm_, profile_grid_, stress_sums(profile_grid_, contacts));
       }
       t = "# vertical Love-Weber stress profile (Eq. 14) under the line x = " + num(o_.stress_profile[0]) +
@@ -389,7 +398,7 @@ void Measurements::at_stage_end(const std::string &label, DemSystem &dem) {
   if (displacement_out) {
     const std::string from = o_.displacement[0];
     const std::string name = "displacement_" + stage_file_name(from) + "_to_" + stage;
-    Stopwatch w(seconds_["displacement"]);
+    Stopwatch w(comm_, seconds_["displacement"]);
     const ParticleRows rows = particle_rows_by_id(dem);
     std::vector<Vec3> u(rows.size());
     for (std::size_t k = 0; k < rows.size(); ++k) u[k] = rows.x[k] - rows.x_ref[k];
@@ -417,7 +426,7 @@ void Measurements::at_stage_end(const std::string &label, DemSystem &dem) {
     done += " displacement_reference";
   }
   if (network) {
-    Stopwatch w(seconds_["network"]);
+    Stopwatch w(comm_, seconds_["network"]);
     const std::string name = "network_" + stage;
     const ParticleStore &ps = dem.particles();
     const std::vector<Vec3> x(ps.x.begin(), ps.x.begin() + ps.n_owned);
@@ -430,12 +439,16 @@ void Measurements::at_stage_end(const std::string &label, DemSystem &dem) {
     h5.attribute("time", dem.time());
     h5.close();
     const std::string file = name + ".h5";
-    write_text(name + ".xdmf",
-               xdmf_document(name,
+    // Two documents, as the snapshot series (contacts.xdmf beside particles.xdmf): ParaView then
+    // colours each by its own fields.
+    write_text(name + "_particles.xdmf",
+               xdmf_document(name + "_particles",
                              xdmf_points_grid("particles", file, np, "position",
-                                              {{"radius", "radius", 1}, {"id", "id", 1, true, 8}}) +
-                                 (nc > 0 ? contact_network_grid("contacts", file, nc) : std::string()),
+                                              {{"radius", "radius", 1}, {"id", "id", 1, true, 8}}),
                              false));
+    write_text(
+        name + ".xdmf",
+        xdmf_document(name, nc > 0 ? contact_network_grid("contacts", file, nc) : std::string(), false));
     done += " network (" + std::to_string(nc) + " contacts)";
   }
   if (rank_ == 0)

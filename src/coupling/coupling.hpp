@@ -1,4 +1,4 @@
-// The coupled FE-DE cycle (design.md "One cycle", model.md sections 2-3): particles touch the FE
+// The coupled FE-DE cycle (docs/design.md "One step", docs/model.md section 3.4): particles touch the FE
 // surface through interface facets; the facet reactions are summed into the FE nodes and the FE
 // solver advances once every n DE steps (multiple time stepping) with the reactions averaged over
 // those n steps.
@@ -26,8 +26,8 @@
 // larger motion asks the DEM for a rebuild), so every contact is among the candidates.
 //
 // Rigid hold (a geogrid during packing): while held, the FE solver does not step and the facets
-// stay where they are; the gathered reactions are still reduced (held_reaction()) and then
-// dropped, so a release starts from the forces of the released state only.
+// stay where they are; the gathered reactions are still reduced (last_interval_force() reports
+// them) and then dropped, so a release starts from the forces of the released state only.
 //
 // Bitwise rank independence: facet positions are the FE owners' bits; a particle's facet forces
 // are summed in facet-id order (FacetContacts); nodal forces are exact sums. With the FE solver's

@@ -1,4 +1,4 @@
-// Contact laws of model.md section 1 (Eq. 4-10) as pure kernels: inputs in, result out.
+// Contact laws of docs/model.md section 1 (Eq. 4-10) as pure kernels: inputs in, result out.
 //
 // Conventions: body A and body B; n is the unit normal from A to B; the stored history is in the
 // frame of the pair (the tangential force acting on B, the accumulated rolling angle of B
@@ -26,7 +26,7 @@ inline double normal_stiffness(double ea, double ra, double eb, double rb) {
 
 // The kernels below are branch-free (selects instead of ifs, safe denominators), so that a loop
 // over pairs vectorises; with FMA contraction off (CMakeLists) a pair gives the same bits in a
-// vector lane and in a scalar remainder iteration.
+// vector lane of the force loop as in a direct (scalar) call.
 inline double select(bool c, double a, double b) {
   return c ? a : b;
 }

@@ -15,7 +15,7 @@
 // Sources: dem_system.cpp (set-up, state export and restore, rebuild, step, integration),
 // neighbor_list.cpp (cell grid, sort, lists), migration.cpp (packing, migration, load balance,
 // ghosts, domain check), force_loop.cpp (pair, wall and external forces; contact_batch.hpp),
-// dem_measurements.cpp (counts, energies, unbalanced force, wall forces, contacts, memory).
+// dem_measurements.cpp (counts, energy, weight, unbalanced force, wall forces, contacts, memory).
 #pragma once
 #include <mpi.h>
 
@@ -235,6 +235,7 @@ class DemSystem {
   DemCounts counts() const;
   Vec3 total_momentum() const;
   double kinetic_energy() const;  // translational + rotational, J; the same bits at any np
+  double weight() const;          // of all particles along -gravity.z, N; an exact sum (any np)
   // Mean |net force| over particles / mean normal contact force (particle and wall contacts;
   // YADE's unbalanced-force idea). Bitwise the same at any rank count.
   double unbalanced_force_ratio();
@@ -270,14 +271,14 @@ class DemSystem {
     std::vector<WallContactView> out;
     for (std::size_t m = 0; m < wl_i_.size(); ++m) {
       const std::uint32_t i = wl_i_[m], wi = wl_w_[m];
-      const Wall &wall = walls_[wi];
-      const double dn = ps_.r[i] - dot(ps_.x[i] - wall.point, wall.normal);
-      if (dn <= 0) continue;
+      const FaceGap g = face_gap(walls_[wi], ps_.x[i]);
+      const double dn = ps_.r[i] - g.distance;
+      if (!(dn > 0)) continue;
       const PairMaterial &pm = wall_pair_[wi * mats_.count() + ps_.mat[i]];
       const double fn = normal_stiffness(pm.young_a, ps_.r[i], pm.young_b, ps_.r[i]) * dn;
-      // sphere_wall: the force on the particle is -(fn n + ft) with n = -normal, ft on the wall.
-      out.push_back({ps_.gid[i], static_cast<int>(wi), ps_.x[i] - (ps_.r[i] - 0.5 * dn) * wall.normal,
-                     fn * wall.normal - wl_ft_[m]});
+      // sphere_wall: the force on the particle is -(fn n + ft), n from the centre to the face.
+      out.push_back({ps_.gid[i], static_cast<int>(wi), ps_.x[i] + (ps_.r[i] - 0.5 * dn) * g.n,
+                     -(fn * g.n) - wl_ft_[m]});
     }
     return out;
   }
@@ -387,7 +388,7 @@ class DemSystem {
   std::vector<PhaseTimer *> timer_list_{&t_neigh_, &t_force_, &t_integ_, &t_migrate_, &t_ghost_, &t_sync_};
 };
 
-// Mass and moment of inertia of a sphere (0.4 m r^2).
+// Mass of a sphere (its moment of inertia is 0.4 m r^2: DemSystem::set_mass).
 inline double sphere_mass(double r, double density) {
   return density * (4.0 / 3.0) * 3.14159265358979323846 * r * r * r;
 }

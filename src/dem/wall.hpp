@@ -1,4 +1,4 @@
-// The faces particles touch on rigid bodies (model.md section 1, "Walls and rigid bodies"): an
+// The faces particles touch on rigid bodies (docs/model.md section 1.3): an
 // infinite plane (a box wall), a one-sided rectangle (a plate: a shear-box wall, a packing mould
 // wall) or a solid axis-aligned cuboid (the strip footing). Each face belongs to a body (body.hpp)
 // that moves it; the contact uses the body's material as given.
