@@ -165,22 +165,19 @@ fedem_add_cli_test(NAME dem_no_contacts_unbalanced TIMEOUT 30
                         -dem_steps 10 -out_dir ${CMAKE_CURRENT_BINARY_DIR}/no_contacts
                    REGEX "^\\[dem\\] step 10/10 .* unbalanced force = none \\(no contact forces\\)  ")
 
-# Non-finite state and overlaps beyond a radius: written now, DISABLED until the engine checks
-# exist (the lead adds them in the DEM integrator). Each must become a one-line error naming the
-# step, the particle and a hint, on every rank, after a final checkpoint of the last good state:
-#  - FEDEM_TEST_NAN_VELOCITY=<id>:<step> (a test hook to add in the integrator) makes particle
-#    <id>'s velocity NaN at that step;
-#  - -dem_dt 1e-3 is 130 times the bed's P-wave step (7.5e-6 s): two particles overlap by more
-#    than the smaller radius within the first steps (today the run stops later, on "particle 89
-#    moved 0.022882 m ... more than a slab").
+# Non-finite state and overlaps beyond a radius: a one-line error naming the step, the particle and
+# a hint, on every rank:
+#  - FEDEM_TEST_NAN_VELOCITY=<id>:<step> (a test hook in the DEM step) makes particle <id>'s
+#    velocity NaN in that step;
+#  - -dem_dt 1e-4 is 13 times the bed's P-wave step (7.5e-6 s): two particles overlap by more
+#    than the smaller radius within the first steps (at 1e-3 they jump further than a slab in one
+#    step instead, which is its own error).
 foreach(np 1 2)
   fedem_add_error_test(NAME particle_velocity_nan_np${np} NP ${np} ENV FEDEM_TEST_NAN_VELOCITY=17:6
                        REGEX "^fedem: step 6: particle 17 has a velocity that is not finite .*-dem_dt"
                        ARGS ${bed})
   fedem_add_error_test(NAME overlap_beyond_radius_np${np} NP ${np}
-                       REGEX "^fedem: step [0-9]+: particles [0-9]+ and [0-9]+ overlap by .* m, more than the smaller radius .*-dem_dt"
-                       ARGS ${bed} -dem_dt 1e-3 -dem_steps 50)
-  set_tests_properties(bad_input_particle_velocity_nan_np${np} bad_input_overlap_beyond_radius_np${np}
-                       PROPERTIES DISABLED TRUE)
+                       REGEX "^fedem: step [0-9]+: particles [0-9]+ and [0-9]+ overlap by .* m, more than the smaller radius.*-dem_dt"
+                       ARGS ${bed} -dem_dt 1e-4 -dem_steps 50)
 endforeach()
 add_subdirectory(measure)

@@ -189,7 +189,8 @@ DemState read_dem_state(const CheckpointReader &r) {
   r.read("dem/slab_bounds", 0, r.rows("dem/slab_bounds", 1), 1, s.slab_bounds);
   std::vector<double> bodies;
   r.read("dem/bodies", 0, r.rows("dem/bodies", kBodyWidth), kBodyWidth, bodies);
-  for (std::size_t k = 0; k + kBodyWidth <= bodies.size(); k += kBodyWidth) s.bodies.push_back(body_from_row(&bodies[k]));
+  for (std::size_t k = 0; k + kBodyWidth <= bodies.size(); k += kBodyWidth)
+    s.bodies.push_back(body_from_row(&bodies[k]));
   r.check(r.rows("dem/id", 1) != particles || r.rows("dem/record_partner", 1) != records
               ? "is corrupt: its 'dem' datasets disagree with its particle and record counts"
               : "");

@@ -15,7 +15,8 @@ bool EquilibriumWatch::met(StudyRun &run) {
     trend_.emplace_back(static_cast<double>(run.stage_steps()), std::log10(unbalanced_));
     if (trend_.size() > 8) trend_.pop_front();
   }
-  const bool fe_ok = rule_.fe_residual <= 0 || run.relaxation() == nullptr || fe_residual_ < rule_.fe_residual;
+  const bool fe_ok =
+      rule_.fe_residual <= 0 || run.relaxation() == nullptr || fe_residual_ < rule_.fe_residual;
   return run.stage_steps() >= rule_.min_steps && unbalanced_ < rule_.unbalanced && fe_ok;
 }
 

@@ -38,7 +38,9 @@ class EquilibriumWatch {
   // Collective, on a due step: measures both ratios; true if both are within their tolerances
   // and the stage has run min_steps.
   bool met(StudyRun &run);
-  bool capped(std::int64_t stage_steps) const { return rule_.max_steps > 0 && stage_steps >= rule_.max_steps; }
+  bool capped(std::int64_t stage_steps) const {
+    return rule_.max_steps > 0 && stage_steps >= rule_.max_steps;
+  }
 
   double unbalanced() const { return unbalanced_; }
   double fe_residual() const { return fe_residual_; }

@@ -23,7 +23,8 @@ FeBodies::FeBodies(DemSystem &dem, const FeOptions &fe, const CouplingParams &cp
   mesh_ = std::make_unique<FeMesh>(dem.comm(), serial);
   model_ = std::make_unique<FeModel>(*mesh_, group_materials(o, serial), o.kinematics);
   // Sheets are "geogrid<k>" from the top down; sheet_groups_ lists them from the lowest up.
-  for (int k = sheets_ - 1; k >= 0; --k) sheet_groups_.push_back(mesh_->group_index("geogrid" + std::to_string(k)));
+  for (int k = sheets_ - 1; k >= 0; --k)
+    sheet_groups_.push_back(mesh_->group_index("geogrid" + std::to_string(k)));
   for (std::size_t g = 0; g < serial.group_names.size(); ++g)
     if (serial.group_names[g].compare(0, 9, "formation") == 0) make_rigid(*model_, static_cast<int>(g));
   model_->add_body_force({gravity.x, gravity.y, gravity.z});

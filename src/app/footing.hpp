@@ -8,22 +8,22 @@
 namespace fedem {
 
 struct FootingOptions {
-  double width = 0.076;   // B along x (m)
-  double length = 0;      // along y (m); 0: the box's width
-  double height = 0.05;   // thickness of the footing block (m)
-  double center_x = -1;   // m; < 0: the box's centre
-  double friction = 1.0;  // rough footing (experiments.md)
+  double width = 0.076;         // B along x (m)
+  double length = 0;            // along y (m); 0: the box's width
+  double height = 0.05;         // thickness of the footing block (m)
+  double center_x = -1;         // m; < 0: the box's centre
+  double friction = 1.0;        // rough footing (experiments.md)
   double u = 0.025, h = 0.025;  // depth of the top sheet below the base, spacing of the sheets (m)
   double seat_pressure = 1e3;   // Pa
   double increment = 10e3, min_increment = 1.25e3;  // Pa
-  double refine_settlement = 0.01;   // of B, per increment
-  double failure_settlement = 0.05;  // of B, within one increment
-  double max_settlement = 0.25;      // of B
-  double max_pressure = 2e6;         // Pa
-  double gain = 0.5;                 // servo gain (-)
-  double max_speed = 0.01;           // m/s
-  double rest_speed = 1e-4;          // m/s
-  double pressure_tolerance = 0.02;  // -
+  double refine_settlement = 0.01;                  // of B, per increment
+  double failure_settlement = 0.05;                 // of B, within one increment
+  double max_settlement = 0.25;                     // of B
+  double max_pressure = 2e6;                        // Pa
+  double gain = 0.5;                                // servo gain (-)
+  double max_speed = 0.01;                          // m/s
+  double rest_speed = 1e-4;                         // m/s
+  double pressure_tolerance = 0.02;                 // -
   EquilibriumRule rule{1e-2, 1e-3, 500, 0, 200000};
   int keep_snapshots = 3;
   double field_pressure = 125e3;  // Pa

@@ -22,8 +22,8 @@
 // stiffness far above the soil's.
 #include <petscsys.h>
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <limits>
@@ -58,8 +58,8 @@ PetscErrorCode read_all(MPI_Comm comm, FootingOptions &f, long long &check_every
   PetscCall(opt_real(PetscOptionsObject, "-footing_length",
                      "Footing length along y (m); 0: the box's width (plane strain)", &f.length));
   PetscCall(opt_real(PetscOptionsObject, "-footing_height", "Footing thickness (m)", &f.height));
-  PetscCall(opt_real(PetscOptionsObject, "-footing_center_x", "Footing centre along x (m); < 0: the box's centre",
-                     &f.center_x));
+  PetscCall(opt_real(PetscOptionsObject, "-footing_center_x",
+                     "Footing centre along x (m); < 0: the box's centre", &f.center_x));
   PetscCall(opt_real(PetscOptionsObject, "-footing_friction", "Friction of the footing's faces (-): rough",
                      &f.friction));
   PetscCall(opt_real(PetscOptionsObject, "-footing_u", "Depth of the top geogrid below the footing base (m)",
@@ -131,7 +131,8 @@ FootingOptions read_footing_options(MPI_Comm comm) {
   e.require(f.rule.unbalanced > 0, "-footing_tolerance must be > 0");
   e.require(f.rule.fe_residual >= 0, "-footing_fe_tolerance must be >= 0");
   e.require(f.rest_speed > 0, "-footing_rest_speed must be > 0 (m/s)");
-  e.require(f.pressure_tolerance > 0 && f.pressure_tolerance < 1, "-footing_pressure_tolerance must be in (0, 1)");
+  e.require(f.pressure_tolerance > 0 && f.pressure_tolerance < 1,
+            "-footing_pressure_tolerance must be in (0, 1)");
   e.require(check_every >= 1, "-footing_check_every must be >= 1");
   e.require(max_steps >= 1, "-footing_max_steps must be >= 1");
   e.require(keep >= 0, "-footing_keep_snapshots must be >= 0");
@@ -225,9 +226,9 @@ class FootingStudy : public Study {
   std::string pack_path_;
   double width_y_ = 0, center_x_ = 0, center_y_ = 0;
   // State (checkpointed in group "footing"):
-  int footing_ = -1;          // the footing's body index, once placed
-  double base_z_ = 0;         // the footing's base when placed (m)
-  double seated_dz_ = 0;      // its vertical displacement when seated (m)
+  int footing_ = -1;      // the footing's body index, once placed
+  double base_z_ = 0;     // the footing's base when placed (m)
+  double seated_dz_ = 0;  // its vertical displacement when seated (m)
   double q_next_ = 0, dq_ = 0, q_held_ = 0;
   bool released_ = false, finished_ = false, failed_ = false;
   std::vector<double> curve_, profiles_;
@@ -262,18 +263,20 @@ StageStatus FootingStage::after_step(StudyRun &run) {
   if (equilibrium && held && speed_ < f.rest_speed) return StageStatus::done;
   if (!release_ && s - s_start_ > f.failure_settlement * f.width) {
     char b[256];
-    std::snprintf(b, sizeof b,
-                  "%s: the footing settled %.2f mm (%.3f B) without reaching equilibrium: the soil has failed",
-                  label().c_str(), 1e3 * (s - s_start_), (s - s_start_) / f.width);
+    std::snprintf(
+        b, sizeof b,
+        "%s: the footing settled %.2f mm (%.3f B) without reaching equilibrium: the soil has failed",
+        label().c_str(), 1e3 * (s - s_start_), (s - s_start_) / f.width);
     failure_ = b;
     return StageStatus::failed;
   }
   if (watch_.capped(steps)) {
     char b[256];
-    std::snprintf(b, sizeof b,
-                  "%s: no equilibrium within %lld steps (unbalanced %.2e, footing at %.2e m/s, pressure %.4g kPa)%s",
-                  label().c_str(), static_cast<long long>(watch_.rule().max_steps), watch_.unbalanced(), speed_,
-                  1e-3 * sigma_, release_ ? ": raise -footing_max_steps or the tolerances" : "");
+    std::snprintf(
+        b, sizeof b,
+        "%s: no equilibrium within %lld steps (unbalanced %.2e, footing at %.2e m/s, pressure %.4g kPa)%s",
+        label().c_str(), static_cast<long long>(watch_.rule().max_steps), watch_.unbalanced(), speed_,
+        1e-3 * sigma_, release_ ? ": raise -footing_max_steps or the tolerances" : "");
     failure_ = b;
     return StageStatus::failed;
   }
@@ -281,13 +284,14 @@ StageStatus FootingStage::after_step(StudyRun &run) {
 }
 
 void FootingStage::end(StudyRun &run, StageStatus status) {
-  if (release_ && status == StageStatus::failed) throw Error("the footing could not be seated: " + failure_, true);
+  if (release_ && status == StageStatus::failed)
+    throw Error("the footing could not be seated: " + failure_, true);
 }
 
 std::string FootingStage::progress(StudyRun &run) {
   char b[200];
-  std::snprintf(b, sizeof b, "pressure %.4g kPa (target %.4g), s = %.3f mm, footing %.1e m/s, ", 1e-3 * sigma_,
-                1e-3 * target_, 1e3 * study_.settlement(), speed_);
+  std::snprintf(b, sizeof b, "pressure %.4g kPa (target %.4g), s = %.3f mm, footing %.1e m/s, ",
+                1e-3 * sigma_, 1e-3 * target_, 1e3 * study_.settlement(), speed_);
   return b + watch_.progress();
 }
 
@@ -310,8 +314,8 @@ void FootingStage::load(const SavedState &s) {
 namespace {
 
 FootingStudy::FootingStudy(const StudyContext &ctx, const DemOptions &o, const FeOptions &fe,
-                           const CouplingParams &cp, const PackOptions &po, const FootingOptions &f, DemSystem &dem,
-                           Checkpointing &ck, RunSummary &summary)
+                           const CouplingParams &cp, const PackOptions &po, const FootingOptions &f,
+                           DemSystem &dem, Checkpointing &ck, RunSummary &summary)
     : ctx_(ctx), o_(o), fe_(fe), cp_(cp), po_(po), f_(f), dem_(dem), ck_(ck), summary_(summary) {
   const Box &box = dem.params().domain;
   width_y_ = f.length > 0 ? f.length : box.hi.y - box.lo.y;
@@ -324,7 +328,8 @@ FootingStudy::FootingStudy(const StudyContext &ctx, const DemOptions &o, const F
   std::string bad;
   if (center_x_ - 0.5 * f.width < box.lo.x || center_x_ + 0.5 * f.width > box.hi.x ||
       width_y_ > box.hi.y - box.lo.y + 1e-12)
-    bad = "the footing (-footing_width, -footing_length, -footing_center_x) does not fit in the box (-dem_box)";
+    bad =
+        "the footing (-footing_width, -footing_length, -footing_center_x) does not fit in the box (-dem_box)";
   check_collective(dem.comm(), bad);
 }
 
@@ -379,12 +384,14 @@ StudyPosition FootingStudy::start(StudyRun &run) {
       return z;
     }();
     bool same = info.sheet_levels.size() == want.size() && std::fabs(info.top_z - po_.top_z) < 1e-9;
-    for (std::size_t k = 0; same && k < want.size(); ++k) same = std::fabs(info.sheet_levels[k] - want[k]) < 1e-9;
+    for (std::size_t k = 0; same && k < want.size(); ++k)
+      same = std::fabs(info.sheet_levels[k] - want[k]) < 1e-9;
     if (!same)
       throw Error("packing file '" + pack_path_ + "' has " + std::to_string(info.sheet_levels.size()) +
-                      " geogrid sheet(s) and its surface at z = " + std::to_string(info.top_z) + " m; this run asks for " +
-                      std::to_string(want.size()) + " (-fe_grid_layers) at u = " + std::to_string(f_.u) +
-                      " m, h = " + std::to_string(f_.h) + " m below -pack_top_z " + std::to_string(po_.top_z) +
+                      " geogrid sheet(s) and its surface at z = " + std::to_string(info.top_z) +
+                      " m; this run asks for " + std::to_string(want.size()) + " (-fe_grid_layers) at u = " +
+                      std::to_string(f_.u) + " m, h = " + std::to_string(f_.h) + " m below -pack_top_z " +
+                      std::to_string(po_.top_z) +
                       " m: give another -pack_file (a missing one is made by the run)",
                   true);
     if (run.rank() == 0)
@@ -393,10 +400,12 @@ StudyPosition FootingStudy::start(StudyRun &run) {
   } else {
     packing_ = std::make_unique<Packing>(po_, o_, fe_, cp_, dem_);
     pack_stages_ = packing_->stage_count();
-    dem_.start_empty(0.5 * po_.sizes.max_diameter(), 0.5 * po_.sizes.mean_diameter, 0.5 * po_.sizes.min_diameter());
+    dem_.start_empty(0.5 * po_.sizes.max_diameter(), 0.5 * po_.sizes.mean_diameter,
+                     0.5 * po_.sizes.min_diameter());
     packing_->set_packing_materials(true);
     if (run.rank() == 0)
-      std::printf("[footing] no packing at %s: the run makes it (%d stages)\n", pack_path_.c_str(), pack_stages_);
+      std::printf("[footing] no packing at %s: the run makes it (%d stages)\n", pack_path_.c_str(),
+                  pack_stages_);
   }
   return StudyPosition{};
 }
@@ -449,8 +458,8 @@ void FootingStudy::place_footing(StudyRun &run) {
   seated_dz_ = 0;
   dem_.reset_reference_positions();
   if (run.rank() == 0)
-    std::printf("[footing] footing B = %.4g m x %.4g m placed on the surface at z = %.5f m\n", f_.width, width_y_,
-                base_z_);
+    std::printf("[footing] footing B = %.4g m x %.4g m placed on the surface at z = %.5f m\n", f_.width,
+                width_y_, base_z_);
 }
 
 BodyMotion FootingStudy::servo(double target) const {
@@ -504,7 +513,8 @@ bool FootingStudy::stage_finished(StudyRun &run, int index, Stage &stage, StageS
       std::snprintf(name, sizeof name, "geogrid_%09lld.h5", static_cast<long long>(dem_.step_count()));
       field_file_ = name;
     }
-    if (s - fs.start_settlement() > f_.refine_settlement * f_.width) dq_ = std::max(0.5 * dq_, f_.min_increment);
+    if (s - fs.start_settlement() > f_.refine_settlement * f_.width)
+      dq_ = std::max(0.5 * dq_, f_.min_increment);
     q_next_ = q + dq_;
     if (q < f_.field_pressure && q_next_ > f_.field_pressure) q_next_ = f_.field_pressure;
     finished_ = s >= f_.max_settlement * f_.width || q >= f_.max_pressure;
@@ -555,8 +565,8 @@ void FootingStudy::write_curves(StudyRun &run) {
   for (std::size_t k = 0; k + kCurveWidth <= curve_.size(); k += kCurveWidth) {
     const double *r = &curve_[k];
     std::snprintf(b, sizeof b, "%.6g,%.6g,%.6g,%.6g,%d,%lld,%.4e,%.4e,%.2f,%d\n", 1e-3 * r[0], 1e3 * r[2],
-                  r[2] / f_.width, 1e-3 * r[1], static_cast<int>(r[3]), static_cast<long long>(r[4]), r[5], r[6],
-                  r[7], static_cast<int>(r[8]));
+                  r[2] / f_.width, 1e-3 * r[1], static_cast<int>(r[3]), static_cast<long long>(r[4]), r[5],
+                  r[6], r[7], static_cast<int>(r[8]));
     t += b;
   }
   write_file_atomic(run.out_dir() + "/load_settlement.csv", t);

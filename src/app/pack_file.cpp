@@ -28,8 +28,9 @@ PackFileInfo finish_packing(StudyRun &run, Packing &packing, const std::string &
     if (s.kind == PackStep::trim && s.sheet >= 0) info.sheet_levels.push_back(s.top);
   // Porosity of the sample: one box over the cloud region, from the base to the top.
   Box region{{box.lo.x, box.lo.y, info.base_z}, {box.hi.x, box.hi.y, info.top_z}};
-  if (o.region.size() == 4) region.lo.x = o.region[0], region.hi.x = o.region[1], region.lo.y = o.region[2],
-                            region.hi.y = o.region[3];
+  if (o.region.size() == 4)
+    region.lo.x = o.region[0], region.hi.x = o.region[1], region.lo.y = o.region[2],
+    region.hi.y = o.region[3];
   BoxGrid grid;
   const std::string bad = make_box_grid(region, region.hi - region.lo, grid);
   if (!bad.empty()) throw Error("packing: " + bad + " (internal error)", true);
@@ -59,8 +60,8 @@ PackFileInfo finish_packing(StudyRun &run, Packing &packing, const std::string &
     w.attribute("pack", "seed", info.seed);
     const bool root = run.rank() == 0;
     w.write("pack/sheet_levels", root ? info.sheet_levels : std::vector<double>());
-    w.write("pack/fabric", root ? std::vector<double>(info.fabric.begin(), info.fabric.end()) : std::vector<double>(),
-            3);
+    w.write("pack/fabric",
+            root ? std::vector<double>(info.fabric.begin(), info.fabric.end()) : std::vector<double>(), 3);
     w.write("pack/fabric_eigenvalues",
             root ? std::vector<double>(info.fabric_eigenvalues.begin(), info.fabric_eigenvalues.end())
                  : std::vector<double>());
@@ -69,8 +70,9 @@ PackFileInfo finish_packing(StudyRun &run, Packing &packing, const std::string &
   if (run.rank() == 0) {
     std::printf("[pack] %lld particles, porosity %.4f (target %.3f), coordination number %.3f\n",
                 static_cast<long long>(info.particles), info.porosity, o.porosity, info.coordination_number);
-    std::printf("[pack] fabric diagonal %.4f %.4f %.4f, eigenvalues %.4f %.4f %.4f; saved to %s\n", f.phi[0][0],
-                f.phi[1][1], f.phi[2][2], f.eigenvalues[0], f.eigenvalues[1], f.eigenvalues[2], path.c_str());
+    std::printf("[pack] fabric diagonal %.4f %.4f %.4f, eigenvalues %.4f %.4f %.4f; saved to %s\n",
+                f.phi[0][0], f.phi[1][1], f.phi[2][2], f.eigenvalues[0], f.eigenvalues[1], f.eigenvalues[2],
+                path.c_str());
     std::fflush(stdout);
   }
   summary.set("porosity", info.porosity);
@@ -79,7 +81,8 @@ PackFileInfo finish_packing(StudyRun &run, Packing &packing, const std::string &
   summary.set("pack_base_z", info.base_z);
   summary.set("pack_top_z", info.top_z);
   summary.set("fabric", std::vector<double>(info.fabric.begin(), info.fabric.end()));
-  summary.set("fabric_eigenvalues", std::vector<double>(info.fabric_eigenvalues.begin(), info.fabric_eigenvalues.end()));
+  summary.set("fabric_eigenvalues",
+              std::vector<double>(info.fabric_eigenvalues.begin(), info.fabric_eigenvalues.end()));
   summary.set("pack_sheet_levels", info.sheet_levels);
   return info;
 }

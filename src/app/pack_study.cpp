@@ -86,13 +86,15 @@ void run_pack_study(const StudyContext &ctx) {
     from = read_study_position(r);
     checkpoints.close_restart_file();
   } else {
-    dem.start_empty(0.5 * po.sizes.max_diameter(), 0.5 * po.sizes.mean_diameter, 0.5 * po.sizes.min_diameter());
+    dem.start_empty(0.5 * po.sizes.max_diameter(), 0.5 * po.sizes.mean_diameter,
+                    0.5 * po.sizes.min_diameter());
   }
   packing.set_packing_materials(true);
   summary.phase("setup", MPI_Wtime() - t0);
   if (summary.rank() == 0) {
-    std::printf("[pack] %d stages: sample from z = %.4g to %.4g m, %d geogrid sheet(s); dt = %.4e s, %d rank(s)\n",
-                packing.stage_count(), packing.base(), po.top_z, fe.grid_layers, dem.dt(), dem.slabs().size());
+    std::printf(
+        "[pack] %d stages: sample from z = %.4g to %.4g m, %d geogrid sheet(s); dt = %.4e s, %d rank(s)\n",
+        packing.stage_count(), packing.base(), po.top_z, fe.grid_layers, dem.dt(), dem.slabs().size());
     std::fflush(stdout);
   }
   PackStudy study(packing, dem);
@@ -110,7 +112,8 @@ void run_pack_study(const StudyContext &ctx) {
   summary.phase("output", run.output_seconds() + MPI_Wtime() - t2);
   for (const PhaseTimer *t : dem.timers()) summary.phase(t->name(), t->seconds(), true);
   if (packing.fe() != nullptr)
-    for (const PhaseTimer *t : packing.fe()->coupling().timers()) summary.phase(t->name(), t->seconds(), true);
+    for (const PhaseTimer *t : packing.fe()->coupling().timers())
+      summary.phase(t->name(), t->seconds(), true);
   checkpoints.summarize(summary);
   measurements.summarize(summary);
   summary.set("study", "pack");

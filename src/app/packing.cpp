@@ -26,14 +26,16 @@ PetscErrorCode read_all(MPI_Comm comm, PackOptions &o, long long &seed, long lon
   PetscCall(opt_real(PetscOptionsObject, "-pack_sd_diameter", "Standard deviation of the diameters (m)",
                      &o.sizes.sd_diameter));
   PetscCall(opt_real(PetscOptionsObject, "-pack_truncate_sd",
-                     "Diameters are kept within mean +- this many standard deviations (-)", &o.sizes.truncate_sd));
+                     "Diameters are kept within mean +- this many standard deviations (-)",
+                     &o.sizes.truncate_sd));
   PetscCall(opt_real(PetscOptionsObject, "-pack_base_z",
                      "Bottom of the sample (m); < 0: the box floor, or the top of the formation", &o.base_z));
   PetscCall(opt_real(PetscOptionsObject, "-pack_top_z", "Final surface of the sample (m)", &o.top_z));
   PetscCall(opt_real(PetscOptionsObject, "-pack_layer_thickness", "Largest layer thickness (m)",
                      &o.layer_thickness));
   PetscCall(opt_real(PetscOptionsObject, "-pack_porosity",
-                     "Target porosity: each cloud holds the solid volume its layer needs at it (-)", &o.porosity));
+                     "Target porosity: each cloud holds the solid volume its layer needs at it (-)",
+                     &o.porosity));
   PetscCall(opt_real(PetscOptionsObject, "-pack_cloud_fraction",
                      "Solid fraction of a cloud's box before it falls (-): lower makes the box taller",
                      &o.cloud_fraction));
@@ -52,15 +54,16 @@ PetscErrorCode read_all(MPI_Comm comm, PackOptions &o, long long &seed, long lon
   PetscCall(opt_real(PetscOptionsObject, "-pack_tolerance",
                      "A layer has settled when the unbalanced-force ratio is below this (-)",
                      &o.settle.unbalanced));
-  PetscCall(opt_int(PetscOptionsObject, "-pack_check_every", "DE steps between equilibrium checks",
-                    &check_every));
+  PetscCall(
+      opt_int(PetscOptionsObject, "-pack_check_every", "DE steps between equilibrium checks", &check_every));
   PetscCall(opt_int(PetscOptionsObject, "-pack_max_steps",
                     "DE steps a layer may take to settle; more is an error (-)", &max_steps));
-  PetscCall(opt_reals(PetscOptionsObject, "-pack_region", "Clouds' region xlo,xhi,ylo,yhi (m); default: the box",
-                      &o.region));
-  PetscCall(opt_reals(PetscOptionsObject, "-pack_shear_box",
-                      "Pack into a two-part shear box lx,ly,lower height,upper height (m), centred on the floor",
-                      &o.shear_box));
+  PetscCall(opt_reals(PetscOptionsObject, "-pack_region",
+                      "Clouds' region xlo,xhi,ylo,yhi (m); default: the box", &o.region));
+  PetscCall(
+      opt_reals(PetscOptionsObject, "-pack_shear_box",
+                "Pack into a two-part shear box lx,ly,lower height,upper height (m), centred on the floor",
+                &o.shear_box));
   PetscCall(opt_string(PetscOptionsObject, "-pack_file",
                        "Packing file (HDF5) a study starts from; the pack study writes it", &o.file));
   PetscOptionsEnd();
@@ -115,8 +118,9 @@ PackOptions read_pack_options(MPI_Comm comm) {
   e.require(o.settle.unbalanced > 0, "-pack_tolerance must be > 0");
   e.require(check_every >= 1, "-pack_check_every must be >= 1");
   e.require(max_steps >= 1, "-pack_max_steps must be >= 1");
-  e.require(o.region.empty() || (o.region.size() == 4 && o.region[1] > o.region[0] && o.region[3] > o.region[2]),
-            "-pack_region needs xlo,xhi,ylo,yhi with xhi > xlo and yhi > ylo");
+  e.require(
+      o.region.empty() || (o.region.size() == 4 && o.region[1] > o.region[0] && o.region[3] > o.region[2]),
+      "-pack_region needs xlo,xhi,ylo,yhi with xhi > xlo and yhi > ylo");
   e.require(o.shear_box.empty() || (o.shear_box.size() == 4 && o.shear_box[0] > 0 && o.shear_box[1] > 0 &&
                                     o.shear_box[2] > 0 && o.shear_box[3] > 0),
             "-pack_shear_box needs lx,ly,lower height,upper height, all > 0 (m)");
@@ -268,9 +272,10 @@ class PackLayerStage : public Stage {
 class PackTrimStage : public Stage {
  public:
   PackTrimStage(Packing &p, const PackStep &s, bool final_settle)
-      : Stage(final_settle  ? "final settling"
-              : s.sheet >= 0 ? "geogrid " + std::to_string(s.sheet + 1) + " at z = " + std::to_string(s.top) + " m"
-                             : "trim at z = " + std::to_string(s.top) + " m"),
+      : Stage(final_settle ? "final settling"
+              : s.sheet >= 0
+                  ? "geogrid " + std::to_string(s.sheet + 1) + " at z = " + std::to_string(s.top) + " m"
+                  : "trim at z = " + std::to_string(s.top) + " m"),
         p_(p),
         step_(s),
         final_(final_settle),
@@ -299,7 +304,8 @@ class PackTrimStage : public Stage {
            " steps: raise -pack_max_steps or -pack_tolerance";
   }
   std::string progress(StudyRun &run) override {
-    return (removed_ > 0 ? std::to_string(removed_) + " particles removed, " : std::string()) + watch_.progress();
+    return (removed_ > 0 ? std::to_string(removed_) + " particles removed, " : std::string()) +
+           watch_.progress();
   }
   double eta_seconds(double rate) const override { return watch_.eta_seconds(rate); }
   void save(SavedState &s) const override { s.scalars["removed"] = static_cast<double>(removed_); }
@@ -323,12 +329,12 @@ Packing::Packing(const PackOptions &o, const DemOptions &dem_options, const FeOp
   if (fe.formation) base_ = std::max(base_, fe.formation_params.box[5]);
   std::string bad;
   if (!(o.top_z > base_ + o.sizes.max_diameter()))
-    bad = "-pack_top_z " + std::to_string(o.top_z) + " m is not above the sample's base " + std::to_string(base_) +
-          " m by a particle diameter";
+    bad = "-pack_top_z " + std::to_string(o.top_z) + " m is not above the sample's base " +
+          std::to_string(base_) + " m by a particle diameter";
   for (double z : levels_)
     if (bad.empty() && !(z > base_ + o.sizes.max_diameter() && z < o.top_z - o.sizes.max_diameter()))
-      bad = "geogrid level " + std::to_string(z) + " m is not inside the sample (" + std::to_string(base_) + " - " +
-            std::to_string(o.top_z) + " m) by a particle diameter (-fe_grid_top_z, -fe_grid_spacing)";
+      bad = "geogrid level " + std::to_string(z) + " m is not inside the sample (" + std::to_string(base_) +
+            " - " + std::to_string(o.top_z) + " m) by a particle diameter (-fe_grid_top_z, -fe_grid_spacing)";
   if (bad.empty() && o.top_z + o.sizes.max_diameter() > dem.params().domain.hi.z)
     bad = "-pack_top_z " + std::to_string(o.top_z) + " m leaves no room under the box top (-dem_box)";
   if (!bad.empty()) throw Error(bad, true);
@@ -338,7 +344,8 @@ Packing::Packing(const PackOptions &o, const DemOptions &dem_options, const FeOp
     const Box &box = dem.params().domain;
     if (x0 < box.lo.x || x1 > box.hi.x || y0 < box.lo.y || y1 > box.hi.y ||
         o.top_z > box.lo.z + o.shear_box[2] + o.shear_box[3])
-      throw Error("-pack_shear_box does not fit in the box (-dem_box), or -pack_top_z is above its top", true);
+      throw Error("-pack_shear_box does not fit in the box (-dem_box), or -pack_top_z is above its top",
+                  true);
     add_shear_box();
   }
   plan_ = make_plan(base_, o_, levels_);
@@ -393,7 +400,8 @@ void Packing::add_shear_box() {
         plate("x1", {x1, 0.5 * (y0 + y1), zc}, {-1, 0, 0}, {0, 1, 0}, 0.5 * (y1 - y0), 0.5 * h[half]),
         plate("y0", {0.5 * (x0 + x1), y0, zc}, {0, 1, 0}, {1, 0, 0}, 0.5 * (x1 - x0), 0.5 * h[half]),
         plate("y1", {0.5 * (x0 + x1), y1, zc}, {0, -1, 0}, {1, 0, 0}, 0.5 * (x1 - x0), 0.5 * h[half])};
-    dem_.add_body(half ? "shear box upper" : "shear box lower", faces, wall, {0.5 * (x0 + x1), 0.5 * (y0 + y1), za});
+    dem_.add_body(half ? "shear box upper" : "shear box lower", faces, wall,
+                  {0.5 * (x0 + x1), 0.5 * (y0 + y1), za});
   }
 }
 

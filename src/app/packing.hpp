@@ -28,24 +28,24 @@ struct DemOptions;
 
 struct PackOptions {
   SizeDistribution sizes;
-  double base_z = -1;            // bottom of the sample (m); < 0: the box floor, or the formation's top
-  double top_z = 0.70;           // the sample's final surface (m)
+  double base_z = -1;             // bottom of the sample (m); < 0: the box floor, or the formation's top
+  double top_z = 0.70;            // the sample's final surface (m)
   double layer_thickness = 0.05;  // m
-  double porosity = 0.36;        // target porosity: each cloud's solid volume (-)
-  double cloud_fraction = 0.25;  // solid fraction of a cloud's box (-): sets its height
+  double porosity = 0.36;         // target porosity: each cloud's solid volume (-)
+  double cloud_fraction = 0.25;   // solid fraction of a cloud's box (-): sets its height
   std::int64_t seed = 1;
-  double friction = 0;           // friction of particles, walls and facets while packing (-)
-  bool rolling = false;          // rolling resistance while packing
+  double friction = 0;              // friction of particles, walls and facets while packing (-)
+  bool rolling = false;             // rolling resistance while packing
   double shake_amplitude = 0.5e-3;  // m
   double shake_frequency = 20;      // Hz
   std::string shake_axis = "x";     // x, y or xy
   EquilibriumRule settle{1e-2, 0, 500, 0, 400000};  // per layer; the cap is an error
-  std::vector<double> region;    // xlo,xhi,ylo,yhi of the clouds (m); empty: the box inside
+  std::vector<double> region;  // xlo,xhi,ylo,yhi of the clouds (m); empty: the box inside
   // A two-part shear box (experiments.md C) to pack into: lx,ly,lower height,upper height (m),
   // centred on the box's floor; empty: none. Its halves are bodies 1 and 2.
   std::vector<double> shear_box;
-  std::string file;              // -pack_file: the packing to write (pack study) or read
-  std::string out_file;          // where the pack study writes it (default <out_dir>/packing.h5)
+  std::string file;      // -pack_file: the packing to write (pack study) or read
+  std::string out_file;  // where the pack study writes it (default <out_dir>/packing.h5)
 };
 
 // Reads the -pack_* options (printing help under -help). Range errors are collective.

@@ -80,7 +80,8 @@ namespace {
 PetscErrorCode read_progress(MPI_Comm comm, double &seconds) {
   PetscFunctionBeginUser;
   PetscOptionsBegin(comm, "", "Run loop of the staged studies", "");
-  PetscCall(opt_real(PetscOptionsObject, "-progress_seconds", "Wall seconds between progress lines", &seconds));
+  PetscCall(
+      opt_real(PetscOptionsObject, "-progress_seconds", "Wall seconds between progress lines", &seconds));
   PetscOptionsEnd();
   PetscFunctionReturn(0);
 }
@@ -221,9 +222,9 @@ void StudyRun::progress_line(Stage &stage, const std::string &tag) {
   if (rank_ != 0) return;
   char eta_text[64] = "";
   if (eta >= 0) std::snprintf(eta_text, sizeof eta_text, "  stage ETA %.0f s", eta);
-  std::printf("[%s] %s  step %lld (+%lld)  t = %.5f s  %s  %.0f steps/s%s\n", tag.c_str(), stage.label().c_str(),
-              static_cast<long long>(dem_.step_count()), static_cast<long long>(stage_steps()), dem_.time(),
-              note.c_str(), rate, eta_text);
+  std::printf("[%s] %s  step %lld (+%lld)  t = %.5f s  %s  %.0f steps/s%s\n", tag.c_str(),
+              stage.label().c_str(), static_cast<long long>(dem_.step_count()),
+              static_cast<long long>(stage_steps()), dem_.time(), note.c_str(), rate, eta_text);
   std::fflush(stdout);
 }
 

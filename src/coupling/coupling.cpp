@@ -15,8 +15,7 @@ namespace {
 
 FacetContactParams contact_params(const DemSystem &dem, const CouplingParams &p) {
   FacetContactParams c;
-  for (int m = 0; m < dem.materials().count(); ++m)
-    c.material.push_back(as_given(p.interface));
+  for (int m = 0; m < dem.materials().count(); ++m) c.material.push_back(as_given(p.interface));
   c.smoothing_angle = p.smoothing_angle;
   return c;
 }

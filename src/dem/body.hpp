@@ -29,8 +29,8 @@ enum class MotionKind : int { fixed = 0, prescribed = 1, servo = 2 };
 struct BodyMotion {
   MotionKind kind = MotionKind::fixed;
   // prescribed
-  Vec3 velocity;        // m/s
-  Vec3 amplitude;       // m
+  Vec3 velocity;         // m/s
+  Vec3 amplitude;        // m
   double frequency = 0;  // Hz
   // servo
   Vec3 axis{0, 0, -1};
@@ -42,9 +42,9 @@ struct BodyMotion {
 
 // What the particles did to a body in the last step (sums over all ranks).
 struct BodyLoad {
-  Vec3 force;             // on the body, N
-  Vec3 moment;            // about the body's reference point, N m
-  double stiffness = 0;   // sum of the normal stiffnesses of its contacts, N/m
+  Vec3 force;            // on the body, N
+  Vec3 moment;           // about the body's reference point, N m
+  double stiffness = 0;  // sum of the normal stiffnesses of its contacts, N/m
   std::int64_t contacts = 0;
 };
 
@@ -55,8 +55,8 @@ struct Body {
   Vec3 displacement;       // of the body since it was defined (m)
   Vec3 velocity;           // m/s, the faces' contact velocity
   BodyMotion motion;
-  double motion_t0 = 0;  // s: when the motion law was set
-  Vec3 motion_x0;        // displacement then (m)
+  double motion_t0 = 0;        // s: when the motion law was set
+  Vec3 motion_x0;              // displacement then (m)
   Vec3 displacement_at_build;  // at the last neighbour rebuild (the rebuild trigger)
   bool active = true;
   // The pressure the servo sees (Pa), from the last step's load (0 for other laws).

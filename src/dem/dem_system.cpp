@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <limits>
 
 #include "dem/contact_batch.hpp"
@@ -66,6 +68,10 @@ DemSystem::DemSystem(MPI_Comm comm, const DemParams &p, MaterialTable particle_m
   }
   bodies_.push_back(box);
   set_wall_pairs();
+  if (const char *hook = std::getenv("FEDEM_TEST_NAN_VELOCITY"))
+    if (std::sscanf(hook, "%lld:%lld", reinterpret_cast<long long *>(&nan_hook_id_),
+                    reinterpret_cast<long long *>(&nan_hook_step_)) != 2)
+      nan_hook_id_ = nan_hook_step_ = -1;
 }
 
 void DemSystem::set_wall_pairs() {
@@ -351,8 +357,18 @@ void DemSystem::add_particles(const std::vector<ParticleInit> &mine) {
   std::vector<double> send(mine.size() * per);
   for (std::size_t k = 0; k < mine.size(); ++k) {
     const ParticleInit &q = mine[k];
-    const double row[per] = {bits_as_double(q.gid), static_cast<double>(q.mat), q.r, q.x.x, q.x.y, q.x.z,
-                             q.v.x, q.v.y, q.v.z, q.w.x, q.w.y, q.w.z};
+    const double row[per] = {bits_as_double(q.gid),
+                             static_cast<double>(q.mat),
+                             q.r,
+                             q.x.x,
+                             q.x.y,
+                             q.x.z,
+                             q.v.x,
+                             q.v.y,
+                             q.v.z,
+                             q.w.x,
+                             q.w.y,
+                             q.w.z};
     std::copy(row, row + per, &send[at[dest[k]]]);
     at[dest[k]] += per;
   }
@@ -516,9 +532,11 @@ void DemSystem::restore_state(const DemState &mine) {
   {
     PhaseScope s(t_neigh_);
     // The candidates of the interrupted run: its bodies where they were at the last rebuild.
-    for (std::size_t k = 0; k < bodies_.size(); ++k) place_faces(static_cast<int>(k), bodies_[k].displacement_at_build);
+    for (std::size_t k = 0; k < bodies_.size(); ++k)
+      place_faces(static_cast<int>(k), bodies_[k].displacement_at_build);
     sort_and_build_lists(true);
-    for (std::size_t k = 0; k < bodies_.size(); ++k) place_faces(static_cast<int>(k), bodies_[k].displacement);
+    for (std::size_t k = 0; k < bodies_.size(); ++k)
+      place_faces(static_cast<int>(k), bodies_[k].displacement);
   }
   need_rebuild_ = mine.need_rebuild;
   ghosts_current_ = true;  // the ghosts were sent with their current positions and velocities
@@ -529,6 +547,7 @@ void DemSystem::restore_state(const DemState &mine) {
 
 void DemSystem::rebuild() {
   PhaseScope s(t_migrate_);
+  check_collective(comm_, deep_overlap_);
   build_records();
   check_domain();  // before the balance, which bins the positions
   if (p_.balance_every > 0 && nranks_ > 1 && rebuilds_ > 0 && rebuilds_ % p_.balance_every == 0) balance();
@@ -621,6 +640,9 @@ void DemSystem::hand_histories_to_external() {
 }
 
 void DemSystem::step() {
+  if (step_ + 1 == nan_hook_step_)
+    for (std::size_t i = 0; i < ps_.n_owned; ++i)
+      if (ps_.gid[i] == nan_hook_id_) ps_.v[i].x = std::numeric_limits<double>::quiet_NaN();
   move_prescribed_bodies();
   if (need_rebuild_)
     rebuild();
@@ -673,6 +695,7 @@ void DemSystem::integrate() {
       // reports the particle (check_domain).
       max_d2 = d2 <= max_d2 ? max_d2 : (d2 == d2 ? d2 : std::numeric_limits<double>::infinity());
     }
+    if (!deep_overlap_.empty()) max_d2 = std::numeric_limits<double>::infinity();  // rebuild: report it
   }
   ghosts_current_ = false;
   PhaseScope s(t_sync_);

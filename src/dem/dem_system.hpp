@@ -325,6 +325,7 @@ class DemSystem {
   void refresh_ghosts();
   // force_loop.cpp
   void compute_forces();
+  void note_deep_overlap(const ContactBatch &c, int m);
 
   MPI_Comm comm_;
   int rank_ = 0, nranks_ = 1;
@@ -333,7 +334,7 @@ class DemSystem {
   std::vector<Material> wall_mats_;
   std::vector<Wall> walls_;
   std::vector<PairMaterial> wall_pair_;  // [wall * nmat + particle material]
-  std::vector<Vec3> wall_origin_;         // each wall's point where its body had zero displacement
+  std::vector<Vec3> wall_origin_;        // each wall's point where its body had zero displacement
   std::vector<Body> bodies_;
   ParticleStore ps_;
   std::vector<char> permute_buffer_;
@@ -382,6 +383,12 @@ class DemSystem {
   ExternalInteraction *external_ = nullptr;
   std::vector<ExternalHistory> ext_hist_;  // scratch of a rebuild
   std::vector<double> acc2_;               // |net acceleration|^2 of the owned particles in the last step
+
+  // Test hook FEDEM_TEST_NAN_VELOCITY=<id>:<step>: particle <id>'s velocity becomes NaN in step
+  // <step> (counted from 1), so that a test sees the run stop on it.
+  std::int64_t nan_hook_id_ = -1, nan_hook_step_ = -1;
+  // The first overlap beyond a radius this rank saw (a message; the next rebuild reports it).
+  std::string deep_overlap_;
 
   PhaseTimer t_neigh_{"DEM neighbour"}, t_force_{"DEM forces"}, t_integ_{"DEM integrate"},
       t_migrate_{"DEM migrate"}, t_ghost_{"DEM ghosts"}, t_sync_{"DEM sync"};

@@ -40,6 +40,20 @@ void contact_batch(ContactBatch &__restrict c, int m, double dt, const PairMater
 
 }  // namespace
 
+void DemSystem::note_deep_overlap(const ContactBatch &c, int m) {
+  for (int j = 0; j < m; ++j) {
+    const double d = std::sqrt(c.d[0][j] * c.d[0][j] + c.d[1][j] * c.d[1][j] + c.d[2][j] * c.d[2][j]);
+    if (d >= std::max(c.ra[j], c.rb[j])) continue;
+    const std::size_t q = c.pair[j];
+    deep_overlap_ = "step " + std::to_string(step_ + 1) + ": particles " +
+                    std::to_string(ps_.gid[pairs_.a[q]]) + " and " + std::to_string(ps_.gid[pairs_.b[q]]) +
+                    " overlap by " + std::to_string(c.ra[j] + c.rb[j] - d) +
+                    " m, more than the smaller radius: the time step " + std::to_string(dt_) +
+                    " s is far above the stable one for this stiffness (-dem_dt, -dem_dt_safety)";
+    return;
+  }
+}
+
 void DemSystem::compute_forces() {
   PhaseScope s(t_force_);
   const std::size_t n_owned = ps_.n_owned;
@@ -124,6 +138,15 @@ void DemSystem::compute_forces() {
       }
       contact_batch<false>(c, m_lanes, dt, pmat[0]);
     }
+    // An overlap beyond the smaller radius (a centre inside the other sphere) means a time step far
+    // above the stable one: counted branch-free over the batch, reported at the next rebuild.
+    int deep = 0;
+    for (int j = 0; j < m; ++j) {
+      const double dd = c.d[0][j] * c.d[0][j] + c.d[1][j] * c.d[1][j] + c.d[2][j] * c.d[2][j];
+      const double rbig = c.ra[j] > c.rb[j] ? c.ra[j] : c.rb[j];
+      deep += dd < rbig * rbig;
+    }
+    if (deep > 0 && deep_overlap_.empty()) note_deep_overlap(c, m);
     for (int j = 0; j < m; ++j) {
       const std::size_t q = c.pair[j];
       hist[q] = ContactHistory{{c.h[0][j], c.h[1][j], c.h[2][j]}, {c.h[3][j], c.h[4][j], c.h[5][j]}};

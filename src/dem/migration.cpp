@@ -4,6 +4,7 @@
 // exchange at a rebuild, their refresh every step).
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "dem/dem_internal.hpp"
 #include "dem/dem_system.hpp"
@@ -142,20 +143,31 @@ void DemSystem::check_domain() const {
   const Box &d = p_.domain;
   const double m = p_.domain_margin;
   std::string bad;
+  auto finite = [](Vec3 a) { return std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z); };
+  // The hint of a state that blew up: the step against the P-wave estimate of model.md.
+  auto hint = [&] {
+    double pwave = std::numeric_limits<double>::infinity();  // this rank's share of pwave_dt()
+    for (std::size_t k = 0; k < ps_.n_owned; ++k) {
+      const Material &mat = mats_[ps_.mat[k]];
+      pwave = std::min(pwave, p_.dt_safety * ps_.r[k] * std::sqrt(mat.density / mat.young));
+    }
+    return " (dt = " + std::to_string(dt_) + " s, the P-wave estimate " + std::to_string(pwave) +
+           " s): the time step is too large for the contact stiffness, or a force was not finite "
+           "(-dem_dt, -dem_dt_safety, -dem_young)";
+  };
   for (std::size_t i = 0; i < ps_.n_owned && bad.empty(); ++i) {
     const Vec3 x = ps_.x[i];
-    if (!std::isfinite(x.x) || !std::isfinite(x.y) || !std::isfinite(x.z))
-      bad = "particle " + std::to_string(ps_.gid[i]) + " has a non-finite position at step " +
-            std::to_string(step_) + " (dt = " + std::to_string(dt_) +
-            " s): the time step is too large for the contact stiffness, or a force was not finite "
-            "(-dem_dt, -dem_dt_safety, -dem_young)";
+    const std::string who = "step " + std::to_string(step_) + ": particle " + std::to_string(ps_.gid[i]);
+    if (!finite(ps_.v[i]) || !finite(ps_.w[i]))
+      bad = who + " has a velocity that is not finite" + hint();
+    else if (!finite(x))
+      bad = who + " has a position that is not finite" + hint();
     else if (x.x < d.lo.x - m || x.x > d.hi.x + m || x.y < d.lo.y - m || x.y > d.hi.y + m ||
              x.z < d.lo.z - m || x.z > d.hi.z + m)
-      bad = "particle " + std::to_string(ps_.gid[i]) + " left the domain at step " + std::to_string(step_) +
-            ": it is at " + vec_str(x) + ", the box is " + vec_str(d.lo) + " - " + vec_str(d.hi) +
-            " (add walls, enlarge -dem_box or -dem_box_margin, or reduce -dem_dt)";
+      bad = who + " left the domain: it is at " + vec_str(x) + ", the box is " + vec_str(d.lo) + " - " +
+            vec_str(d.hi) + " (add walls, enlarge -dem_box or -dem_box_margin, or reduce -dem_dt)";
     else if (norm(x - ps_.x_build[i]) > slabs_->min_width())
-      bad = "particle " + std::to_string(ps_.gid[i]) + " moved " + std::to_string(norm(x - ps_.x_build[i])) +
+      bad = who + " moved " + std::to_string(norm(x - ps_.x_build[i])) +
             " m since the last neighbour rebuild, more than a slab (" + std::to_string(slabs_->min_width()) +
             " m): the time step is too large (-dem_dt)";
   }
@@ -178,7 +190,8 @@ std::size_t DemSystem::compact_owned(Keep keep, Drop drop) {
     }
     if (k != i) ps_.copy(i, k);
     const std::size_t row = record_row_[i];
-    if (i > 0 && row <= record_row_[i - 1]) throw Error("migration: record rows out of order (internal error)");
+    if (i > 0 && row <= record_row_[i - 1])
+      throw Error("migration: record rows out of order (internal error)");
     const std::size_t begin = records_.offset[row], end = records_.offset[row + 1];
     for (std::size_t q = begin; q < end; ++q, ++kept_records) {
       records_.partner[kept_records] = records_.partner[q];

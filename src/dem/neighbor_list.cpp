@@ -93,9 +93,9 @@ void DemSystem::sort_and_build_lists(bool at_build) {
   const int nyz = ny_ * nz_, nm = mats_.count();
   std::string deep;
   auto deep_pair = [&](std::uint32_t i, std::uint32_t j, double d) {
-    deep = "particles " + std::to_string(ps_.gid[i]) + " and " + std::to_string(ps_.gid[j]) + " overlap by " +
-           std::to_string(ps_.r[i] + ps_.r[j] - d) + " m at step " + std::to_string(step_) +
-           ", more than a radius: the time step " + std::to_string(dt_) +
+    deep = "step " + std::to_string(step_) + ": particles " + std::to_string(ps_.gid[i]) + " and " +
+           std::to_string(ps_.gid[j]) + " overlap by " + std::to_string(ps_.r[i] + ps_.r[j] - d) +
+           " m, more than the smaller radius: the time step " + std::to_string(dt_) +
            " s is far above the stable one for this stiffness (-dem_dt, -dem_dt_safety)";
   };
   for (std::size_t p = 0; p < n; ++p) {

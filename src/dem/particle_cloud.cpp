@@ -88,7 +88,8 @@ std::vector<CloudSphere> make_cloud(const CloudParams &p, std::string &error) {
   std::iota(order.begin(), order.end(), std::size_t{0});
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return d[a] > d[b]; });
   const double cell = d.empty() ? 1.0 : d[order[0]];
-  const int nx = std::max(1, static_cast<int>(ext.x / cell)), ny = std::max(1, static_cast<int>(ext.y / cell)),
+  const int nx = std::max(1, static_cast<int>(ext.x / cell)),
+            ny = std::max(1, static_cast<int>(ext.y / cell)),
             nz = std::max(1, static_cast<int>(ext.z / cell));
   const double cx = ext.x / nx, cy = ext.y / ny, cz = ext.z / nz;  // >= cell: 27 cells suffice
   std::vector<std::vector<std::uint32_t>> grid(static_cast<std::size_t>(nx) * ny * nz);
@@ -101,7 +102,8 @@ std::vector<CloudSphere> make_cloud(const CloudParams &p, std::string &error) {
     const double r = 0.5 * d[order[k]];
     bool placed = false;
     for (int attempt = 0; attempt < p.attempts_per_sphere && !placed; ++attempt) {
-      const Vec3 x{p.lo.x + r + draws.uniform() * (ext.x - 2 * r), p.lo.y + r + draws.uniform() * (ext.y - 2 * r),
+      const Vec3 x{p.lo.x + r + draws.uniform() * (ext.x - 2 * r),
+                   p.lo.y + r + draws.uniform() * (ext.y - 2 * r),
                    p.lo.z + r + draws.uniform() * (ext.z - 2 * r)};
       const int ix = cell_of(x.x, p.lo.x, cx, nx), iy = cell_of(x.y, p.lo.y, cy, ny),
                 iz = cell_of(x.z, p.lo.z, cz, nz);
@@ -117,7 +119,8 @@ std::vector<CloudSphere> make_cloud(const CloudParams &p, std::string &error) {
               }
             }
       if (overlaps) continue;
-      grid[(static_cast<std::size_t>(ix) * ny + iy) * nz + iz].push_back(static_cast<std::uint32_t>(out.size()));
+      grid[(static_cast<std::size_t>(ix) * ny + iy) * nz + iz].push_back(
+          static_cast<std::uint32_t>(out.size()));
       out.push_back({p.first_id + static_cast<std::int64_t>(out.size()), x, r});
       placed = true;
     }

@@ -82,8 +82,8 @@ struct WallForce {
   Vec3 force;   // on the particle, N (the wall gets the opposite)
   Vec3 torque;  // on the particle, N m
   double fn;
-  double kn;      // normal stiffness of the contact, N/m
-  Vec3 contact;   // contact point (the middle of the overlap), m
+  double kn;     // normal stiffness of the contact, N/m
+  Vec3 contact;  // contact point (the middle of the overlap), m
 };
 
 // A sphere against a rigid surface (a wall, an interface facet): n is the unit normal from the
