@@ -81,6 +81,7 @@ std::string write_dem_checkpoint(CheckpointWriter &w, const DemSystem &dem) {
   w.attribute("dem", "last_rebuild_step", s.last_rebuild_step);
   w.attribute("dem", "need_rebuild", static_cast<std::int64_t>(s.need_rebuild));
   w.attribute("dem", "max_imbalance", s.max_imbalance);
+  w.attribute("dem", "freeze_level", s.freeze_level);
   w.attribute("dem", "ranks", static_cast<std::int64_t>(size));
   w.attribute("dem", "particles", total[0]);
   w.attribute("dem", "records", total[1]);
@@ -184,6 +185,7 @@ DemState read_dem_state(const CheckpointReader &r) {
   s.last_rebuild_step = r.int_attribute("dem", "last_rebuild_step");
   s.need_rebuild = r.int_attribute("dem", "need_rebuild") != 0;
   s.max_imbalance = r.real_attribute("dem", "max_imbalance");
+  s.freeze_level = r.real_attribute("dem", "freeze_level");
   const std::int64_t particles = r.int_attribute("dem", "particles");
   const std::int64_t records = r.int_attribute("dem", "records");
   r.read("dem/slab_bounds", 0, r.rows("dem/slab_bounds", 1), 1, s.slab_bounds);

@@ -1,6 +1,7 @@
 #include "app/pack_file.hpp"
 
 #include <cstdio>
+#include <filesystem>
 
 #include "app/checkpoint_options.hpp"
 #include "app/dem_checkpoint.hpp"
@@ -26,26 +27,42 @@ PackFileInfo finish_packing(StudyRun &run, Packing &packing, const std::string &
   info.seed = o.seed;
   for (const PackStep &s : packing.plan())
     if (s.kind == PackStep::trim && s.sheet >= 0) info.sheet_levels.push_back(s.top);
-  // Porosity of the sample: one box over the cloud region, from the base to the top.
-  Box region{{box.lo.x, box.lo.y, info.base_z}, {box.hi.x, box.hi.y, info.top_z}};
-  if (o.region.size() == 4)
-    region.lo.x = o.region[0], region.hi.x = o.region[1], region.lo.y = o.region[2],
-    region.hi.y = o.region[3];
-  BoxGrid grid;
-  const std::string bad = make_box_grid(region, region.hi - region.lo, grid);
-  if (!bad.empty()) throw Error("packing: " + bad + " (internal error)", true);
+  // Porosity of the sample: one box over the cloud region, from the base to the top; and of its
+  // interior, one largest diameter away from the walls, the base and the top (the wall effect).
+  double x0, x1, y0, y1;
+  packing.cloud_region(x0, x1, y0, y1);
+  const Box whole{{x0, y0, info.base_z}, {x1, y1, info.top_z}};
+  const double e = o.sizes.max_diameter();
+  const Box interior{whole.lo + Vec3{e, e, e}, whole.hi - Vec3{e, e, e}};
   const ParticleStore &p = dem.particles();
-  info.porosity = box_porosity(comm, grid, p.x.data(), p.r.data(), p.n_owned).at(0).porosity;
+  auto porosity_of = [&](const Box &region) {
+    BoxGrid grid;
+    const std::string bad = make_box_grid(region, region.hi - region.lo, grid);
+    if (!bad.empty()) throw Error("packing: the sample's region: " + bad, true);
+    return box_porosity(comm, grid, p.x.data(), p.r.data(), p.n_owned).at(0).porosity;
+  };
+  info.porosity = porosity_of(whole);
+  const bool has_interior = interior.hi.x > interior.lo.x && interior.hi.y > interior.lo.y &&
+                            interior.hi.z > interior.lo.z;
+  info.porosity_interior = has_interior ? porosity_of(interior) : info.porosity;
   const DemCounts c = dem.counts();
   info.particles = c.particles;
   info.coordination_number = c.particles > 0 ? 2.0 * static_cast<double>(c.contacts) / c.particles : 0.0;
   const ContactSet contacts = measured_contacts(dem);
-  const Fabric f = reduce_fabric(comm, fabric_sums(contacts.pairs, region, 18));
+  const Fabric f = reduce_fabric(comm, fabric_sums(contacts.pairs, has_interior ? interior : whole, 18));
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) info.fabric[3 * i + j] = f.phi[i][j];
     info.fabric_eigenvalues[i] = f.eigenvalues[i];
   }
 
+  std::string bad_dir;
+  if (run.rank() == 0) {
+    const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+    std::error_code ec;
+    if (!parent.empty()) std::filesystem::create_directories(parent, ec);
+    if (ec) bad_dir = "cannot create the directory of packing file '" + path + "': " + ec.message() + " (-pack_file)";
+  }
+  check_collective(comm, bad_dir);
   {
     CheckpointWriter w(comm, path, dem.step_count(), dem.time());
     w.write_text("options", options_text());
@@ -54,6 +71,7 @@ PackFileInfo finish_packing(StudyRun &run, Packing &packing, const std::string &
     w.attribute("pack", "base_z", info.base_z);
     w.attribute("pack", "top_z", info.top_z);
     w.attribute("pack", "porosity", info.porosity);
+    w.attribute("pack", "porosity_interior", info.porosity_interior);
     w.attribute("pack", "coordination_number", info.coordination_number);
     w.attribute("pack", "particles", info.particles);
     w.attribute("pack", "sheets", static_cast<std::int64_t>(info.sheet_levels.size()));
@@ -68,14 +86,16 @@ PackFileInfo finish_packing(StudyRun &run, Packing &packing, const std::string &
     w.commit();
   }
   if (run.rank() == 0) {
-    std::printf("[pack] %lld particles, porosity %.4f (target %.3f), coordination number %.3f\n",
-                static_cast<long long>(info.particles), info.porosity, o.porosity, info.coordination_number);
+    std::printf("[pack] %lld particles, porosity %.4f (interior %.4f, target %.3f), coordination number %.3f\n",
+                static_cast<long long>(info.particles), info.porosity, info.porosity_interior, o.porosity,
+                info.coordination_number);
     std::printf("[pack] fabric diagonal %.4f %.4f %.4f, eigenvalues %.4f %.4f %.4f; saved to %s\n",
                 f.phi[0][0], f.phi[1][1], f.phi[2][2], f.eigenvalues[0], f.eigenvalues[1], f.eigenvalues[2],
                 path.c_str());
     std::fflush(stdout);
   }
   summary.set("porosity", info.porosity);
+  summary.set("porosity_interior", info.porosity_interior);
   summary.set("coordination_number", info.coordination_number);
   summary.set("pack_particles", info.particles);
   summary.set("pack_base_z", info.base_z);
@@ -94,6 +114,7 @@ PackFileInfo read_pack_file(MPI_Comm comm, const std::string &path, DemSystem &d
   info.base_z = r.real_attribute("pack", "base_z");
   info.top_z = r.real_attribute("pack", "top_z");
   info.porosity = r.real_attribute("pack", "porosity");
+  info.porosity_interior = r.real_attribute("pack", "porosity_interior");
   info.coordination_number = r.real_attribute("pack", "coordination_number");
   info.particles = r.int_attribute("pack", "particles");
   info.seed = r.int_attribute("pack", "seed");

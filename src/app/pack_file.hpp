@@ -3,9 +3,10 @@
 //   /options   the options that made it
 //   /dem       the DEM state (app/dem_checkpoint.hpp's section): particles, contact records,
 //              bodies
-//   /pack      attributes base_z, top_z, porosity, coordination_number, particles, sheets,
-//              seed; datasets sheet_levels (mid-planes of the geogrid sheets, lowest first),
-//              fabric (3 x 3, Eq. 13) and fabric_eigenvalues (3, descending)
+//   /pack      attributes base_z, top_z, porosity, porosity_interior, coordination_number,
+//              particles, sheets, seed; datasets sheet_levels (mid-planes of the geogrid sheets,
+//              lowest first), fabric (3 x 3, Eq. 13, over the contacts of the interior) and
+//              fabric_eigenvalues (3, descending)
 // so that several loading runs (at any rank count) start from one packing.
 #pragma once
 #include <mpi.h>
@@ -26,6 +27,7 @@ struct PackFileInfo {
   std::int64_t particles = 0;
   double base_z = 0, top_z = 0;
   double porosity = 0;             // of the sample between base_z and top_z (exact sphere volumes)
+  double porosity_interior = 0;    // the same one largest diameter away from the walls, base, top
   double coordination_number = 0;  // particle contacts per particle, 2 Nc / Np
   std::vector<double> sheet_levels;
   std::array<double, 9> fabric{};

@@ -44,11 +44,20 @@ PetscErrorCode read_all(MPI_Comm comm, PackOptions &o, long long &seed, long lon
   PetscCall(opt_real(PetscOptionsObject, "-pack_friction",
                      "Friction of particles, walls and interface facets while packing (-)", &o.friction));
   PetscCall(opt_bool(PetscOptionsObject, "-pack_rolling", "Rolling resistance while packing", &o.rolling));
+  PetscCall(opt_real(PetscOptionsObject, "-pack_freeze_depth",
+                     "Particles deeper than this below the surface are held still while a layer settles "
+                     "(m); 0: none",
+                     &o.freeze_depth));
+  PetscCall(opt_real(PetscOptionsObject, "-pack_damping", "Cundall local damping while packing (-), in [0, 1)",
+                     &o.damping));
   PetscCall(opt_real(PetscOptionsObject, "-pack_shake_amplitude",
                      "Amplitude of the box's lateral shaking while a layer settles (m); 0: none",
                      &o.shake_amplitude));
   PetscCall(opt_real(PetscOptionsObject, "-pack_shake_frequency", "Frequency of the shaking (Hz)",
                      &o.shake_frequency));
+  PetscCall(opt_real(PetscOptionsObject, "-pack_shake_time",
+                     "Simulated seconds a layer is shaken from its release; then the box is still (s)",
+                     &o.shake_time));
   PetscCall(opt_choice(PetscOptionsObject, "-pack_shake_axis", "Direction of the shaking", {"x", "y", "xy"},
                        &o.shake_axis));
   PetscCall(opt_real(PetscOptionsObject, "-pack_tolerance",
@@ -113,8 +122,11 @@ PackOptions read_pack_options(MPI_Comm comm) {
   e.require(o.cloud_fraction > 0 && o.cloud_fraction <= 0.4,
             "-pack_cloud_fraction must be in (0, 0.4] (random placement jams above about 0.38)");
   e.require(o.friction >= 0, "-pack_friction must be >= 0");
+  e.require(o.damping >= 0 && o.damping < 1, "-pack_damping must be in [0, 1)");
+  e.require(o.freeze_depth >= 0, "-pack_freeze_depth must be >= 0 (m)");
   e.require(o.shake_amplitude >= 0, "-pack_shake_amplitude must be >= 0 (m)");
   e.require(o.shake_frequency > 0, "-pack_shake_frequency must be > 0 (Hz)");
+  e.require(o.shake_time >= 0, "-pack_shake_time must be >= 0 (s)");
   e.require(o.settle.unbalanced > 0, "-pack_tolerance must be > 0");
   e.require(check_every >= 1, "-pack_check_every must be >= 1");
   e.require(max_steps >= 1, "-pack_max_steps must be >= 1");
@@ -193,26 +205,26 @@ class PackLayerStage : public Stage {
     }
     check_collective(run.comm(), error);
     cloud_ = static_cast<std::int64_t>(global_sum(run.comm(), static_cast<std::int64_t>(mine.size())));
+    if (o.freeze_depth > 0) dem.set_freeze_level(surface - o.freeze_depth);
     dem.add_particles(mine);
     shake(run, true);
   }
 
   StageStatus after_step(StudyRun &run) override {
     DemSystem &dem = run.dem();
+    if (phase_ == kShaking && run.stage_time() >= p_.options().shake_time) {
+      // Stop at the end of the current half period, where sin(2 pi f (t - t0)) = 0: the box is
+      // back where it started.
+      const double f = p_.options().shake_frequency, t0 = dem.body(0).motion_t0;
+      stop_time_ = t0 + std::ceil((dem.time() - t0) * 2 * f) / (2 * f);
+      phase_ = kStopping;
+    }
     if (phase_ == kStopping && dem.time() >= stop_time_ - 0.5 * dem.dt()) {
       shake(run, false);
       phase_ = kStill;
     }
     if (!watch_.due(run.stage_steps())) return StageStatus::running;
-    const bool met = watch_.met(run);
-    if (met && phase_ == kShaking) {
-      // Stop at the end of the current half period: sin(2 pi f (t - t0)) = 0 there.
-      const double f = p_.options().shake_frequency, t0 = dem.body(0).motion_t0;
-      stop_time_ = t0 + std::ceil((dem.time() - t0) * 2 * f) / (2 * f);
-      phase_ = kStopping;
-    } else if (met && phase_ == kStill) {
-      return StageStatus::done;
-    }
+    if (watch_.met(run) && phase_ == kStill) return StageStatus::done;
     if (watch_.capped(run.stage_steps())) return StageStatus::failed;
     return StageStatus::running;
   }
@@ -283,6 +295,7 @@ class PackTrimStage : public Stage {
 
   void begin(StudyRun &run) override {
     DemSystem &dem = run.dem();
+    if (final_) dem.set_freeze_level(-std::numeric_limits<double>::infinity());  // all of it settles
     if (!final_) {
       // A sheet's bottom face is half its thickness below the level.
       const double cut = step_.top - (step_.sheet >= 0 ? 0.5 * p_.fe_o_.grid.rib_thickness : 0.0);
@@ -423,6 +436,7 @@ void Packing::set_packing_materials(bool packing) {
   }
   dem_.set_particle_materials(m);
   dem_.set_body_material(0, wall);
+  dem_.set_damping(packing ? o_.damping : dem_o_.params.damping);
 }
 
 }  // namespace fedem

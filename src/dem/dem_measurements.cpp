@@ -57,8 +57,11 @@ double DemSystem::unbalanced_force_ratio() {
   // Reproducible at any rank count (it decides when a stage is in equilibrium): every term goes
   // into a fixed-point sum against a bound agreed by all ranks.
   // Net force of each particle in the last step, from the acceleration the integrator kept.
-  std::vector<double> net(acc2_.size() == ps_.n_owned ? ps_.n_owned : 0), fn;
-  for (std::size_t i = 0; i < net.size(); ++i) net[i] = std::sqrt(acc2_[i]) / ps_.inv_mass[i];
+  // Frozen particles (set_freeze_level) are left out: they are held, not in equilibrium.
+  std::vector<double> net, fn;
+  if (acc2_.size() == ps_.n_owned)
+    for (std::size_t i = 0; i < ps_.n_owned; ++i)
+      if (!frozen_[i]) net.push_back(std::sqrt(acc2_[i]) / ps_.inv_mass[i]);
   for (std::size_t k = 0; k < pairs_.size(); ++k) {
     const std::uint32_t a = pairs_.a[k], b = pairs_.b[k];
     if (a >= ps_.n_owned) continue;  // each pair once: on the rank owning A

@@ -423,6 +423,7 @@ void DemSystem::export_state(DemState &s) const {
   s.max_imbalance = max_imbalance_;
   s.slab_bounds = slabs_->bounds();
   s.bodies = bodies_;
+  s.freeze_level = freeze_level_;
   const std::size_t n = ps_.n_owned;
   s.id.assign(ps_.gid.begin(), ps_.gid.begin() + n);
   s.mat.assign(ps_.mat.begin(), ps_.mat.begin() + n);
@@ -467,6 +468,7 @@ void DemSystem::restore_state(const DemState &mine) {
   rebuilds_ = mine.rebuilds;
   last_rebuild_step_ = mine.last_rebuild_step;
   max_imbalance_ = mine.max_imbalance;
+  freeze_level_ = mine.freeze_level;
   set_grid();
   if (mine.slab_bounds.size() == static_cast<std::size_t>(nranks_) + 1) {
     slabs_->set_bounds(mine.slab_bounds);
@@ -677,8 +679,14 @@ void DemSystem::integrate() {
     const double *im = ps_.inv_mass.data(), *ii = ps_.inv_inertia.data();
     acc2_.resize(n_owned);
     double *acc2 = acc2_.data();
+    const std::uint8_t *frozen = frozen_.data();
     for (std::size_t i = 0; i < n_owned; ++i) {
       Vec3 &v = vs[i], &w = ws[i], &x = xs[i];
+      if (frozen[i]) {  // set_freeze_level: still; its force is not read
+        fs[i] = ts[i] = Vec3{};
+        acc2[i] = 0;
+        continue;
+      }
       const Vec3 a = im[i] * fs[i] + g;
       acc2[i] = norm2(a);  // for the unbalanced force (a measurement)
       const Vec3 al = ii[i] * ts[i];

@@ -22,6 +22,7 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -94,6 +95,7 @@ struct DemState {
   // rebuild, motion law. Empty: the bodies are left as the system has them (a packing read into a
   // study that defines its own).
   std::vector<Body> bodies;
+  double freeze_level = -std::numeric_limits<double>::infinity();  // set_freeze_level()
 
   std::size_t size() const { return id.size(); }
   void clear();  // the particles and records (the scalars stay)
@@ -142,6 +144,17 @@ class DemSystem {
   // Table 1 with friction after a frictionless packing. Histories are kept; the lists are rebuilt
   // at the next step.
   void set_particle_materials(const std::vector<Material> &materials);
+  // Collective (every rank the same value): particles wholly below `z` at a neighbour rebuild
+  // are frozen from then on: still, not integrated, and their pairs with each other left out of the
+  // force loop (a packing's settled lower layers). -infinity (the default): none. The next step
+  // rebuilds.
+  void set_freeze_level(double z) {
+    freeze_level_ = z;
+    need_rebuild_ = true;
+  }
+  double freeze_level() const { return freeze_level_; }
+  // Cundall local damping lambda from now on (collective in effect: every rank the same value).
+  void set_damping(double lambda) { p_.damping = lambda; }
   // Collective: the reference positions of the displacement output become the current ones.
   void reset_reference_positions();
 
@@ -387,6 +400,8 @@ class DemSystem {
   // Test hook FEDEM_TEST_NAN_VELOCITY=<id>:<step>: particle <id>'s velocity becomes NaN in step
   // <step> (counted from 1), so that a test sees the run stop on it.
   std::int64_t nan_hook_id_ = -1, nan_hook_step_ = -1;
+  double freeze_level_ = -std::numeric_limits<double>::infinity();
+  std::vector<std::uint8_t> frozen_;  // per particle held (owned and ghosts), from the last rebuild
   // The first overlap beyond a radius this rank saw (a message; the next rebuild reports it).
   std::string deep_overlap_;
 

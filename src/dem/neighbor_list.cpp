@@ -2,6 +2,7 @@
 // held here (cell, then global id), and the half list of particle pairs and the wall candidates.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "dem/dem_system.hpp"
 #include "mpi/error.hpp"
@@ -83,6 +84,14 @@ void DemSystem::sort_and_build_lists(bool at_build) {
   for (int s = 0; s < 2; ++s)
     for (auto &i : ghost_send_[s]) i = new_of[i];
 
+  // Frozen particles (set_freeze_level): wholly below the level at this rebuild. They keep still
+  // and only serve as a boundary, so pairs of two frozen particles are left out of the list.
+  frozen_.assign(n, 0);
+  if (freeze_level_ > -std::numeric_limits<double>::infinity())
+    for (std::size_t i = 0; i < n; ++i) frozen_[i] = pos[i].z + ps_.r[i] < freeze_level_;
+  for (std::size_t i = 0; i < n_owned; ++i)
+    if (frozen_[i]) ps_.v[i] = ps_.w[i] = Vec3{};
+
   // 4. Half list over the forward stencil, histories looked up by partner id.
   const double skin = skin_;
   // Capacities persist between rebuilds (no allocation once sizes settle, no heap fragmentation);
@@ -110,7 +119,7 @@ void DemSystem::sort_and_build_lists(bool at_build) {
     auto consider = [&](std::uint32_t q_begin, std::uint32_t q_end) {
       for (std::uint32_t q = q_begin; q < q_end; ++q) {
         const std::uint32_t j = order_[q];
-        if (i_ghost && j >= n_owned) continue;
+        if ((i_ghost && j >= n_owned) || (frozen_[i] & frozen_[j])) continue;
         const double cut = ri + ps_.r[j] + skin, d2 = norm2(pos[j] - xi);
         if (d2 >= cut * cut) continue;
         // A centre inside the other sphere: an overlap beyond a radius, which no stable step gives.
@@ -144,6 +153,7 @@ void DemSystem::sort_and_build_lists(bool at_build) {
   wl_w_.clear();
   wl_ft_.clear();
   for (std::size_t i = 0; i < n_owned; ++i) {
+    if (frozen_[i]) continue;
     for (std::size_t w = 0; w < walls_.size(); ++w) {
       if (!walls_[w].active || !bodies_[walls_[w].body].active) continue;
       const double gap = face_gap(walls_[w], pos[i]).distance;
