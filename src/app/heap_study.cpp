@@ -79,6 +79,8 @@ void run_heap_study(const StudyContext &ctx) {
   e.require(h.iface.friction >= 0, "-iface_friction must be >= 0");
   e.require(fe.grid_layers >= 1 || fe.formation, "the heap needs an FE body: -fe_grid_layers >= 1");
   e.throw_if_any();
+  const Box &box = o.params.domain;
+  check_sheets_inside(fe, {box.lo.x, box.lo.y, box.lo.z}, {box.hi.x, box.hi.y, box.hi.z}, "-dem_box");
   if (o.particles_file.empty() && co.restart.empty())
     throw Error("no particles: give -dem_particles_file FILE (text 'x y z r' per line)", true);
 

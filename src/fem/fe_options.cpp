@@ -1,6 +1,8 @@
 #include "fem/fe_options.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "mpi/error.hpp"
@@ -42,9 +44,9 @@ PetscErrorCode read_all(MPI_Comm comm, FeOptions &o, Raw &r) {
   PetscCall(opt_real(PetscOptionsObject, "-fe_grid_spacing",
                      "Vertical distance between sheets, downwards (m)", &o.grid_spacing));
   PetscCall(opt_real(PetscOptionsObject, "-fe_grid_length",
-                     "Sheet length along x between outer rib centre lines (m)", &g.length));
+                     "Sheet size along x, outer face to outer face of the end ribs (m)", &g.length));
   PetscCall(opt_real(PetscOptionsObject, "-fe_grid_width",
-                     "Sheet width along y between outer rib centre lines (m)", &g.width));
+                     "Sheet size along y, outer face to outer face of the edge ribs (m)", &g.width));
   PetscCall(opt_int(PetscOptionsObject, "-fe_grid_long_ribs", "Longitudinal ribs (along x) per sheet",
                     &r.long_ribs));
   PetscCall(opt_int(PetscOptionsObject, "-fe_grid_trans_ribs", "Transverse ribs (along y) per sheet",
@@ -137,9 +139,11 @@ FeOptions read_fe_options(MPI_Comm comm) {
   e.require(r.long_ribs >= 2 && r.trans_ribs >= 2, "-fe_grid_long_ribs and -fe_grid_trans_ribs must be >= 2");
   e.require(g.rib_width > 0 && g.rib_thickness > 0,
             "-fe_grid_rib_width and -fe_grid_rib_thickness must be > 0 (m)");
+  // The pitch is (size - rib width)/(ribs - 1); an aperture needs pitch > rib width.
   if (r.long_ribs >= 2 && r.trans_ribs >= 2)
-    e.require(g.rib_width < g.length / (r.trans_ribs - 1) && g.rib_width < g.width / (r.long_ribs - 1),
-              "-fe_grid_rib_width must be smaller than the rib pitch (no apertures left)");
+    e.require(g.rib_width * r.trans_ribs < g.length && g.rib_width * r.long_ribs < g.width,
+              "-fe_grid_rib_width must be smaller than the rib pitch ((size - rib width)/(ribs - 1)): no "
+              "apertures left; widen -fe_grid_length/-fe_grid_width or thin the ribs");
   e.require(r.center.size() == 2, "-fe_grid_center needs 2 values x,y (m)");
   e.require(r.seg_el >= 1 && r.width_el >= 1 && r.thick_el >= 1,
             "-fe_grid_segment_elements, -fe_grid_width_elements, -fe_grid_thickness_elements must be >= 1");
@@ -188,6 +192,30 @@ FeOptions read_fe_options(MPI_Comm comm) {
   o.dr.lanczos_iterations = static_cast<int>(r.lanczos);
   o.substeps = static_cast<int>(r.substeps);
   return o;
+}
+
+void check_sheets_inside(const FeOptions &o, const std::array<double, 3> &lo, const std::array<double, 3> &hi,
+                         const std::string &box_option) {
+  if (o.grid_layers < 1) return;
+  const GeogridParams &g = o.grid;
+  const std::vector<double> z = o.layer_heights();
+  const double z_lo = z.back() - 0.5 * g.rib_thickness, z_hi = z.front() + 0.5 * g.rib_thickness;
+  const double sheet_lo[3] = {g.x_min(), g.y_min(), z_lo}, sheet_hi[3] = {g.x_max(), g.y_max(), z_hi};
+  // A sheet may touch the box (the deck's sheets span the container): allow a round-off's worth.
+  const double tol = 1e-9 * std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
+  OptionErrors e;
+  const char *axis = "xyz";
+  const char *options[3] = {"-fe_grid_length and -fe_grid_center", "-fe_grid_width and -fe_grid_center",
+                            "-fe_grid_top_z, -fe_grid_layers and -fe_grid_spacing"};
+  for (int i = 0; i < 3; ++i) {
+    char msg[320];
+    std::snprintf(msg, sizeof msg,
+                  "the geogrid sheet spans %c = [%.6g, %.6g] m, outside %s [%.6g, %.6g] m: change %s or %s",
+                  axis[i], sheet_lo[i], sheet_hi[i], box_option.c_str(), lo[i], hi[i], options[i],
+                  box_option.c_str());
+    e.require(sheet_lo[i] >= lo[i] - tol && sheet_hi[i] <= hi[i] + tol, msg);
+  }
+  e.throw_if_any();  // collective: every rank reads the same options
 }
 
 HexMesh build_fe_mesh(const FeOptions &o) {

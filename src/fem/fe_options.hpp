@@ -4,6 +4,8 @@
 #pragma once
 #include <mpi.h>
 
+#include <array>
+#include <string>
 #include <vector>
 
 #include "fem/dynamic_relaxation.hpp"
@@ -32,6 +34,12 @@ struct FeOptions {
 
 // Reads every -fe_ option (printing its help under -help).
 FeOptions read_fe_options(MPI_Comm comm);
+
+// A one-line collective Error (every rank reads the same options) naming the options if the sheets
+// (outer faces, all layers) do not lie inside the box [lo, hi] (m) that `box_option` sets (the DEM
+// domain, "-dem_box").
+void check_sheets_inside(const FeOptions &o, const std::array<double, 3> &lo, const std::array<double, 3> &hi,
+                         const std::string &box_option);
 
 // The FE mesh the options describe (sheets "geogrid<k>", then the formation's groups) and one
 // material per group, in the mesh's group order.

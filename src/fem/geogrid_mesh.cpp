@@ -16,17 +16,22 @@ struct Lattice {
   std::int64_t band_lines = 0;
 };
 
-Lattice make_lattice(double start, double pitch, int ribs, double rib_width, int nb, int ns) {
+// The lattice lines from the outer face `lo` to the outer face `hi`: rib r spans
+// [lo + r pitch, lo + r pitch + rib_width], the last one ending exactly at hi.
+Lattice make_lattice(double lo_face, double hi_face, int ribs, double rib_width, int nb, int ns) {
   Lattice l;
+  const double pitch = (hi_face - lo_face - rib_width) / (ribs - 1);
+  auto rib_lo = [&](int r) { return r + 1 == ribs ? hi_face - rib_width : lo_face + r * pitch; };
+  auto rib_hi = [&](int r) { return r + 1 == ribs ? hi_face : lo_face + r * pitch + rib_width; };
   for (int r = 0; r < ribs; ++r) {
-    const double c = start + r * pitch, lo = c - 0.5 * rib_width, hi = c + 0.5 * rib_width;
+    const double lo = rib_lo(r), hi = rib_hi(r);
     if (r == 0) l.line.push_back(lo);
     for (int k = 1; k <= nb; ++k) {
-      l.line.push_back(lo + (hi - lo) * k / nb);
+      l.line.push_back(k == nb ? hi : lo + (hi - lo) * k / nb);
       l.band.push_back(1);
     }
     if (r + 1 < ribs) {
-      const double next_lo = c + pitch - 0.5 * rib_width;
+      const double next_lo = rib_lo(r + 1);
       for (int k = 1; k <= ns; ++k) {
         l.line.push_back(k == ns ? next_lo : hi + (next_lo - hi) * k / ns);
         l.band.push_back(0);
@@ -56,10 +61,10 @@ std::int64_t GeogridParams::cell_count() const {
 }
 
 HexMesh build_geogrid(const GeogridParams &p, double z_mid, const std::string &group) {
-  const Lattice lx = make_lattice(p.center_x - 0.5 * p.length, p.pitch_x(), p.transverse_ribs, p.rib_width,
-                                  p.width_elements, p.segment_elements);
-  const Lattice ly = make_lattice(p.center_y - 0.5 * p.width, p.pitch_y(), p.longitudinal_ribs, p.rib_width,
-                                  p.width_elements, p.segment_elements);
+  const Lattice lx = make_lattice(p.x_min(), p.x_max(), p.transverse_ribs, p.rib_width, p.width_elements,
+                                  p.segment_elements);
+  const Lattice ly = make_lattice(p.y_min(), p.y_max(), p.longitudinal_ribs, p.rib_width, p.width_elements,
+                                  p.segment_elements);
   const std::int64_t nxl = static_cast<std::int64_t>(lx.line.size()),
                      nyl = static_cast<std::int64_t>(ly.line.size());
   const int nz = p.thickness_elements;

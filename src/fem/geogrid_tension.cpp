@@ -10,8 +10,8 @@ namespace fedem {
 
 TensionGrips grip_for_tension(FeModel &model, const GeogridParams &p, double strain) {
   TensionGrips g;
-  g.x_lo = p.center_x - 0.5 * p.length - 0.5 * p.rib_width;
-  g.x_hi = p.center_x + 0.5 * p.length + 0.5 * p.rib_width;
+  g.x_lo = p.x_min();
+  g.x_hi = p.x_max();
   g.grip_length = g.x_hi - g.x_lo;
   g.stretch = strain * g.grip_length;
   g.tributary_width = p.longitudinal_ribs * p.pitch_y();
@@ -48,7 +48,8 @@ double rib_gauge_strain(const FeModel &model, const GeogridParams &p) {
   // Sum of u_x over the nodes on every segment's end face minus those on its start face, over
   // (nodes per face x segments x segment length).
   const FeMesh &mesh = model.mesh();
-  const double x0 = p.center_x - 0.5 * p.length, y0 = p.center_y - 0.5 * p.width, hw = 0.5 * p.rib_width;
+  // Centre lines of the first transverse and the first longitudinal rib.
+  const double hw = 0.5 * p.rib_width, x0 = p.x_min() + hw, y0 = p.y_min() + hw;
   const double px = p.pitch_x(), py = p.pitch_y(), tol = 1e-9 * p.length;
   const PetscScalar *u;
   FEDEM_PETSC(VecGetArrayRead(model.displacement(), &u));

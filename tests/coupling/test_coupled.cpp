@@ -18,12 +18,12 @@
 namespace fedem {
 namespace {
 
-// An 80 x 32 mm strip, 8 mm pitch (5 mm apertures), ribs 3 mm wide and 4 mm thick, two bricks per
-// segment, mid-plane at z = 20 mm (top at 22 mm); spans the DEM box in x and y.
+// An 83 x 35 mm strip (outer faces), 8 mm pitch (5 mm apertures), ribs 3 mm wide and 4 mm thick, two bricks
+// per segment, mid-plane at z = 20 mm (top at 22 mm); spans the DEM box in x and y.
 GeogridParams strip() {
   GeogridParams g;
-  g.length = 0.08;
-  g.width = 0.032;
+  g.length = 0.083;
+  g.width = 0.035;
   g.transverse_ribs = 11;
   g.longitudinal_ribs = 5;
   g.rib_width = 3e-3;

@@ -221,8 +221,8 @@ TEST(RibContact, GentleConcaveKinkKeepsOneContactOfConstantSize) {
 // must not merge the four edges into one contact.)
 TEST(RibContact, GrainInAnApertureRestsOnAllFourRibs) {
   GeogridParams g;
-  g.length = 0.016;
-  g.width = 0.016;
+  g.length = 0.019;
+  g.width = 0.019;
   g.transverse_ribs = 3;
   g.longitudinal_ribs = 3;
   g.rib_width = 3e-3;

@@ -27,3 +27,22 @@ add_test(NAME fe_deck_geogrid_tension_output COMMAND ${FEDEM_H5PY_PYTHON} ${CMAK
                                                      ${fe_deck_out})
 set_tests_properties(fe_deck_geogrid_tension_output PROPERTIES FIXTURES_REQUIRED fe_deck_output TIMEOUT 60
                                                                SKIP_RETURN_CODE 77)
+
+# Bad FE input through the real program: a one-line error naming the options, non-zero exit on
+# every rank, no output (tests/cli/expect_error.sh).
+function(fe_error_test)
+  cmake_parse_arguments(T "" "NAME;NP;REGEX" "ARGS" ${ARGN})
+  set(out ${CMAKE_CURRENT_BINARY_DIR}/bad_input/${T_NAME})
+  add_test(NAME bad_input_${T_NAME}
+           COMMAND ${CMAKE_SOURCE_DIR}/tests/cli/expect_error.sh "${T_REGEX}" ${out}
+                   ${FEDEM_MPIEXEC} --oversubscribe -np ${T_NP} $<TARGET_FILE:fedem> ${T_ARGS} -out_dir ${out}
+           WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(bad_input_${T_NAME} PROPERTIES TIMEOUT 30 PROCESSORS ${T_NP}
+                       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+endfunction()
+set(heap_deck ${CMAKE_SOURCE_DIR}/inputs/heap-on-geogrid.opts)
+# A sheet 3 mm wider than the heap's 67 mm box (issue 11: the old sheets stuck 1.5 mm through the
+# y-walls).
+fe_error_test(NAME fe_sheet_outside_box NP 2
+              REGEX "the geogrid sheet spans y = .-0.0015, 0.0685. m, outside -dem_box .0, 0.067. m: change -fe_grid_width and -fe_grid_center or -dem_box$"
+              ARGS ${heap_deck} -fe_grid_width 0.07)

@@ -25,8 +25,24 @@ TEST(GeogridMesh, DefaultSS0CountsAndVolume) {
   EXPECT_EQ(p.cell_count(), 1951);
   // Junction nodes are shared: two node layers of (rib-line nodes) with no duplicates.
   const double w = p.rib_width, t = p.rib_thickness;
-  const double v_exact = t * w * (11 * (p.length + w) + 21 * (p.width + w) - 11 * 21 * w);
+  // Ribs run the sheet's full outer size (issue 11: 760 x 300 mm is 760 x 300 mm).
+  const double v_exact = t * w * (11 * p.length + 21 * p.width - 11 * 21 * w);
   EXPECT_NEAR(mesh_volume(m), v_exact, 1e-12 * v_exact);
+  // The outer rib faces lie on the stated sheet size, to the bit (they are the first and last
+  // lattice lines): 760 x 300 mm, not 763 x 303 mm as when the outer rib centre lines sat there.
+  double lo[3] = {1e9, 1e9, 1e9}, hi[3] = {-1e9, -1e9, -1e9};
+  for (std::int64_t v = 0; v < m.num_nodes(); ++v)
+    for (int i = 0; i < 3; ++i) {
+      lo[i] = std::fmin(lo[i], m.coords[3 * v + i]);
+      hi[i] = std::fmax(hi[i], m.coords[3 * v + i]);
+    }
+  EXPECT_EQ(lo[0], p.x_min());
+  EXPECT_EQ(hi[0], p.x_max());
+  EXPECT_EQ(lo[1], p.y_min());
+  EXPECT_EQ(hi[1], p.y_max());
+  EXPECT_NEAR(hi[0] - lo[0], 0.760, 1e-15);
+  EXPECT_NEAR(hi[1] - lo[1], 0.300, 1e-15);
+  EXPECT_NEAR(p.pitch_y(), 0.0297, 1e-15);
   const auto nbr = face_neighbours(m);
   std::int64_t interior = 0;
   for (auto n : nbr) interior += n >= 0;
@@ -45,8 +61,8 @@ TEST(GeogridMesh, DefaultSS0CountsAndVolume) {
 TEST(FeMesh, DistributionKeepsEveryCellAndNode) {
   MPI_Comm comm = PETSC_COMM_WORLD;
   GeogridParams p;
-  p.length = 0.19;
-  p.width = 0.09;
+  p.length = 0.193;
+  p.width = 0.093;
   p.transverse_ribs = 6;
   p.longitudinal_ribs = 4;
   const HexMesh serial = build_geogrid(p, 0.05, "g");

@@ -65,7 +65,10 @@ TEST(Geogrid, UniaxialTensionStiffnessPerMetreWidth) {
   MPI_Comm comm = PETSC_COMM_WORLD;
   GeogridParams paper;  // SS-0 defaults: 1951 bricks
   const double expected = expected_tension_stiffness(paper, kSS0.young);
-  EXPECT_NEAR(expected, 182e3, 0.5e3);
+  // E w t / pitch_y with the pitch from the 300 mm outer width: (300 - 3)/10 = 29.7 mm, so
+  // 1.4e9 x 3e-3 x 1.3e-3 / 0.0297 = 183.84 kN/m (182.0 with the old 30 mm pitch of a sheet 3 mm too
+  // wide). Exact arithmetic up to round-off.
+  EXPECT_NEAR(expected, 1.4e9 * 3e-3 * 1.3e-3 / 0.0297, 1e-9 * expected);
   GeogridParams deck = paper;
   deck.segment_elements = kDeckSegment;
   deck.width_elements = kDeckWidth;
@@ -119,8 +122,7 @@ SheetRun loaded_sheet(MPI_Comm comm, std::int64_t steps, bool shuffle) {
   const HexMesh sheet = build_geogrid(p, 0.0, "g");
   FeMesh mesh(comm, shuffle ? shuffled_cells(sheet, 17) : sheet);
   FeModel model(mesh, {kSS0}, hex8::Kinematics::total_lagrangian);
-  const double x_lo = p.center_x - 0.5 * p.length - 0.5 * p.rib_width;
-  const double x_hi = p.center_x + 0.5 * p.length + 0.5 * p.rib_width;
+  const double x_lo = p.x_min(), x_hi = p.x_max();
   fix_box(model, NodeBox{{-1, -1, -1}, {x_lo, 1, 1}});
   fix_box(model, NodeBox{{x_hi, -1, -1}, {2, 1, 1}});
   SheetRun r;
