@@ -51,7 +51,7 @@ void run_geogrid_tension_study(const StudyContext &ctx) {
   double t0 = MPI_Wtime();
   const HexMesh serial = build_geogrid(fe.grid, fe.grid_top_z, "geogrid0");
   FeMesh mesh(ctx.comm, serial);
-  FeModel model(mesh, {fe.grid_material}, fe.kinematics);
+  FeModel model(mesh, {fe.grid_material}, fe.kinematics, fe.element);
   summary.phase("setup", MPI_Wtime() - t0);
   int ranks = 1;
   MPI_Comm_size(ctx.comm, &ranks);

@@ -95,7 +95,7 @@ void run_heap_study(const StudyContext &ctx) {
     dem.set_particles(read_particles_text(ctx.comm, o.particles_file, o.particles_max));
   const HexMesh serial = build_fe_mesh(fe);
   FeMesh mesh(ctx.comm, serial);
-  FeModel model(mesh, group_materials(fe, serial), fe.kinematics);
+  FeModel model(mesh, group_materials(fe, serial), fe.kinematics, fe.element);
   clamp_x_ends(model, h.clamp_length);
   const Vec3 g = o.params.gravity;
   if (h.grid_gravity) model.add_body_force({g.x, g.y, g.z});

@@ -9,10 +9,14 @@
 namespace fedem {
 
 FeModel::FeModel(FeMesh &mesh, const std::vector<hex8::Material> &group_materials,
-                 hex8::Kinematics kinematics)
-    : mesh_(mesh), assembly_(mesh), kinematics_(kinematics), materials_(group_materials) {
+                 hex8::Kinematics kinematics, hex8::ElementType element)
+    : mesh_(mesh), assembly_(mesh), kinematics_(kinematics), element_(element), materials_(group_materials) {
   std::string bad;
-  if (materials_.size() != mesh_.group_names().size())
+  if (element_ == hex8::ElementType::hex8_im && kinematics_ != hex8::Kinematics::small_strain)
+    bad =
+        "-fe_element hex8_im is small-strain only: use -fe_kinematics small_strain, or -fe_element hex8 "
+        "for total_lagrangian";
+  else if (materials_.size() != mesh_.group_names().size())
     bad = "FE model: " + std::to_string(materials_.size()) + " materials for " +
           std::to_string(mesh_.group_names().size()) + " element groups";
   check_collective(comm(), bad);
@@ -28,6 +32,12 @@ FeModel::FeModel(FeMesh &mesh, const std::vector<hex8::Material> &group_material
     if (!hex8::compute_geometry(x, geometry_[c]))
       bad = "FE mesh: element " + std::to_string(mesh_.cell_id(c)) +
             " is inverted or degenerate (non-positive Jacobian; check the node order)";
+    else if (element_ == hex8::ElementType::hex8_im) {
+      if (modes_.empty()) modes_.resize(geometry_.size());
+      if (!hex8::compute_incompatible_modes(x, geometry_[c], lame_[mesh_.cell_group(c)], modes_[c]))
+        bad = "FE mesh: element " + std::to_string(mesh_.cell_id(c)) +
+              " is degenerate for hex8_im (centre Jacobian or mode stiffness not positive)";
+    }
   }
   check_collective(comm(), bad);
 
@@ -89,7 +99,10 @@ void FeModel::compute_internal_force() {
     double ue[8][3], fe[8][3];
     for (int a = 0; a < 8; ++a)
       for (int i = 0; i < 3; ++i) ue[a][i] = PetscRealPart(u[3 * n[a] + i]);
-    hex8::internal_force(geometry_[c], lame_[mesh_.cell_group(c)], kinematics_, ue, fe);
+    if (modes_.empty())
+      hex8::internal_force(geometry_[c], lame_[mesh_.cell_group(c)], kinematics_, ue, fe);
+    else
+      hex8::internal_force_im(geometry_[c], modes_[c], lame_[mesh_.cell_group(c)], ue, fe);
     double size = 0;
     for (int a = 0; a < 8; ++a) {
       ExactSum *s = &acc[assembly_.slot(n[a])];
@@ -309,10 +322,23 @@ std::vector<hex8::Stress> FeModel::element_stress() const {
     double ue[8][3];
     for (int a = 0; a < 8; ++a)
       for (int i = 0; i < 3; ++i) ue[a][i] = PetscRealPart(u[3 * n[a] + i]);
-    s[c] = hex8::stress(geometry_[c], lame(c), kinematics_, ue);
+    s[c] = modes_.empty() ? hex8::stress(geometry_[c], lame(c), kinematics_, ue)
+                          : hex8::stress_im(geometry_[c], modes_[c], lame(c), ue);
   }
   FEDEM_PETSC(VecRestoreArrayRead(u_local_, &u));
   return s;
+}
+
+void FeModel::element_stiffness(PetscInt c, double K[24][24]) const {
+  if (modes_.empty())
+    hex8::stiffness(geometry_[c], lame(c), K);
+  else
+    hex8::stiffness_im(geometry_[c], modes_[c], lame(c), K);
+}
+
+double FeModel::element_stiffness_max_entry(PetscInt c) const {
+  return modes_.empty() ? hex8::stiffness_max_entry(geometry_[c], lame(c))
+                        : hex8::stiffness_max_entry_im(geometry_[c], modes_[c], lame(c));
 }
 
 void FeModel::add_body_force(const std::array<double, 3> &g) {

@@ -18,6 +18,10 @@
 // same bits whatever the partition and whatever order a rank visits its cells in. Element kernels
 // are pure and the build has no FMA contraction, so an element gives the same terms anywhere.
 // Everything else is computed by the owner of a dof from its own values.
+//
+// Elements (hex8.hpp): hex8 (the paper's) or hex8_im (incompatible modes, condensed per element:
+// 720 bytes of mode data per cell on top of the 1.7 KB geometry). Both have the same lumped mass
+// (the internal modes carry none).
 #pragma once
 #include <petscvec.h>
 
@@ -39,8 +43,10 @@ struct SurfaceFace {
 
 class FeModel {
  public:
-  // Collective. One material per mesh group (mesh.group_names() order).
-  FeModel(FeMesh &mesh, const std::vector<hex8::Material> &group_materials, hex8::Kinematics kinematics);
+  // Collective. One material per mesh group (mesh.group_names() order). hex8_im is small-strain
+  // only (a collective Error with total_lagrangian).
+  FeModel(FeMesh &mesh, const std::vector<hex8::Material> &group_materials, hex8::Kinematics kinematics,
+          hex8::ElementType element = hex8::ElementType::hex8);
   ~FeModel();
   FeModel(const FeModel &) = delete;
   FeModel &operator=(const FeModel &) = delete;
@@ -49,6 +55,7 @@ class FeModel {
   const FeMesh &mesh() const { return mesh_; }
   MPI_Comm comm() const { return mesh_.comm(); }
   hex8::Kinematics kinematics() const { return kinematics_; }
+  hex8::ElementType element() const { return element_; }
   PetscInt owned_dofs() const { return 3 * mesh_.num_owned_nodes(); }
 
   // Global Vecs (this rank's owned dofs). Mass holds each node's lumped mass on its 3 dofs,
@@ -110,6 +117,11 @@ class FeModel {
   const hex8::Material &material(int g) const { return materials_[g]; }
   const hex8::Lame &lame(PetscInt c) const { return lame_[mesh_.cell_group(c)]; }
   const hex8::Geometry &geometry(PetscInt c) const { return geometry_[c]; }
+  // The element stiffness of local cell c as the model applies it (hex8: the fully integrated
+  // brick's; hex8_im: the condensed one), and its largest entry (N/m). Small strain (and
+  // total-Lagrangian at u = 0).
+  void element_stiffness(PetscInt c, double K[24][24]) const;
+  double element_stiffness_max_entry(PetscInt c) const;
 
   // --- mass ---
   // Collective: mass() = s * physical lumped mass (fictitious dynamic-relaxation masses).
@@ -141,9 +153,11 @@ class FeModel {
   FeMesh &mesh_;
   ExactAssembly assembly_;  // the accumulators of every nodal assembly (reused)
   hex8::Kinematics kinematics_;
+  hex8::ElementType element_;
   std::vector<hex8::Material> materials_;
   std::vector<hex8::Lame> lame_;
   std::vector<hex8::Geometry> geometry_;
+  std::vector<hex8::IncompatibleModes> modes_;  // per cell for hex8_im, empty for hex8
   std::vector<char> group_active_;
   Vec u_ = nullptr, v_ = nullptr, m_ = nullptr, m_phys_ = nullptr, f_ext_ = nullptr, f_int_ = nullptr;
   Vec u_local_ = nullptr;

@@ -16,7 +16,7 @@ struct Raw {
   long long layers, long_ribs, trans_ribs, seg_el, width_el, thick_el, substeps, max_steps, check_every,
       lanczos;
   std::vector<double> center, fbox, fcavity;
-  std::string kinematics = "small_strain", mass_scaling = "none", damping = "adaptive";
+  std::string kinematics = "small_strain", element = "hex8", mass_scaling = "none", damping = "adaptive";
 };
 
 PetscErrorCode read_material(PetscOptionItems *PetscOptionsObject, const char *prefix, const char *what,
@@ -73,6 +73,11 @@ PetscErrorCode read_all(MPI_Comm comm, FeOptions &o, Raw &r) {
                        "Element kinematics: small_strain (the paper's) or total_lagrangian (St. "
                        "Venant-Kirchhoff, large rotations)",
                        {"small_strain", "total_lagrangian"}, &r.kinematics));
+  PetscCall(
+      opt_choice(PetscOptionsObject, "-fe_element",
+                 "Brick: hex8 (fully integrated trilinear, the paper's; locks in bending when slender) or "
+                 "hex8_im (Wilson-Taylor incompatible modes, bends right; small strain only)",
+                 {"hex8", "hex8_im"}, &r.element));
   PetscCall(
       opt_real(PetscOptionsObject, "-fe_dt", "FE time step (s); 0: dt_safety x 2/sqrt(lambda_max)", &d.dt));
   PetscCall(opt_real(PetscOptionsObject, "-fe_dt_safety",
@@ -169,6 +174,10 @@ FeOptions read_fe_options(MPI_Comm comm) {
   e.require(r.max_steps >= 1, "-fe_max_steps must be >= 1");
   e.require(r.check_every >= 1, "-fe_check_every must be >= 1");
   e.require(r.lanczos >= 2 && r.lanczos <= 10000, "-fe_lanczos_its must be in [2, 10000]");
+  e.require(
+      !(r.element == "hex8_im" && r.kinematics == "total_lagrangian"),
+      "-fe_element hex8_im is small-strain only: use -fe_kinematics small_strain, or -fe_element hex8 for "
+      "total_lagrangian");
   e.throw_if_any();
 
   o.grid_layers = static_cast<int>(r.layers);
@@ -185,6 +194,7 @@ FeOptions read_fe_options(MPI_Comm comm) {
   }
   o.kinematics = r.kinematics == "total_lagrangian" ? hex8::Kinematics::total_lagrangian
                                                     : hex8::Kinematics::small_strain;
+  o.element = r.element == "hex8_im" ? hex8::ElementType::hex8_im : hex8::ElementType::hex8;
   o.dr.mass_scaling = parse_mass_scaling(r.mass_scaling);
   o.dr.damping_mode = parse_damping_mode(r.damping);
   o.dr.max_steps = r.max_steps;

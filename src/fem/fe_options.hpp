@@ -25,6 +25,7 @@ struct FeOptions {
   FormationParams formation_params;
   hex8::Material formation_material{30e9, 0.2, 2400};
   hex8::Kinematics kinematics = hex8::Kinematics::small_strain;
+  hex8::ElementType element = hex8::ElementType::hex8;
   DrParams dr;
   int substeps = 1;    // DE steps per FE step (multiple time stepping)
   bool output = true;  // write the FE mesh and fields (HDF5 + XDMF)

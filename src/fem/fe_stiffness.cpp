@@ -18,8 +18,7 @@ Mat assemble_stiffness(const FeModel &model, StiffnessSums sums, double *grid) {
   if (sums == StiffnessSums::exact) {
     double top = 0;
     for (PetscInt c = 0; c < mesh.num_cells(); ++c)
-      if (model.cell_active(c))
-        top = std::fmax(top, hex8::stiffness_max_entry(model.geometry(c), model.lame(c)));
+      if (model.cell_active(c)) top = std::fmax(top, model.element_stiffness_max_entry(c));
     top = global_max(model.comm(), top);
     int e = 0;
     std::frexp(top, &e);  // top < 2^e
@@ -34,7 +33,7 @@ Mat assemble_stiffness(const FeModel &model, StiffnessSums sums, double *grid) {
   PetscScalar values[24 * 24];
   for (PetscInt c = 0; c < mesh.num_cells(); ++c) {
     if (!model.cell_active(c)) continue;
-    hex8::stiffness(model.geometry(c), model.lame(c), Ke);
+    model.element_stiffness(c, Ke);
     const PetscInt *n = mesh.cell_nodes(c);
     for (int a = 0; a < 8; ++a)
       for (int i = 0; i < 3; ++i) rows[3 * a + i] = mesh.global_dof(n[a]) + i;
