@@ -64,10 +64,13 @@ void run_geogrid_tension_study(const StudyContext &ctx) {
   summary.phase("stable_step", MPI_Wtime() - t0);
   if (!summary.rank())
     std::printf(
-        "[tension] %lld bricks, %lld nodes, %d rank(s); lambda_max: Gershgorin %.4e, Lanczos %.4e 1/s^2; "
-        "dt = %.4e s, mass scale %.4g\n",
-        static_cast<long long>(mesh.global_cells()), static_cast<long long>(mesh.global_nodes()), ranks,
-        dr.eigen_unscaled().gershgorin, dr.eigen_unscaled().lanczos, dr.dt(), model.mass_scale());
+        "[tension] %lld %s bricks, %lld nodes, %d rank(s); lambda_max: Gershgorin %.4e, Lanczos %.4e 1/s^2 "
+        "(%d its, %s); dt = %.4e s, mass scale %.4g\n",
+        static_cast<long long>(mesh.global_cells()), hex8::element_name(model.element()),
+        static_cast<long long>(mesh.global_nodes()), ranks, dr.eigen_unscaled().gershgorin,
+        dr.eigen_unscaled().lanczos, dr.eigen_unscaled().iterations,
+        dr.eigen_unscaled().converged ? "converged" : "NOT converged: Gershgorin used", dr.dt(),
+        model.mass_scale());
   Progress progress(ctx.comm, "tension", 0, 5.0);  // runs to convergence: no known end
   PetscLogStage stage;
   FEDEM_PETSC(PetscLogStageRegister("FE relaxation", &stage));
@@ -129,6 +132,9 @@ void run_geogrid_tension_study(const StudyContext &ctx) {
   summary.set("dt_stable", dr.dt_stable());
   summary.set("lambda_max_gershgorin", dr.eigen_unscaled().gershgorin);
   summary.set("lambda_max_lanczos", dr.eigen_unscaled().lanczos);
+  summary.set("lanczos_iterations", static_cast<std::int64_t>(dr.eigen_unscaled().iterations));
+  summary.set("lanczos_converged", dr.eigen_unscaled().converged);
+  summary.set("element", hex8::element_name(model.element()));
   summary.set("mass_scale", model.mass_scale());
   summary.set("steps", r.steps);
   summary.set("converged", r.converged);

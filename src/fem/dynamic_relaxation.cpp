@@ -35,12 +35,23 @@ DynamicRelaxation::~DynamicRelaxation() {
 
 void DynamicRelaxation::setup(double dt_target) {
   model_.set_mass_scale(1);
-  eig_ = estimate_lambda_max(model_, p_.lanczos_iterations);
+  eig_ = estimate_lambda_max(model_, p_.lanczos_iterations, p_.lanczos_tolerance);
   // Rounded to 30 bits (stable_step.hpp), so everything below, the automatic mass scale included,
   // is computed from the same numbers on every rank and at any rank count. The scale itself is not
   // rounded again: that could only lower it below what the requested step needs, or raise it for
-  // nothing.
-  const double lambda = eig_.lanczos;
+  // nothing. An unconverged Lanczos estimate may be below lambda_max: the Gershgorin bound instead.
+  const double lambda = eig_.lambda_max();
+  int rank = 0;
+  MPI_Comm_rank(model_.comm(), &rank);
+  if (!eig_.converged && rank == 0)
+    std::printf(
+        "[fe] Lanczos estimate of lambda_max %.6e 1/s^2 not converged after %d iterations (residual bound "
+        "%.2e of it > -fe_lanczos_tol %.1e): the FE step uses the Gershgorin bound %.6e 1/s^2 (a step %.1f "
+        "%% "
+        "smaller; raise -fe_lanczos_its)\n",
+        eig_.lanczos, eig_.iterations, eig_.lanczos > 0 ? eig_.residual / eig_.lanczos : HUGE_VAL,
+        eig_.tolerance, eig_.gershgorin,
+        eig_.lanczos > 0 ? 100 * (1 - std::sqrt(eig_.lanczos / eig_.gershgorin)) : 0.0);
   const double dt_physical = lambda > 0 ? 2 / std::sqrt(lambda) : HUGE_VAL;
   const double requested = dt_target > 0 ? dt_target : p_.dt;
   double s = 1;
@@ -181,10 +192,7 @@ double DynamicRelaxation::finish_check(bool adapt) {
   max_over_ranks(model_.comm(), top, kTops);
   if (top[kBad] > 0) {
     for (int k = 0; k < 6; ++k) FEDEM_PETSC(VecRestoreArrayRead(vecs[k], &arr[k]));
-    throw Error("FE dynamic relaxation diverged at step " + std::to_string(steps_) +
-                    ": nodal forces are not finite or beyond 4e12 N (lower -fe_dt_safety, or check the loads "
-                    "and the mass scaling)",
-                true);
+    throw_unsummable();
   }
   double inv[6];
   for (int k = 0; k < 6; ++k) inv[k] = inverse_scale(top[k]);
@@ -216,6 +224,52 @@ double DynamicRelaxation::finish_check(bool adapt) {
   }
   const double load = std::max(pn, qn);
   return load > 0 ? rn / load : (rn > 0 ? HUGE_VAL : 0.0);
+}
+
+void DynamicRelaxation::throw_unsummable() const {
+  // Collective. The culprit, by the lowest id over the ranks (the same message everywhere): a node
+  // whose load P is not finite or beyond the exact sums' range, else an element whose internal
+  // force was, else a node whose internal force is (a diverged state).
+  const FeMesh &mesh = model_.mesh();
+  const PetscScalar *P, *F;
+  FEDEM_PETSC(VecGetArrayRead(model_.external_force(), &P));
+  FEDEM_PETSC(VecGetArrayRead(model_.internal_force(), &F));
+  double load_node = HUGE_VAL, force_node = HUGE_VAL;  // lowest node ids (exact in double below 2^53)
+  for (PetscInt v = 0; v < mesh.num_nodes(); ++v) {
+    if (!mesh.owned(v)) continue;
+    const PetscInt d = mesh.owned_dof(v);
+    for (int i = 0; i < 3; ++i) {
+      if (!exact_sum_accepts(PetscRealPart(P[d + i])))
+        load_node = std::min(load_node, static_cast<double>(mesh.node_id(v)));
+      if (!exact_sum_accepts(PetscRealPart(F[d + i])))
+        force_node = std::min(force_node, static_cast<double>(mesh.node_id(v)));
+    }
+  }
+  FEDEM_PETSC(VecRestoreArrayRead(model_.internal_force(), &F));
+  FEDEM_PETSC(VecRestoreArrayRead(model_.external_force(), &P));
+  const double given =
+      model_.unsummable_node() >= 0 ? static_cast<double>(model_.unsummable_node()) : HUGE_VAL;
+  const double cell =
+      model_.unsummable_cell() >= 0 ? static_cast<double>(model_.unsummable_cell()) : HUGE_VAL;
+  double ids[3] = {-std::min(load_node, given), -cell, -force_node};
+  max_over_ranks(model_.comm(), ids, 3);  // max of -id: the lowest id
+  const std::string at = " (FE step " + std::to_string(steps_) + ")";
+  if (ids[0] > -HUGE_VAL)
+    throw Error("FE node " + std::to_string(static_cast<long long>(-ids[0])) +
+                    " has a load that is not finite or beyond 4e12 N" + at +
+                    ": check the loads applied to it (point loads, tractions, interface forces, body force)",
+                true);
+  if (ids[1] > -HUGE_VAL)
+    throw Error("FE element " + std::to_string(static_cast<long long>(-ids[1])) +
+                    " has an internal force that is not finite or beyond 4e12 N" + at +
+                    ": the relaxation diverged (lower -fe_dt_safety, or check -fe_mass_scaling and the "
+                    "element's material)",
+                true);
+  throw Error((ids[2] > -HUGE_VAL ? "FE node " + std::to_string(static_cast<long long>(-ids[2]))
+                                  : std::string("an FE node")) +
+                  " has an internal force that is not finite or beyond 4e12 N" + at +
+                  ": the relaxation diverged (lower -fe_dt_safety, or check -fe_mass_scaling and the loads)",
+              true);
 }
 
 void DynamicRelaxation::step() {

@@ -3,7 +3,8 @@
 //   v(n+1/2) = [(1 - c dt/2) v(n-1/2) + dt M^-1 (P - f_int(u_n))] / (1 + c dt/2),
 //   u(n+1)   = u_n + dt v(n+1/2),
 // constrained dofs held at their prescribed values. Stable for dt <= 2/sqrt(lambda_max(M^-1 K))
-// whatever c is; the step is the PETSc (Lanczos) estimate times a safety factor.
+// whatever c is; the step is the Lanczos estimate times a safety factor when that estimate has
+// converged (stable_step.hpp), otherwise the Gershgorin bound times it (said on stdout).
 //
 // Damping: `fixed` uses the given c; `adaptive` (Underwood's scheme, [ours] as default) sets
 // c = 2 omega with omega^2 the Rayleigh quotient of the current motion,
@@ -18,7 +19,8 @@
 // the norms and the Rayleigh quotient of a check are exact sums, and dt, the mass scale and the
 // initial damping derive from the 30-bit-rounded Lanczos estimate (stable_step.hpp) by per-rank
 // arithmetic on equal inputs. A check throws a collective Error if a force could not be summed
-// (not finite, or beyond 4e12 N: the run diverged).
+// (not finite, or beyond 4e12 N), naming the node whose load it was, or the element (or node)
+// whose internal force diverged.
 #pragma once
 #include <cstdint>
 #include <functional>
@@ -41,8 +43,9 @@ struct DrParams {
   double damping = 0;       // c for DampingMode::fixed (1/s)
   double tolerance = 1e-6;  // residual / applied load (-)
   std::int64_t max_steps = 1000000;
-  int check_every = 10;  // steps between residual checks and damping updates
-  int lanczos_iterations = 40;
+  int check_every = 10;             // steps between residual checks and damping updates
+  int lanczos_iterations = 200;     // most Lanczos iterations of the lambda_max estimate
+  double lanczos_tolerance = 1e-3;  // its residual bound over the estimate, to accept it (-)
 };
 
 struct DrResult {
@@ -102,6 +105,7 @@ class DynamicRelaxation {
   // update (advance).
   void update(bool check, bool advance);
   double finish_check(bool adapt);
+  [[noreturn]] void throw_unsummable() const;
 
   FeModel &model_;
   DrParams p_;

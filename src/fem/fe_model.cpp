@@ -91,7 +91,6 @@ void FeModel::compute_internal_force() {
   std::vector<ExactSum> &acc = assembly_.begin();
   const PetscScalar *u;
   FEDEM_PETSC(VecGetArrayRead(u_local_, &u));
-  bool in_range = true;
   const PetscInt nc = mesh_.num_cells();
   for (PetscInt c = 0; c < nc; ++c) {
     if (!group_active_[mesh_.cell_group(c)]) continue;
@@ -111,10 +110,10 @@ void FeModel::compute_internal_force() {
         size += std::fabs(fe[a][i]);
       }
     }
-    in_range = in_range && size <= ExactSum::kMaxTerm;  // false for NaN
+    if (!(size <= ExactSum::kMaxTerm) && (bad_cell_ < 0 || mesh_.cell_id(c) < bad_cell_))  // true for NaN
+      bad_cell_ = mesh_.cell_id(c);
   }
   FEDEM_PETSC(VecRestoreArrayRead(u_local_, &u));
-  out_of_range_ = out_of_range_ || !in_range;
   finish_assembly(f_int_, INSERT_VALUES);
 }
 
@@ -122,15 +121,14 @@ void FeModel::add_external_force_local(Vec f_local) {
   std::vector<ExactSum> &acc = assembly_.begin();
   const PetscScalar *f;
   FEDEM_PETSC(VecGetArrayRead(f_local, &f));
-  bool in_range = true;
   for (PetscInt v = 0; v < mesh_.num_nodes(); ++v)
     for (int i = 0; i < 3; ++i) {
       const double x = PetscRealPart(f[3 * v + i]);
       acc[assembly_.slot(v) + i].add(x);
-      in_range = in_range && exact_sum_accepts(x);
+      if (!exact_sum_accepts(x) && (bad_node_ < 0 || mesh_.node_id(v) < bad_node_))
+        bad_node_ = mesh_.node_id(v);
     }
   FEDEM_PETSC(VecRestoreArrayRead(f_local, &f));
-  out_of_range_ = out_of_range_ || !in_range;
   finish_assembly(f_ext_, ADD_VALUES);
 }
 
@@ -300,6 +298,18 @@ void FeModel::rebuild_surface() {
       surface_.push_back(s);
     }
   }
+}
+
+std::array<double, 2> FeModel::displacement_extremes(int i) const {
+  const PetscScalar *u;
+  FEDEM_PETSC(VecGetArrayRead(u_, &u));
+  double lo = HUGE_VAL, hi = -HUGE_VAL;
+  for (PetscInt d = i; d < owned_dofs(); d += 3) {
+    lo = std::fmin(lo, PetscRealPart(u[d]));
+    hi = std::fmax(hi, PetscRealPart(u[d]));
+  }
+  FEDEM_PETSC(VecRestoreArrayRead(u_, &u));
+  return {global_min(comm(), lo), global_max(comm(), hi)};
 }
 
 void FeModel::current_positions(std::vector<double> &x) const {

@@ -84,8 +84,12 @@ class FeModel {
   void add_external_force_local(const std::vector<ExactSum> &f_local);
   // Whether a term that cannot be summed exactly (not finite, or beyond ExactSum::kMaxTerm: a
   // diverged state) went into a force assembly on this rank (not collective; DynamicRelaxation
-  // checks it on every rank at each residual check and throws a collective Error).
-  bool summed_out_of_range() const { return out_of_range_; }
+  // checks it on every rank at each residual check and throws a collective Error naming the
+  // culprit), and the lowest id of an element whose internal force / of a local node whose given
+  // load could not be summed (-1: none).
+  bool summed_out_of_range() const { return bad_cell_ >= 0 || bad_node_ >= 0; }
+  std::int64_t unsummable_cell() const { return bad_cell_; }
+  std::int64_t unsummable_node() const { return bad_node_; }
   // Collective: a local work Vec / global work Vec of the right layout (caller destroys).
   Vec create_local_vec() const;
   Vec create_global_vec() const;
@@ -131,6 +135,9 @@ class FeModel {
 
   // --- geometry and results ---
   const std::vector<SurfaceFace> &surface_faces() const { return surface_; }
+  // Collective: the smallest and the largest displacement component i (0, 1, 2) over all nodes (m;
+  // min and max are order independent, so the same bits at any rank count).
+  std::array<double, 2> displacement_extremes(int i) const;
   // X + u for the local nodes, 3 per node (m). Not collective (uses the local displacement).
   void current_positions(std::vector<double> &x) const;
   // Gauss-averaged Sxx and von Mises per local cell (zero for inactive cells). Not collective.
@@ -165,7 +172,7 @@ class FeModel {
   std::vector<double> fixed_value_, prescribed_;
   std::vector<SurfaceFace> surface_;
   double mass_scale_ = 1;
-  bool out_of_range_ = false;
+  std::int64_t bad_cell_ = -1, bad_node_ = -1;
   PhaseTimer force_timer_{"FE internal force"};
 };
 

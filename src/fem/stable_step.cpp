@@ -1,9 +1,11 @@
 #include "fem/stable_step.hpp"
 
-#include <petscksp.h>
-
+#include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <utility>
+#include <vector>
 
 #include "fem/fe_stiffness.hpp"
 #include "mpi/error.hpp"
@@ -21,13 +23,23 @@ double unit_hash(std::uint64_t z) {
   return static_cast<double>(z >> 11) * 0x1.0p-53;
 }
 
-// PCSHELL apply: y = M^-1 x (lumped, so pointwise).
-PetscErrorCode apply_inverse_mass(PC pc, Vec x, Vec y) {
-  PetscFunctionBeginUser;
-  void *ctx = nullptr;
-  PetscCall(PCShellGetContext(pc, &ctx));
-  PetscCall(VecPointwiseDivide(y, x, static_cast<Vec>(ctx)));
-  PetscFunctionReturn(0);
+// The largest and smallest eigenvalue of the Lanczos tridiagonal (diagonal alpha, off-diagonal
+// beta[0..m-2]) and the residual bound beta[m-1] |s_m| of the largest (s: its unit eigenvector).
+struct RitzValues {
+  double top = 0, bottom = 0, residual = 0;
+};
+RitzValues ritz_values(const std::vector<double> &alpha, const std::vector<double> &beta) {
+  const Eigen::Index n = static_cast<Eigen::Index>(alpha.size());
+  Eigen::VectorXd diag(n), sub(std::max<Eigen::Index>(n - 1, 0));
+  for (Eigen::Index k = 0; k < n; ++k) diag(k) = alpha[k];
+  for (Eigen::Index k = 0; k + 1 < n; ++k) sub(k) = beta[k];
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es;
+  es.computeFromTridiagonal(diag, sub, Eigen::ComputeEigenvectors);
+  RitzValues r;
+  r.top = es.eigenvalues()(n - 1);  // ascending
+  r.bottom = es.eigenvalues()(0);
+  r.residual = beta[n - 1] * std::fabs(es.eigenvectors()(n - 1, n - 1));
+  return r;
 }
 
 }  // namespace
@@ -39,7 +51,7 @@ double round_significant_bits(double x, int bits) {
   return std::ldexp(std::round(std::ldexp(x, bits - e)), e - bits);
 }
 
-EigenEstimate estimate_lambda_max(const FeModel &model, int iterations) {
+EigenEstimate estimate_lambda_max(const FeModel &model, int max_iterations, double tolerance) {
   EigenEstimate e;
   double grid = 0;
   Mat K = assemble_stiffness(model, StiffnessSums::exact, &grid);
@@ -72,50 +84,62 @@ EigenEstimate estimate_lambda_max(const FeModel &model, int iterations) {
   FEDEM_PETSC(VecMax(ratio, nullptr, &gmax));
   e.gershgorin = gmax;
 
-  // Lanczos through CG. The right-hand side is pseudo-random by node id (the same vector at any
-  // rank count, so dt does not depend on the partition) and zero on the constrained dofs, so the
-  // Krylov space stays in the free subspace.
-  Vec b = ratio, x = model.create_global_vec();
+  // Lanczos on A = D K D, D = M^-1/2 on the free dofs and 0 on the constrained ones (so the
+  // Krylov space stays in the free subspace). The start vector is pseudo-random by node id (the
+  // same vector at any rank count, so dt does not depend on the partition).
+  Vec q = ratio, d = model.create_global_vec(), w = model.create_global_vec(), t = model.create_global_vec(),
+      q_prev = model.create_global_vec();
   const FeMesh &mesh = model.mesh();
   const auto &con = model.constrained();
-  FEDEM_PETSC(VecGetArray(b, &r));
+  PetscScalar *da;
+  FEDEM_PETSC(VecGetArrayRead(model.mass(), &m));
+  FEDEM_PETSC(VecGetArray(d, &da));
+  FEDEM_PETSC(VecGetArray(q, &r));
   for (PetscInt v = 0; v < mesh.num_nodes(); ++v) {
     if (!mesh.owned(v)) continue;
     for (int i = 0; i < 3; ++i) {
-      const PetscInt d = mesh.owned_dof(v) + i;
-      r[d] = con[d] ? 0.0 : 0.5 + unit_hash(static_cast<std::uint64_t>(3 * mesh.node_id(v) + i));
+      const PetscInt k = mesh.owned_dof(v) + i;
+      r[k] = con[k] ? 0.0 : 0.5 + unit_hash(static_cast<std::uint64_t>(3 * mesh.node_id(v) + i));
+      da[k] = con[k] ? 0.0 : 1 / std::sqrt(PetscRealPart(m[k]));
     }
   }
-  FEDEM_PETSC(VecRestoreArray(b, &r));
-
-  KSP ksp;
-  PC pc;
-  FEDEM_PETSC(KSPCreate(model.comm(), &ksp));
-  FEDEM_PETSC(KSPSetOptionsPrefix(ksp, "fe_eig_"));
-  FEDEM_PETSC(KSPSetOperators(ksp, K, K));
-  FEDEM_PETSC(KSPSetType(ksp, KSPCG));
-  FEDEM_PETSC(KSPGetPC(ksp, &pc));
-  FEDEM_PETSC(PCSetType(pc, PCSHELL));
-  FEDEM_PETSC(PCShellSetContext(pc, model.mass()));
-  FEDEM_PETSC(PCShellSetApply(pc, apply_inverse_mass));
-  FEDEM_PETSC(PCShellSetName(pc, "inverse lumped mass"));
-  // A fixed number of iterations: no convergence test is wanted, only the Lanczos coefficients.
-  FEDEM_PETSC(KSPSetTolerances(ksp, 1e-300, 1e-300, PETSC_DEFAULT, iterations));
-  FEDEM_PETSC(KSPSetNormType(ksp, KSP_NORM_PRECONDITIONED));
-  FEDEM_PETSC(KSPSetComputeEigenvalues(ksp, PETSC_TRUE));
-  FEDEM_PETSC(KSPSetErrorIfNotConverged(ksp, PETSC_FALSE));
-  FEDEM_PETSC(KSPSetFromOptions(ksp));  // -fe_eig_ksp_max_it etc. tune the estimate
-  FEDEM_PETSC(KSPSolve(ksp, b, x));
-  PetscReal emax = 0, emin = 0;
-  PetscInt its = 0;
-  FEDEM_PETSC(KSPGetIterationNumber(ksp, &its));
-  FEDEM_PETSC(KSPComputeExtremeSingularValues(ksp, &emax, &emin));
-  // The Ritz values carry the rank-dependent rounding of PETSc's inner products (see the header).
-  e.lanczos = round_significant_bits(emax, 30);
-  e.lanczos_min = round_significant_bits(emin, 30);
-  e.iterations = static_cast<int>(its);
-  FEDEM_PETSC(KSPDestroy(&ksp));
-  FEDEM_PETSC(VecDestroy(&x));
+  FEDEM_PETSC(VecRestoreArray(q, &r));
+  FEDEM_PETSC(VecRestoreArray(d, &da));
+  FEDEM_PETSC(VecRestoreArrayRead(model.mass(), &m));
+  PetscReal qn = 0;
+  FEDEM_PETSC(VecNormalize(q, &qn));
+  e.tolerance = tolerance;
+  std::vector<double> alpha, beta;
+  const int its = std::max(2, max_iterations);
+  for (int j = 0; j < its && qn > 0; ++j) {
+    FEDEM_PETSC(VecPointwiseMult(t, d, q));
+    FEDEM_PETSC(MatMult(K, t, w));
+    FEDEM_PETSC(VecPointwiseMult(w, d, w));
+    if (j > 0) FEDEM_PETSC(VecAXPY(w, -beta.back(), q_prev));
+    PetscScalar a = 0;
+    FEDEM_PETSC(VecDot(w, q, &a));
+    FEDEM_PETSC(VecAXPY(w, -a, q));
+    PetscReal b = 0;
+    FEDEM_PETSC(VecNorm(w, NORM_2, &b));
+    alpha.push_back(PetscRealPart(a));
+    beta.push_back(b);
+    e.iterations = j + 1;
+    const bool last = j + 1 == its || !(b > 0);
+    if ((j + 1) % 5 == 0 || last) {
+      const RitzValues rv = ritz_values(alpha, beta);
+      e.lanczos = round_significant_bits(rv.top, 30);
+      e.lanczos_min = round_significant_bits(rv.bottom, 30);
+      e.residual = round_significant_bits(rv.residual, 30);
+      e.converged = e.lanczos > 0 && e.residual <= tolerance * e.lanczos;
+      if (e.converged) break;
+    }
+    if (last) break;
+    std::swap(q_prev, q);
+    FEDEM_PETSC(VecCopy(w, q));
+    FEDEM_PETSC(VecScale(q, 1 / b));
+  }
+  for (Vec *x : {&d, &w, &t, &q_prev}) FEDEM_PETSC(VecDestroy(x));
+  ratio = q;  // the swaps may have exchanged the two
   FEDEM_PETSC(VecDestroy(&ratio));
   FEDEM_PETSC(MatDestroy(&K));
   return e;

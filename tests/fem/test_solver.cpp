@@ -1,9 +1,12 @@
-// The explicit solver: lambda_max estimates against a dense eigen-solve, dynamic relaxation
+// The explicit solver: lambda_max estimates against a dense eigen-solve (both elements; the
+// Gershgorin fallback of an unconverged Lanczos estimate), dynamic relaxation
 // against the direct static solve, mass scaling, and total-Lagrangian membrane action.
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <string>
+#include <utility>
 
 #include "fe_test_util.hpp"
 #include "fem/dynamic_relaxation.hpp"
@@ -31,15 +34,11 @@ double rel_diff(const std::vector<double> &a, const std::vector<double> &b) {
 
 }  // namespace
 
-TEST(StableStep, EstimatesBracketTheDenseEigenvalue) {
-  MPI_Comm comm = PETSC_COMM_WORLD;
-  const HexMesh serial = box_mesh(4, 2, 2, {0, 0, 0}, {0.04, 0.01, 0.005}, 0.25);
-  FeMesh mesh(comm, serial);
-  FeModel model(mesh, {kGrid}, hex8::Kinematics::small_strain);
-  fix_box(model, NodeBox{{-1, -1, -1}, {0, 1, 1}});
-  const EigenEstimate e = estimate_lambda_max(model, 40);
+namespace {
 
-  // The same problem assembled densely from the serial mesh, on every rank.
+// The largest eigenvalue of M^-1 K on the free dofs (x > 0) and the Gershgorin bound, from the
+// serial mesh assembled densely with the element's stiffness (the condensed one for hex8_im).
+std::pair<double, double> dense_lambda_max(const HexMesh &serial, hex8::ElementType element) {
   const int nn = static_cast<int>(serial.num_nodes()), nd = 3 * nn;
   Eigen::MatrixXd K = Eigen::MatrixXd::Zero(nd, nd);
   Eigen::VectorXd M = Eigen::VectorXd::Zero(nd);
@@ -49,8 +48,14 @@ TEST(StableStep, EstimatesBracketTheDenseEigenvalue) {
     for (int a = 0; a < 8; ++a)
       for (int i = 0; i < 3; ++i) X[a][i] = serial.coords[3 * serial.cells[8 * c + a] + i];
     hex8::Geometry g;
-    ASSERT_TRUE(hex8::compute_geometry(X, g));
-    hex8::stiffness(g, lame, Ke);
+    EXPECT_TRUE(hex8::compute_geometry(X, g));
+    if (element == hex8::ElementType::hex8_im) {
+      hex8::IncompatibleModes im;
+      EXPECT_TRUE(hex8::compute_incompatible_modes(X, g, lame, im));
+      hex8::stiffness_im(g, im, lame, Ke);
+    } else {
+      hex8::stiffness(g, lame, Ke);
+    }
     hex8::lumped_mass(g, kGrid.density, me);
     for (int a = 0; a < 8; ++a) {
       const int na = static_cast<int>(serial.cells[8 * c + a]);
@@ -78,17 +83,88 @@ TEST(StableStep, EstimatesBracketTheDenseEigenvalue) {
     gersh = std::fmax(gersh, row / M(free[r]));
   }
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(A, Eigen::EigenvaluesOnly);
-  const double lmax = es.eigenvalues()(nf - 1);
+  return {es.eigenvalues()(nf - 1), gersh};
+}
+
+class StableStep : public ::testing::TestWithParam<hex8::ElementType> {};
+
+}  // namespace
+
+// Both estimates on the operator the model applies (the condensed stiffness for hex8_im), against
+// a dense eigen-solve: Gershgorin is Eq. 3 to round-off and above lambda_max; the Lanczos estimate
+// converges (to its residual tolerance 1e-3) from below.
+TEST_P(StableStep, EstimatesBracketTheDenseEigenvalue) {
+  MPI_Comm comm = PETSC_COMM_WORLD;
+  const HexMesh serial = box_mesh(4, 2, 2, {0, 0, 0}, {0.04, 0.01, 0.005}, 0.25);
+  FeMesh mesh(comm, serial);
+  FeModel model(mesh, {kGrid}, hex8::Kinematics::small_strain, GetParam());
+  fix_box(model, NodeBox{{-1, -1, -1}, {0, 1, 1}});
+  const EigenEstimate e = estimate_lambda_max(model, 200, 1e-3);
+  const auto [lmax, gersh] = dense_lambda_max(serial, GetParam());
   if (rank_of(comm) == 0)
     std::printf(
-        "[eig] %d free dofs: dense lambda_max %.6e, PETSc Lanczos %.6e (%d its, %.3f %% low), Gershgorin "
-        "%.6e (dense %.6e), 1/s^2\n",
-        nf, lmax, e.lanczos, e.iterations, 100 * (1 - e.lanczos / lmax), e.gershgorin, gersh);
+        "[eig] %s: dense lambda_max %.6e, Lanczos %.6e (%d its, residual bound %.1e of it, %s, %.4f %% low), "
+        "Gershgorin %.6e (dense %.6e), 1/s^2\n",
+        hex8::element_name(GetParam()), lmax, e.lanczos, e.iterations, e.residual / e.lanczos,
+        e.converged ? "converged" : "NOT converged", 100 * (1 - e.lanczos / lmax), e.gershgorin, gersh);
   EXPECT_GE(e.gershgorin, lmax);
   EXPECT_NEAR(e.gershgorin, gersh, 1e-10 * gersh);  // Eq. 3 exactly, not a looser element-wise bound
   EXPECT_GE(e.gershgorin, e.lanczos);
+  EXPECT_TRUE(e.converged);
+  EXPECT_EQ(e.lambda_max(), e.lanczos);
   EXPECT_LE(e.lanczos, lmax * (1 + 1e-8));
-  EXPECT_GT(e.lanczos, 0.95 * lmax);
+  // Converged: an eigenvalue lies within the residual bound, and here it is lambda_max.
+  EXPECT_GE(e.lanczos, lmax - e.residual * (1 + 1e-6));
+  EXPECT_GT(e.lanczos, (1 - 1e-3) * lmax);
+}
+
+INSTANTIATE_TEST_SUITE_P(Elements, StableStep,
+                         ::testing::Values(hex8::ElementType::hex8, hex8::ElementType::hex8_im),
+                         [](const auto &info) { return std::string(hex8::element_name(info.param)); });
+
+// Too few Lanczos iterations: the estimate (below lambda_max) is not converged, so the step comes
+// from the Gershgorin bound, said on stdout on rank 0, and is stable; the estimate itself is never
+// used.
+TEST(StableStep, UnconvergedLanczosFallsBackToGershgorin) {
+  MPI_Comm comm = PETSC_COMM_WORLD;
+  const HexMesh serial = box_mesh(4, 2, 2, {0, 0, 0}, {0.04, 0.01, 0.005}, 0.25);
+  FeMesh mesh(comm, serial);
+  FeModel model(mesh, {kGrid}, hex8::Kinematics::small_strain, hex8::ElementType::hex8_im);
+  fix_box(model, NodeBox{{-1, -1, -1}, {0, 1, 1}});
+  const double lmax = dense_lambda_max(serial, hex8::ElementType::hex8_im).first;
+  const EigenEstimate few = estimate_lambda_max(model, 3, 1e-3);
+  if (rank_of(comm) == 0)
+    std::printf("[eig] 3 Lanczos iterations: %.6e (%.3f %% below lambda_max), residual bound %.1e of it\n",
+                few.lanczos, 100 * (1 - few.lanczos / lmax), few.residual / few.lanczos);
+  EXPECT_FALSE(few.converged);
+  EXPECT_EQ(few.iterations, 3);
+  EXPECT_GT(few.residual, 1e-3 * few.lanczos);
+  EXPECT_LT(few.lanczos, lmax);  // from below: a step from it would be too large
+  EXPECT_EQ(few.lambda_max(), few.gershgorin);
+  DrParams p;
+  p.lanczos_iterations = 3;
+  DynamicRelaxation dr(model, p);
+  ::testing::internal::CaptureStdout();
+  dr.setup();
+  std::fflush(stdout);
+  const std::string out = ::testing::internal::GetCapturedStdout();
+  const double dt_gershgorin = p.dt_safety * 2 / std::sqrt(few.gershgorin);
+  if (rank_of(comm) == 0) std::printf("%s", out.c_str());
+  EXPECT_EQ(dr.dt(), dt_gershgorin);
+  EXPECT_LT(dr.dt(), p.dt_safety * 2 / std::sqrt(lmax));  // below the true stable step
+  if (rank_of(comm) == 0)
+    EXPECT_NE(out.find("not converged after 3 iterations"), std::string::npos) << out;
+  else
+    EXPECT_EQ(out, "");
+  // With enough iterations the same setup takes the (larger, converged) Lanczos step and says nothing.
+  p.lanczos_iterations = 200;
+  DynamicRelaxation dr2(model, p);
+  ::testing::internal::CaptureStdout();
+  dr2.setup();
+  std::fflush(stdout);
+  EXPECT_EQ(::testing::internal::GetCapturedStdout(), "");
+  EXPECT_TRUE(dr2.eigen_unscaled().converged);
+  EXPECT_GT(dr2.dt(), dr.dt());
 }
 
 TEST(DynamicRelaxation, ConvergesToTheDirectStaticSolution) {
@@ -178,14 +254,80 @@ TEST(DynamicRelaxation, DivergenceIsACollectiveError) {
   DynamicRelaxation dr(model, p);
   dr.setup();
   bool collective = false;
+  std::string what;
   try {
     dr.solve();
   } catch (const Error &e) {
     collective = e.collective();
+    what = e.what();
     if (rank_of(comm) == 0) std::printf("[diverged] %s\n", e.what());
   }
   EXPECT_TRUE(collective);
   EXPECT_LT(dr.steps(), p.max_steps);
+  // It names the element that diverged first (lowest id) and says what to change.
+  EXPECT_NE(what.find("FE element "), std::string::npos) << what;
+  EXPECT_NE(what.find("lower -fe_dt_safety"), std::string::npos) << what;
+}
+
+namespace {
+
+// The same text on every rank (compared with rank 0's).
+bool same_on_every_rank(MPI_Comm comm, const std::string &s) {
+  int n = static_cast<int>(s.size());
+  MPI_Bcast(&n, 1, MPI_INT, 0, comm);
+  std::string root = s;
+  root.resize(static_cast<std::size_t>(n));
+  MPI_Bcast(root.data(), n, MPI_CHAR, 0, comm);
+  int same = root == s, all = 0;
+  MPI_Allreduce(&same, &all, 1, MPI_INT, MPI_MIN, comm);
+  return all == 1;
+}
+
+}  // namespace
+
+TEST(DynamicRelaxation, InfiniteLoadStopsTheRunNamingTheNode) {
+  // An infinite point load on the node at the free corner (6, 2, 2) of a 6 x 2 x 2 cantilever (node
+  // id (2 x 3 + 2) x 7 + 6 = 62): the first residual check stops the run on every rank with one
+  // line naming node 62 and what to check, whichever rank owns it.
+  MPI_Comm comm = PETSC_COMM_WORLD;
+  for (int route = 0; route < 2; ++route) {
+    FeMesh mesh(comm, box_mesh(6, 2, 2, {0, 0, 0}, {0.03, 0.01, 0.01}));
+    FeModel model(mesh, {kGrid}, hex8::Kinematics::small_strain);
+    fix_box(model, NodeBox{{-1, -1, -1}, {0, 1, 1}});
+    const NodeBox corner{{0.03, 0.01, 0.01}, {0.03, 0.01, 0.01}};
+    if (route == 0) {
+      EXPECT_EQ(add_load_box(model, corner, {HUGE_VAL, 0, 0}), 1);  // straight into P
+    } else {
+      // Through the exact assembly of forces given at local nodes (every rank that has the node).
+      Vec f = model.create_local_vec();
+      PetscScalar *a;
+      VecGetArray(f, &a);
+      for (PetscInt v : nodes_in_box(mesh, corner)) a[3 * v + 2] = -HUGE_VAL;
+      VecRestoreArray(f, &a);
+      model.add_external_force_local(f);
+      VecDestroy(&f);
+    }
+    DrParams p;
+    p.tolerance = 1e-300;
+    p.max_steps = 1000;
+    DynamicRelaxation dr(model, p);
+    dr.setup();
+    std::string what;
+    bool collective = false;
+    try {
+      dr.solve();
+    } catch (const Error &e) {
+      what = e.what();
+      collective = e.collective();
+    }
+    if (rank_of(comm) == 0) std::printf("[infinite load, route %d] %s\n", route, what.c_str());
+    EXPECT_TRUE(collective);
+    EXPECT_EQ(what.find("FE node 62 has a load that is not finite or beyond 4e12 N (FE step 0)"), 0u) << what;
+    EXPECT_NE(what.find("check the loads applied to it"), std::string::npos) << what;
+    EXPECT_EQ(what.find('\n'), std::string::npos);  // one line
+    EXPECT_TRUE(same_on_every_rank(comm, what));
+    EXPECT_LE(dr.steps(), p.check_every);
+  }
 }
 
 TEST(TotalLagrangian, ClampedStripCarriesMembraneTension) {
