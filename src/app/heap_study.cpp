@@ -29,6 +29,7 @@ struct HeapOptions {
   double clamp_length = 0.0;  // m clamped at each x end of the grid; 0: the end faces only
   bool grid_gravity = true;
   long long hold_steps = 0;
+  long long history_every = 0;
   std::string facet_motion = "velocity";
   double smoothing_deg = 30;
   Material iface = interface_material();
@@ -56,6 +57,10 @@ PetscErrorCode read_heap_options(MPI_Comm comm, HeapOptions &o) {
                      &o.clamp_length));
   PetscCall(opt_bool(PetscOptionsObject, "-heap_grid_gravity", "Load the grid with its own weight",
                      &o.grid_gravity));
+  PetscCall(opt_int(PetscOptionsObject, "-heap_history_every",
+                    "DE steps between rows of heap_history.csv (step, time, max grid sag, clamp reaction, "
+                    "unbalanced force ratio, kinetic energy, FE residual ratio); 0: none",
+                    &o.history_every));
   PetscOptionsEnd();
   PetscFunctionReturn(0);
 }
@@ -73,6 +78,7 @@ void run_heap_study(const StudyContext &ctx) {
   OptionErrors e;
   e.require(h.clamp_length >= 0, "-heap_clamp_length must be >= 0");
   e.require(h.hold_steps >= 0, "-iface_hold_steps must be >= 0");
+  e.require(h.history_every >= 0, "-heap_history_every must be >= 0");
   e.require(h.smoothing_deg >= 0 && h.smoothing_deg < 90, "-iface_smoothing_angle must be in [0, 90) deg");
   e.require(h.iface.young > 0, "-iface_young must be > 0");
   e.require(h.iface.kt_kn >= 0, "-iface_kt_kn must be >= 0");
@@ -102,6 +108,7 @@ void run_heap_study(const StudyContext &ctx) {
   DynamicRelaxation dr(model, fe.dr);
   CouplingParams cp;
   cp.substeps = fe.substeps;
+  cp.subcycles = fe.subcycles;
   cp.motion = parse_facet_motion(h.facet_motion);
   cp.interface = h.iface;
   cp.smoothing_angle = h.smoothing_deg * 3.14159265358979323846 / 180.0;
@@ -139,10 +146,29 @@ void run_heap_study(const StudyContext &ctx) {
     const std::string d = write_dem_checkpoint(w, dem);
     return d + "; " + write_coupled_checkpoint(w, model, dr, coupling);
   };
+  // The approach to rest (collective measurements; rank 0 writes). A resumed run appends.
+  std::FILE *history = nullptr;
+  if (h.history_every > 0 && !summary.rank()) {
+    const std::string path = ctx.out_dir + "/heap_history.csv";
+    history = std::fopen(path.c_str(), checkpoints.restarting() ? "a" : "w");
+    if (!history) throw Error("cannot write " + path);
+    if (!checkpoints.restarting())
+      std::fprintf(history,
+                   "step,time_s,grid_max_sag_m,clamp_reaction_N,unbalanced_force_ratio,kinetic_energy_J,fe_"
+                   "residual_ratio\n");
+  }
   while (dem.step_count() < o.steps) {
     coupling.hold(dem.step_count() < h.hold_steps);
     dem.step();
     coupling.after_dem_step();
+    if (h.history_every > 0 && dem.step_count() % h.history_every == 0) {
+      const double sag = -model.displacement_extremes(2)[0], clamps = support_reaction(model, 2);
+      const double ub = dem.unbalanced_force_ratio(), ke = dem.kinetic_energy();
+      if (history)
+        std::fprintf(history, "%lld,%.9e,%.9e,%.9e,%.6e,%.6e,%.6e\n",
+                     static_cast<long long>(dem.step_count()), dem.time(), sag, clamps, ub, ke,
+                     dr.last_residual_ratio());
+    }
     if (o.output_every > 0 && dem.step_count() % o.output_every == 0 && dem.step_count() < o.steps) {
       const double s = MPI_Wtime();
       snapshots.write(dem);
@@ -152,6 +178,7 @@ void run_heap_study(const StudyContext &ctx) {
     progress.update(dem.step_count(), dem.time(), [&] { return dem.unbalanced_force_ratio(); });
     checkpoints.after_step(dem.step_count(), dem.time(), sections);
   }
+  if (history) std::fclose(history);
   const double loop_seconds = MPI_Wtime() - loop_start - output_seconds - checkpoints.seconds();
   FEDEM_PETSC(PetscLogStagePop());
   const double unbalanced = dem.unbalanced_force_ratio();
@@ -159,6 +186,7 @@ void run_heap_study(const StudyContext &ctx) {
 
   // 3. Measurements and output.
   const double reaction = support_reaction(model, 2);
+  const double sag = -model.displacement_extremes(2)[0];
   const double weight = particle_weight(dem);
   const double grid_weight = h.grid_gravity ? -g.z * model.total_physical_mass() : 0.0;
   const Vec3 iface = coupling.last_interval_force();
@@ -178,7 +206,11 @@ void run_heap_study(const StudyContext &ctx) {
   summary.set("fe_dt", coupling.fe_dt());
   summary.set("fe_substeps", static_cast<std::int64_t>(coupling.substeps()));
   summary.set("fe_steps", coupling.fe_steps());
+  summary.set("fe_subcycles", static_cast<std::int64_t>(coupling.subcycles()));
   summary.set("fe_mass_scale", model.mass_scale());
+  summary.set("fe_element", hex8::element_name(model.element()));
+  summary.set("fe_residual_ratio", dr.last_residual_ratio());
+  summary.set("grid_max_sag_m", sag);
   summary.set("steps", static_cast<std::int64_t>(o.steps));
   summary.set("simulated_time", dem.time());
   summary.set("particles", c.particles);

@@ -47,13 +47,20 @@ Coupling::Coupling(DemSystem &dem, FeModel &model, DynamicRelaxation &dr, const 
   if (p_.substeps < 1)
     throw Error("-fe_substeps must be >= 1 (DE steps per FE step); it is " + std::to_string(p_.substeps),
                 true);
-  fe_dt_ = p_.substeps * dem.dt();
+  if (p_.subcycles < 1)
+    throw Error("-fe_subcycles must be >= 1 (FE steps per interval); it is " + std::to_string(p_.subcycles),
+                true);
+  interval_ = p_.substeps * dem.dt();
+  fe_dt_ = interval_ / p_.subcycles;  // exact division by 1 when not sub-cycled
   try {
     dr_.setup(fe_dt_);
   } catch (const Error &e) {
-    throw Error("multiple time stepping: the FE step n x dt_DE = " + std::to_string(p_.substeps) + " x " +
-                    std::to_string(dem.dt()) + " s cannot be stable (" + e.what() +
-                    "); lower -fe_substeps or use -fe_mass_scaling auto",
+    const std::string k = p_.subcycles > 1
+                              ? " / k = " + std::to_string(p_.substeps) + " x " + std::to_string(dem.dt()) +
+                                    " / " + std::to_string(p_.subcycles)
+                              : " = " + std::to_string(p_.substeps) + " x " + std::to_string(dem.dt());
+    throw Error("multiple time stepping: the FE step n x dt_DE" + k + " s cannot be stable (" + e.what() +
+                    "); lower -fe_substeps, raise -fe_subcycles or use -fe_mass_scaling auto",
                 e.collective());
   }
   margin_ = dem.max_radius() + dem.skin();
@@ -61,10 +68,14 @@ Coupling::Coupling(DemSystem &dem, FeModel &model, DynamicRelaxation &dr, const 
   FEDEM_PETSC(VecCopy(model.external_force(), p_base_));
   x_global_ = model.create_global_vec();
   x_local_ = model.create_local_vec();
-  owned_positions(root_start_);
-  root_vel_.assign(root_start_.size(), Vec3{});
-  root_dist_ = root_start_;
-  root_sum_.assign(3 * root_start_.size(), ExactSum{});
+  root_start_.resize(p_.subcycles);
+  owned_positions(root_start_[0]);
+  for (int m = 1; m < p_.subcycles; ++m) root_start_[m] = root_start_[0];
+  root_vel_.assign(p_.subcycles, std::vector<Vec3>(root_start_[0].size(), Vec3{}));
+  leaf_start_.resize(p_.subcycles);
+  leaf_vel_.resize(p_.subcycles);
+  root_dist_ = root_start_[0];
+  root_sum_.assign(3 * root_dist_.size(), ExactSum{});
   if (attach) dem.set_external(this);
 }
 
@@ -119,6 +130,21 @@ void Coupling::flush_leaf_sums() {
   std::fill(leaf_sum_.begin(), leaf_sum_.end(), ExactSum{});
 }
 
+void Coupling::set_facet_velocities(int m) {
+  if (m == facet_segment_) return;
+  exchange_.facets().set_node_velocities(p_.motion == FacetMotion::velocity ? leaf_vel_[m]
+                                                                            : std::vector<Vec3>{});
+  facet_segment_ = m;
+}
+
+void Coupling::broadcast_path() {
+  for (int m = 0; m < p_.subcycles; ++m) {
+    exchange_.broadcast(root_start_[m], leaf_start_[m]);
+    exchange_.broadcast(root_vel_[m], leaf_vel_[m]);
+  }
+  facet_segment_ = -1;
+}
+
 void Coupling::save_histories(std::vector<ExternalHistory> &out) const {
   for (const FacetContactRecord &r : contacts_.contacts()) out.push_back({r.index, r.facet, r.ft});
 }
@@ -128,13 +154,16 @@ void Coupling::rebuilt(const DemSystem &dem, const std::vector<ExternalHistory> 
   // 1. This interval's sums so far go to the FE owners before the holder tables change (exact
   //    sums: reducing early gives the same bits as reducing at the FE step).
   flush_leaf_sums();
-  // 2. Distribution positions: the middle of the interval's straight path, so that every
-  //    position the facets take until the next FE step is within half of it.
-  //    (A restart keeps the positions of the run's last distribution: they decide when the next
-  //    rebuild comes.)
-  const double half = p_.motion == FacetMotion::velocity ? 0.5 * fe_dt_ : 0.0;
+  // 2. Distribution positions: the middle of the interval's path (half-way along sub-step k/2,
+  //    or its start for an even k), so that every position the facets take until the next FE step
+  //    is within half of the path of it. (A restart keeps the positions of the run's last
+  //    distribution: they decide when the next rebuild comes.)
+  const int mid = p_.subcycles / 2;
+  const double half =
+      p_.motion == FacetMotion::velocity ? static_cast<double>(p_.subcycles - 2 * mid) * (0.5 * fe_dt_) : 0.0;
   if (!keep_distribution_)
-    for (std::size_t k = 0; k < root_start_.size(); ++k) root_dist_[k] = root_start_[k] + half * root_vel_[k];
+    for (std::size_t k = 0; k < root_dist_.size(); ++k)
+      root_dist_[k] = root_start_[mid][k] + half * root_vel_[mid][k];
   keep_distribution_ = false;
   const FeMesh &mesh = model_.mesh();
   {
@@ -167,9 +196,8 @@ void Coupling::rebuilt(const DemSystem &dem, const std::vector<ExternalHistory> 
   at_build.x = dem.particles().x_build.data();
   contacts_.rebuild(grid_, facets, at_build, dem.skin());
   // 4. The interval's path on the holders, and the carried contact springs.
-  exchange_.broadcast(root_start_, leaf_start_);
-  exchange_.broadcast(root_vel_, leaf_vel_);
-  facets.set_node_velocities(p_.motion == FacetMotion::velocity ? leaf_vel_ : std::vector<Vec3>{});
+  broadcast_path();
+  set_facet_velocities(segment(j_));
   std::vector<FacetContacts::Carried> c;
   c.reserve(carried.size());
   const ParticleStore &ps = dem.particles();
@@ -180,12 +208,19 @@ void Coupling::rebuilt(const DemSystem &dem, const std::vector<ExternalHistory> 
 void Coupling::add_forces(const DemSystem &dem, Vec3 *f, Vec3 *t) {
   PhaseScope s(t_contact_);
   InterfaceFacets &facets = exchange_.facets();
-  // Facet positions of this DE step on the interval's path (computed from the start, not
-  // accumulated: the same bits on every holder and no drift).
-  const double tau = p_.motion == FacetMotion::velocity ? j_ * dem.dt() : 0.0;
-  leaf_x_.resize(leaf_start_.size());
-  for (std::size_t k = 0; k < leaf_start_.size(); ++k) leaf_x_[k] = leaf_start_[k] + tau * leaf_vel_[k];
+  // Facet positions of this DE step on the interval's path (computed from the sub-step's start,
+  // not accumulated: the same bits on every holder and no drift). DE step j is on sub-step m, at
+  // j dt_DE - m dt_FE = (j k - m n) dt_DE / k into it (j dt_DE when k = 1).
+  const int m = segment(j_);
+  const double tau =
+      p_.motion == FacetMotion::velocity
+          ? static_cast<double>(j_ * p_.subcycles - m * p_.substeps) * (dem.dt() / p_.subcycles)
+          : 0.0;
+  const std::vector<Vec3> &start = leaf_start_[m], &vel = leaf_vel_[m];
+  leaf_x_.resize(start.size());
+  for (std::size_t k = 0; k < start.size(); ++k) leaf_x_[k] = start[k] + tau * vel[k];
   facets.set_node_positions(leaf_x_);
+  set_facet_velocities(m);
   nodal_.clear();
   contacts_.compute(facets, span(dem), dem.dt(), f, t, nodal_);
   for (int d = 0; d < 3; ++d) step_particles_[d] = step_nodes_[d] = ExactSum{};
@@ -234,47 +269,57 @@ void Coupling::fe_step() {
   for (std::size_t k = 0; k < exchange_.num_roots(); ++k)
     for (int c = 0; c < 3; ++c) total[c].add(root_sum_[3 * k + c]);
   last_interval_force_ = (1.0 / p_.substeps) * global_exact(model_.comm(), total);
+  const int k = p_.subcycles;
   if (held_) {
     std::fill(root_sum_.begin(), root_sum_.end(), ExactSum{});
-    std::fill(root_vel_.begin(), root_vel_.end(), Vec3{});
+    for (int m = 0; m < k; ++m) {
+      if (m > 0) root_start_[m] = root_start_[0];
+      std::fill(root_vel_[m].begin(), root_vel_[m].end(), Vec3{});
+    }
   } else {
     PhaseScope s(t_fe_);
     apply_interface_force();
     std::fill(root_sum_.begin(), root_sum_.end(), ExactSum{});
-    std::vector<Vec3> &before = scratch_;
-    owned_positions(before);
-    dr_.step();
-    ++fe_steps_;
-    if (p_.motion == FacetMotion::velocity) {
-      root_start_ = before;
-      owned_velocities(root_vel_);
-    } else {
-      owned_positions(root_start_);
+    // The k sub-steps under the interval's force; with velocity-following facets each one's start
+    // and velocity make a segment of the path, with fixed facets they sit at the end.
+    for (int m = 0; m < k; ++m) {
+      if (p_.motion == FacetMotion::velocity) owned_positions(root_start_[m]);
+      dr_.step();
+      ++fe_steps_;
+      if (p_.motion == FacetMotion::velocity) owned_velocities(root_vel_[m]);
+    }
+    if (p_.motion == FacetMotion::fixed) {
+      owned_positions(root_start_[0]);
+      for (int m = 1; m < k; ++m) root_start_[m] = root_start_[0];
     }
   }
-  // Facet motion since the distribution: the interval's path from root_start_ to its end must stay
-  // within skin/2 of the distribution positions, or the candidates may miss a contact.
+  // Facet motion since the distribution: every vertex of the interval's path (each sub-step's end;
+  // its start is the previous one's end, the first the last interval's) must stay within skin/2 of
+  // the distribution positions, or the candidates may miss a contact; a path longer than the skin
+  // is an error.
   const double reach = p_.motion == FacetMotion::velocity ? fe_dt_ : 0.0;
   double d_far = 0, d_step = 0;
-  for (std::size_t k = 0; k < root_start_.size(); ++k) {
-    const Vec3 end = root_start_[k] + reach * root_vel_[k];
-    d_far = std::max(d_far, norm(end - root_dist_[k]));
-    d_step = std::max(d_step, norm(reach * root_vel_[k]));
+  for (std::size_t q = 0; q < root_dist_.size(); ++q) {
+    double path = 0;
+    for (int m = 0; m < k; ++m) {
+      const Vec3 seg = reach * root_vel_[m][q];
+      d_far = std::max(d_far, norm(root_start_[m][q] + seg - root_dist_[q]));
+      path += norm(seg);
+    }
+    d_step = std::max(d_step, path);
   }
   d_far = global_max(model_.comm(), d_far);
   d_step = global_max(model_.comm(), d_step);
   const double skin = dem_.skin();
   if (d_step > skin)
-    throw Error("the FE surface moved " + std::to_string(d_step) +
-                    " m in one FE step, more than the Verlet skin (" + std::to_string(skin) +
+    throw Error("the FE surface moved " + std::to_string(d_step) + " m in one FE " +
+                    (k > 1 ? "interval" : "step") + ", more than the Verlet skin (" + std::to_string(skin) +
                     " m): lower -fe_substeps or raise -dem_skin",
                 true);
   if (d_far > 0.5 * skin) dem_.force_rebuild();
   PhaseScope s(t_exchange_);
-  exchange_.broadcast(root_start_, leaf_start_);
-  exchange_.broadcast(root_vel_, leaf_vel_);
-  exchange_.facets().set_node_velocities(p_.motion == FacetMotion::velocity ? leaf_vel_
-                                                                            : std::vector<Vec3>{});
+  broadcast_path();
+  set_facet_velocities(0);
 }
 
 std::vector<Coupling::NodeSums> Coupling::interval_sums() {
@@ -289,6 +334,11 @@ std::vector<Coupling::NodeSums> Coupling::interval_sums() {
 }
 
 Coupling::State Coupling::state() {
+  check_collective(model_.comm(), p_.subcycles > 1
+                                      ? "checkpoints of a sub-cycled coupled run are not supported "
+                                        "(the checkpoint holds one FE step's path per node): drop "
+                                        "-fe_subcycles or the -checkpoint_* options"
+                                      : "");
   State s;
   s.fe_steps = fe_steps_;
   s.steps_in_interval = j_;
@@ -304,8 +354,8 @@ Coupling::State Coupling::state() {
   });
   for (std::size_t k : order) {
     s.node.push_back(mesh.node_id(exchange_.root_vertex(k)));
-    s.start.push_back(root_start_[k]);
-    s.velocity.push_back(root_vel_[k]);
+    s.start.push_back(root_start_[0][k]);
+    s.velocity.push_back(root_vel_[0][k]);
     s.distributed.push_back(root_dist_[k]);
     for (int c = 0; c < 3; ++c) s.sums.push_back(root_sum_[3 * k + c]);
   }
@@ -314,6 +364,8 @@ Coupling::State Coupling::state() {
 
 void Coupling::restore(const State &s) {
   std::string bad;
+  if (p_.subcycles > 1)
+    bad = "cannot resume a coupled run with -fe_subcycles > 1 (not supported): drop -fe_subcycles";
   const std::size_t n = s.node.size();
   if (s.start.size() != n || s.velocity.size() != n || s.distributed.size() != n || s.sums.size() != 3 * n)
     bad = "coupling state: inconsistent table sizes";
@@ -329,8 +381,8 @@ void Coupling::restore(const State &s) {
       break;
     }
     const std::size_t m = static_cast<std::size_t>(it - s.node.begin());
-    root_start_[k] = s.start[m];
-    root_vel_[k] = s.velocity[m];
+    root_start_[0][k] = s.start[m];
+    root_vel_[0][k] = s.velocity[m];
     root_dist_[k] = s.distributed[m];
     for (int c = 0; c < 3; ++c) root_sum_[3 * k + c] = s.sums[3 * m + c];
   }

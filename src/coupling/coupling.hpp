@@ -10,6 +10,17 @@
 // any rank count), sets P = P_base + (sum / n), takes one FE step of dt_FE = n dt_DE and sends
 // the new node states to the facet holders.
 //
+// Sub-cycling ([ours], -fe_subcycles k): the FE takes k steps of dt_FE = n dt_DE / k per interval
+// instead of one, all under the interval's averaged force, so the FE masses need a k^2 smaller
+// scale for the same n (the alternative to scaling them). The exchange (reduction, broadcast,
+// skin check) stays once per interval. The facets follow the k steps' central-difference path,
+// piecewise: at DE step j of the interval they are on sub-step m = floor(j k / n), at
+// X + u^(m) + (j dt_DE - m dt_FE) v^(m+1/2), and the contact law sees v^(m+1/2); the path is
+// continuous (segment m ends where m+1 starts, the last where the next interval starts) and its
+// positions are computed from each segment's start, not accumulated. k = 1 is the single-step
+// cycle below, bit for bit. Checkpoints of a sub-cycled run are refused (collective error): the
+// coupled checkpoint holds one segment per node.
+//
 // Facets between FE steps: moved with the last FE velocity ([ours], the default). The explicit FE
 // step from t_k takes the nodes from u_k to u_k+1 = u_k + dt_FE v_k+1/2, so over the next n DE
 // steps the facets follow x(t_k + tau) = X + u_k + tau v_k+1/2, exactly the central-difference
@@ -53,7 +64,8 @@ enum class FacetMotion { velocity, fixed };
 FacetMotion parse_facet_motion(const std::string &s);
 
 struct CouplingParams {
-  int substeps = 1;  // n: DE steps per FE step
+  int substeps = 1;   // n: DE steps per FE interval
+  int subcycles = 1;  // k: FE steps per interval (dt_FE = n dt_DE / k)
   FacetMotion motion = FacetMotion::velocity;
   Material interface = interface_material();
   double smoothing_angle = 0.5235987755982988;  // rad (particle_facet.hpp)
@@ -78,7 +90,9 @@ class Coupling : public ExternalInteraction {
   bool held() const { return held_; }
 
   int substeps() const { return p_.substeps; }
-  double fe_dt() const { return fe_dt_; }
+  int subcycles() const { return p_.subcycles; }
+  double fe_dt() const { return fe_dt_; }        // one FE step, n dt_DE / k (s)
+  double interval() const { return interval_; }  // n dt_DE (s)
   std::int64_t fe_steps() const { return fe_steps_; }
   int steps_in_interval() const { return j_; }
 
@@ -117,7 +131,7 @@ class Coupling : public ExternalInteraction {
     std::vector<Vec3> start, velocity, distributed;
     std::vector<ExactSum> sums;  // 3 per node
   };
-  // Collective: this rank's owned nodes.
+  // Collective: this rank's owned nodes. A collective Error for a sub-cycled run (k > 1).
   State state();
   // Collective: `s` holds (at least) every node this rank owns, in ascending node id (for example
   // all nodes, read by every rank: the FE mesh is small next to the particles). Then attaches to
@@ -142,12 +156,15 @@ class Coupling : public ExternalInteraction {
   void apply_interface_force();
   void flush_leaf_sums();
   ParticleSpan span(const DemSystem &dem) const;
+  int segment(int j) const { return j * p_.subcycles / p_.substeps; }  // sub-step of DE step j
+  void set_facet_velocities(int m);
+  void broadcast_path();
 
   DemSystem &dem_;
   FeModel &model_;
   DynamicRelaxation &dr_;
   CouplingParams p_;
-  double fe_dt_ = 0, margin_ = 0;
+  double fe_dt_ = 0, interval_ = 0, margin_ = 0;
   FacetExchange exchange_;
   FacetGrid grid_;
   FacetContacts contacts_;
@@ -157,12 +174,17 @@ class Coupling : public ExternalInteraction {
   int j_ = 0;  // DE steps since the last FE step
   std::int64_t fe_steps_ = 0;
 
-  // Per root (owned FE node): interval start, velocity, positions at the last distribution, and
-  // the interval's reduced force sums (3 per root).
-  std::vector<Vec3> root_start_, root_vel_, root_dist_, scratch_;
+  // Per root (owned FE node): the interval's path (start and velocity of each of the k sub-steps,
+  // [sub-step][root]), positions at the last distribution, and the interval's reduced force sums
+  // (3 per root).
+  std::vector<std::vector<Vec3>> root_start_, root_vel_;
+  std::vector<Vec3> root_dist_;
   std::vector<ExactSum> root_sum_;
-  // Per held node slot: the same start and velocity, current positions, and this rank's sums.
-  std::vector<Vec3> leaf_start_, leaf_vel_, leaf_x_;
+  // Per held node slot: the same path, current positions, and this rank's sums; the sub-step whose
+  // velocities the facets have (-1: none set since the path changed).
+  std::vector<std::vector<Vec3>> leaf_start_, leaf_vel_;
+  std::vector<Vec3> leaf_x_;
+  int facet_segment_ = -1;
   std::vector<ExactSum> leaf_sum_;
   std::vector<NodalForce> nodal_;
   ExactSum step_particles_[3], step_nodes_[3];

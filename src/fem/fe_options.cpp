@@ -13,8 +13,8 @@ namespace fedem {
 namespace {
 
 struct Raw {
-  long long layers, long_ribs, trans_ribs, seg_el, width_el, thick_el, substeps, max_steps, check_every,
-      lanczos;
+  long long layers, long_ribs, trans_ribs, seg_el, width_el, thick_el, substeps, subcycles, max_steps,
+      check_every, lanczos;
   std::vector<double> center, fbox, fcavity;
   std::string kinematics = "small_strain", element = "hex8", mass_scaling = "none", damping = "adaptive";
 };
@@ -89,7 +89,11 @@ PetscErrorCode read_all(MPI_Comm comm, FeOptions &o, Raw &r) {
   PetscCall(opt_real(PetscOptionsObject, "-fe_mass_factor", "Mass factor for -fe_mass_scaling factor (-)",
                      &d.mass_factor));
   PetscCall(opt_int(PetscOptionsObject, "-fe_substeps",
-                    "DE steps per FE step (multiple time stepping, dt_FE = n dt_DE)", &r.substeps));
+                    "DE steps per FE interval n (multiple time stepping, dt_FE = n dt_DE / k)", &r.substeps));
+  PetscCall(opt_int(PetscOptionsObject, "-fe_subcycles",
+                    "FE steps k per interval of n DE steps (sub-cycling: a k^2 smaller FE mass scale; k > n "
+                    "lets a grid stiffer than the DE step runs unscaled)",
+                    &r.subcycles));
   PetscCall(opt_choice(PetscOptionsObject, "-fe_damping",
                        "Dynamic-relaxation damping: adaptive (critical for the current motion) or fixed "
                        "(-fe_damping_coefficient)",
@@ -103,7 +107,13 @@ PetscErrorCode read_all(MPI_Comm comm, FeOptions &o, Raw &r) {
   PetscCall(opt_int(PetscOptionsObject, "-fe_check_every",
                     "FE steps between residual checks and damping updates", &r.check_every));
   PetscCall(opt_int(PetscOptionsObject, "-fe_lanczos_its",
-                    "CG (Lanczos) iterations of the lambda_max estimate", &r.lanczos));
+                    "Most Lanczos iterations of the lambda_max estimate (the Gershgorin bound is used if it "
+                    "has not converged by then)",
+                    &r.lanczos));
+  PetscCall(
+      opt_real(PetscOptionsObject, "-fe_lanczos_tol",
+               "Lanczos estimate accepted when its Ritz residual bound is below this fraction of it (-)",
+               &d.lanczos_tolerance));
   PetscCall(opt_bool(PetscOptionsObject, "-fe_output",
                      "Write the FE mesh, displacement and element stresses (HDF5 + XDMF)", &o.output));
   PetscOptionsEnd();
@@ -128,6 +138,7 @@ FeOptions read_fe_options(MPI_Comm comm) {
   r.width_el = o.grid.width_elements;
   r.thick_el = o.grid.thickness_elements;
   r.substeps = o.substeps;
+  r.subcycles = o.subcycles;
   r.max_steps = o.dr.max_steps;
   r.check_every = o.dr.check_every;
   r.lanczos = o.dr.lanczos_iterations;
@@ -169,11 +180,13 @@ FeOptions read_fe_options(MPI_Comm comm) {
   e.require(o.dr.dt_safety > 0 && o.dr.dt_safety <= 1, "-fe_dt_safety must be in (0, 1]");
   e.require(o.dr.mass_factor > 0, "-fe_mass_factor must be > 0");
   e.require(r.substeps >= 1, "-fe_substeps must be >= 1");
+  e.require(r.subcycles >= 1 && r.subcycles <= 1000, "-fe_subcycles must be in [1, 1000]");
   e.require(o.dr.damping >= 0, "-fe_damping_coefficient must be >= 0 (1/s)");
   e.require(o.dr.tolerance > 0, "-fe_tolerance must be > 0");
   e.require(r.max_steps >= 1, "-fe_max_steps must be >= 1");
   e.require(r.check_every >= 1, "-fe_check_every must be >= 1");
   e.require(r.lanczos >= 2 && r.lanczos <= 10000, "-fe_lanczos_its must be in [2, 10000]");
+  e.require(o.dr.lanczos_tolerance > 0 && o.dr.lanczos_tolerance < 1, "-fe_lanczos_tol must be in (0, 1)");
   e.require(
       !(r.element == "hex8_im" && r.kinematics == "total_lagrangian"),
       "-fe_element hex8_im is small-strain only: use -fe_kinematics small_strain, or -fe_element hex8 for "
@@ -201,6 +214,7 @@ FeOptions read_fe_options(MPI_Comm comm) {
   o.dr.check_every = static_cast<int>(r.check_every);
   o.dr.lanczos_iterations = static_cast<int>(r.lanczos);
   o.substeps = static_cast<int>(r.substeps);
+  o.subcycles = static_cast<int>(r.subcycles);
   return o;
 }
 

@@ -89,7 +89,8 @@ struct Coupled {
   // layers > 0: heap_particles(layers); 0: seated_heap(); or the given particles. The FE body is
   // the geogrid strip, or `body` if given.
   Coupled(MPI_Comm comm, int layers, int substeps, FacetMotion motion = FacetMotion::velocity,
-          const std::vector<ParticleInit> *given = nullptr, const HexMesh *body = nullptr) {
+          const std::vector<ParticleInit> *given = nullptr, const HexMesh *body = nullptr,
+          int subcycles = 1) {
     DemParams p;
     p.dt = 8e-6;
     p.domain = {{0, 0, 0}, {0.083, 0.035, 0.2}};
@@ -120,6 +121,7 @@ struct Coupled {
     dr = std::make_unique<DynamicRelaxation>(*model, d);
     CouplingParams cp;
     cp.substeps = substeps;
+    cp.subcycles = subcycles;
     cp.motion = motion;
     coupling = std::make_unique<Coupling>(*dem, *model, *dr, cp);
   }
@@ -350,6 +352,76 @@ TEST(Coupled, HeapOnClampedStripIsCarriedByTheClamps) {
     // the facet reactions are rank-count independent, bit for bit.
     EXPECT_EQ(r1, reaction) << "np 1 vs this np";
     EXPECT_EQ(i1, iface);
+    expect_identical(par, ser);
+  }
+}
+
+// Sub-cycling: 5 FE steps per interval of 10 DE steps. The FE mass scale is 25 times smaller than
+// with one step per interval; the facets follow the 5 steps' central-difference path without a
+// jump, at the velocity the contact law sees (x(j+1) - x(j) = dt_DE v(j) at every DE step, across
+// sub-step and interval boundaries alike); and the run is the same at any np, bit for bit.
+TEST(Coupled, SubcycledFacetsFollowTheFePathAtAnyNp) {
+  auto run = [](MPI_Comm comm, int subcycles, double &mass_scale, double &worst, double &largest) {
+    Coupled c(comm, 0, 10, FacetMotion::velocity, nullptr, nullptr, subcycles);
+    mass_scale = c.model->mass_scale();
+    EXPECT_EQ(c.coupling->fe_dt(), 10 * c.dem->dt() / subcycles);
+    // A facet corner near the middle of the strip (free to move), tracked on the rank that holds it.
+    worst = largest = 0;
+    std::int64_t node = -1;
+    Vec3 x_prev{}, v_prev{};
+    bool have_prev = false;
+    for (int k = 0; k < 3000; ++k) {
+      c.coupling->hold(k < 500);
+      // Sampled after the DE step, where the facets are and move at, before the coupling's FE step
+      // (which sets the next interval's path).
+      c.dem->step();
+      const InterfaceFacets &f = c.coupling->exchange().facets();
+      std::size_t facet = f.num_facets();
+      for (std::size_t q = 0; q < f.num_facets() && facet == f.num_facets(); ++q) {
+        const Vec3 p = f.node_position(f.facet_corner_a(q));
+        if ((node < 0 && std::fabs(p.x - 0.04) < 2e-3 && std::fabs(p.y - 0.0175) < 2e-3 &&
+             p.z > kGridTop - 1e-3) ||
+            f.node_id(f.facet_corner_a(q)) == node)
+          facet = q;
+      }
+      if (facet == f.num_facets()) {
+        have_prev = false;
+        c.coupling->after_dem_step();
+        continue;
+      }
+      node = f.node_id(f.facet_corner_a(facet));
+      const double w[3] = {1, 0, 0};
+      const Vec3 x = f.node_position(f.facet_corner_a(facet)), v = f.velocity_at(facet, w);
+      if (have_prev) {
+        worst = std::max(worst, norm(x - x_prev - c.dem->dt() * v_prev));
+        largest = std::max(largest, norm(c.dem->dt() * v_prev));
+      }
+      x_prev = x, v_prev = v, have_prev = true;
+      c.coupling->after_dem_step();
+    }
+    EXPECT_GE(node, 0);
+    EXPECT_EQ(c.coupling->fe_steps(), (3000 - 500) / 10 * subcycles);
+    return gather(c);
+  };
+  double s1 = 0, s5 = 0, worst = 0, largest = 0, w1 = 0, l1 = 0;
+  const Result par = run(MPI_COMM_WORLD, 5, s5, worst, largest);
+  if (rank_of(MPI_COMM_WORLD) == 0) {
+    run(MPI_COMM_SELF, 1, s1, w1, l1);
+    double ws = 0, ls = 0, s5s = 0;
+    const Result ser = run(MPI_COMM_SELF, 5, s5s, ws, ls);
+    std::printf(
+        "[subcycles] mass scale %.6g (k = 1) / %.6g (k = 5) = %.6f; facet path: worst |x(j+1) - x(j) - dt "
+        "v(j)| "
+        "%.2e m for steps up to %.2e m (k = 5), %.2e m of %.2e m (k = 1)\n",
+        s1, s5, s1 / s5, ws, ls, w1, l1);
+    EXPECT_GT(s5, 1.0);  // still scaled, so the ratio is the square of the step ratio
+    EXPECT_NEAR(s1 / s5, 25.0, 25.0 * 1e-12);
+    // The grid moves (1e-10 m per DE step and more after the release) and the facets follow the
+    // path to round-off of their positions (ulp(0.04 m) = 7e-18 m).
+    EXPECT_GT(ls, 1e-11);
+    EXPECT_LT(ws, 1e-16);
+    EXPECT_LT(w1, 1e-16);
+    EXPECT_EQ(s5s, s5);
     expect_identical(par, ser);
   }
 }
