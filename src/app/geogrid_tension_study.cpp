@@ -13,6 +13,7 @@
 #include "fem/fe_options.hpp"
 #include "fem/fe_output.hpp"
 #include "fem/geogrid_tension.hpp"
+#include "fem/static_solve.hpp"
 #include "mpi/error.hpp"
 #include "mpi/options.hpp"
 
@@ -20,7 +21,8 @@ namespace fedem {
 
 namespace {
 
-PetscErrorCode read_tension_options(MPI_Comm comm, double &strain, bool &allow_unconverged) {
+PetscErrorCode read_tension_options(MPI_Comm comm, double &strain, bool &allow_unconverged,
+                                    std::string &solver) {
   PetscFunctionBeginUser;
   PetscOptionsBegin(comm, "", "fedem geogrid tension study", "");
   PetscCall(opt_real(PetscOptionsObject, "-tension_strain", "Imposed grip-to-grip strain of the sheet (-)",
@@ -28,6 +30,10 @@ PetscErrorCode read_tension_options(MPI_Comm comm, double &strain, bool &allow_u
   PetscCall(opt_bool(PetscOptionsObject, "-tension_allow_unconverged",
                      "Report instead of failing when -fe_max_steps is reached (for timing runs)",
                      &allow_unconverged));
+  PetscCall(opt_choice(PetscOptionsObject, "-tension_solver",
+                       "Equilibrium by explicit dynamic relaxation (the FE solver of the coupled studies) or "
+                       "by a direct sparse solve (MUMPS; the same linear problem, for refinement studies)",
+                       {"relaxation", "direct"}, &solver));
   PetscOptionsEnd();
   PetscFunctionReturn(0);
 }
@@ -39,7 +45,8 @@ void run_geogrid_tension_study(const StudyContext &ctx) {
   const FeOptions fe = read_fe_options(ctx.comm);
   double strain = 0.02;
   bool allow_unconverged = false;
-  FEDEM_PETSC_ALL(read_tension_options(ctx.comm, strain, allow_unconverged));
+  std::string solver = "relaxation";
+  FEDEM_PETSC_ALL(read_tension_options(ctx.comm, strain, allow_unconverged, solver));
   if (ctx.help) return;
   check_leftover_options(ctx.comm);
   OptionErrors e;
@@ -76,9 +83,17 @@ void run_geogrid_tension_study(const StudyContext &ctx) {
   FEDEM_PETSC(PetscLogStageRegister("FE relaxation", &stage));
   FEDEM_PETSC(PetscLogStagePush(stage));
   t0 = MPI_Wtime();
-  const DrResult r = dr.solve([&](std::int64_t step, double ratio) {
-    progress.update(step, step * dr.dt(), [ratio] { return ratio; });
-  });
+  DrResult r;
+  if (solver == "direct") {
+    solve_static_direct(model, model.displacement());
+    model.refresh_local();
+    r.converged = true;
+    r.residual_ratio = dr.residual_ratio();
+  } else {
+    r = dr.solve([&](std::int64_t step, double ratio) {
+      progress.update(step, step * dr.dt(), [ratio] { return ratio; });
+    });
+  }
   const double relax_seconds = MPI_Wtime() - t0;
   FEDEM_PETSC(PetscLogStagePop());
   progress.finish(r.steps, r.steps * dr.dt(), r.residual_ratio);
@@ -136,6 +151,7 @@ void run_geogrid_tension_study(const StudyContext &ctx) {
   summary.set("lanczos_converged", dr.eigen_unscaled().converged);
   summary.set("element", hex8::element_name(model.element()));
   summary.set("mass_scale", model.mass_scale());
+  summary.set("solver", solver);
   summary.set("steps", r.steps);
   summary.set("converged", r.converged);
   summary.set("residual_ratio", r.residual_ratio);

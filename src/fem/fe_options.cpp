@@ -92,7 +92,7 @@ PetscErrorCode read_all(MPI_Comm comm, FeOptions &o, Raw &r) {
                     "DE steps per FE interval n (multiple time stepping, dt_FE = n dt_DE / k)", &r.substeps));
   PetscCall(opt_int(PetscOptionsObject, "-fe_subcycles",
                     "FE steps k per interval of n DE steps (sub-cycling: a k^2 smaller FE mass scale; k > n "
-                    "lets a grid stiffer than the DE step runs unscaled)",
+                    "lets a grid whose stable step is below the DE step run unscaled)",
                     &r.subcycles));
   PetscCall(opt_choice(PetscOptionsObject, "-fe_damping",
                        "Dynamic-relaxation damping: adaptive (critical for the current motion) or fixed "

@@ -18,6 +18,16 @@ fedem_add_cli_test(NAME fe_deck_geogrid_tension_paper_np1 NP 1 TIMEOUT 120 PASS_
 fedem_add_cli_test(NAME fe_deck_geogrid_tension_np2 NP 2 TIMEOUT 240 PASS_REGEX "tension. converged after"
                    ARGS inputs/geogrid-tension.opts -out_dir ${fe_deck_out})
 set_tests_properties(fe_deck_geogrid_tension_np2 PROPERTIES FIXTURES_SETUP fe_deck_output)
+# The deck at the paper's mesh with the incompatible-modes brick, at np 2: it converges (exit code
+# and the line both checked).
+add_test(NAME fe_deck_geogrid_tension_paper_im_np2
+         COMMAND ${CMAKE_SOURCE_DIR}/tests/checkpoint/expect_success.sh "tension. converged after"
+                 ${FEDEM_MPIEXEC} --oversubscribe -np 2 $<TARGET_FILE:fedem> inputs/geogrid-tension.opts
+                 -out_dir ${fe_deck_out}_paper_im -fe_element hex8_im -fe_grid_segment_elements 4
+                 -fe_grid_width_elements 1 -fe_output 0
+         WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+set_tests_properties(fe_deck_geogrid_tension_paper_im_np2 PROPERTIES TIMEOUT 120 PROCESSORS 2
+                     ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
 # Debian's python3 has h5py (python3-h5py); another python3 first on PATH may not.
 find_program(FEDEM_H5PY_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(NOT FEDEM_H5PY_PYTHON)
@@ -46,3 +56,7 @@ set(heap_deck ${CMAKE_SOURCE_DIR}/inputs/heap-on-geogrid.opts)
 fe_error_test(NAME fe_sheet_outside_box NP 2
               REGEX "the geogrid sheet spans y = .-0.0015, 0.0685. m, outside -dem_box .0, 0.067. m: change -fe_grid_width and -fe_grid_center or -dem_box$"
               ARGS ${heap_deck} -fe_grid_width 0.07)
+# hex8_im is small-strain only.
+fe_error_test(NAME fe_element_total_lagrangian NP 2
+              REGEX "-fe_element hex8_im is small-strain only: use -fe_kinematics small_strain, or -fe_element hex8 for total_lagrangian$"
+              ARGS inputs/geogrid-tension.opts -fe_element hex8_im -fe_kinematics total_lagrangian)

@@ -34,9 +34,10 @@ struct Tension {
 
 // One sheet pulled to 2 % strain, by dynamic relaxation (as the deck runs it) or by the direct
 // static solve (the same linear problem, exactly).
-Tension pull(MPI_Comm comm, const GeogridParams &p, bool relaxation) {
+Tension pull(MPI_Comm comm, const GeogridParams &p, bool relaxation,
+             hex8::ElementType element = hex8::ElementType::hex8) {
   FeMesh mesh(comm, build_geogrid(p, 0.1, "g"));
-  FeModel model(mesh, {kSS0}, hex8::Kinematics::small_strain);
+  FeModel model(mesh, {kSS0}, hex8::Kinematics::small_strain, element);
   const double strain = 0.02;
   const TensionGrips grips = grip_for_tension(model, p, strain);
   Tension t;
@@ -77,13 +78,17 @@ TEST(Geogrid, UniaxialTensionStiffnessPerMetreWidth) {
   const Tension dr = pull(comm, paper, true);
   const Tension direct = pull(comm, paper, false);
   const Tension fine = pull(comm, deck, false);
+  const Tension dr_im = pull(comm, paper, true, hex8::ElementType::hex8_im);
+  const Tension direct_im = pull(comm, paper, false, hex8::ElementType::hex8_im);
   if (rank_of(comm) == 0) {
     std::printf(
         "[tension] E A/pitch = %.2f kN/m; secant stiffness per metre width, grip to grip / rib gauge:\n",
         expected / 1e3);
-    const std::pair<const char *, const Tension *> rows[3] = {{"1951 bricks, relaxation", &dr},
+    const std::pair<const char *, const Tension *> rows[5] = {{"1951 bricks, relaxation", &dr},
                                                               {"1951 bricks, direct    ", &direct},
-                                                              {"deck mesh, direct     ", &fine}};
+                                                              {"deck mesh, direct     ", &fine},
+                                                              {"1951 hex8_im, relaxation", &dr_im},
+                                                              {"1951 hex8_im, direct   ", &direct_im}};
     for (const auto &[name, t] : rows)
       std::printf("[tension]   %s: %.2f kN/m (%+.2f %%) / %.2f kN/m (%+.2f %%), %lld DR steps\n", name,
                   t->grip_k / 1e3, 100 * (t->grip_k / expected - 1), t->rib_k / 1e3,
@@ -104,6 +109,14 @@ TEST(Geogrid, UniaxialTensionStiffnessPerMetreWidth) {
   EXPECT_GT(direct.grip_k, 1.04 * expected);
   EXPECT_LT(direct.grip_k, 1.06 * expected);
   EXPECT_LT(fine.grip_k, direct.grip_k - 0.02 * expected);
+  // The incompatible-modes brick: dynamic relaxation reaches its direct answer too, and on the same
+  // mesh it is softer than hex8 (the condensed stiffness is below the full one) yet still above
+  // E A/pitch grip to grip (the junctions' stiffening is physical, not locking).
+  EXPECT_TRUE(dr_im.converged);
+  EXPECT_NEAR(dr_im.grip_k, direct_im.grip_k, 1e-5 * direct_im.grip_k);
+  EXPECT_LT(direct_im.grip_k, direct.grip_k);
+  EXPECT_GT(direct_im.grip_k, 1.02 * expected);
+  EXPECT_NEAR(direct_im.rib_k, expected, 0.01 * expected);
 }
 
 namespace {

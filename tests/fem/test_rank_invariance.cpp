@@ -9,6 +9,8 @@
 #include <cmath>
 #include <cstring>
 #include <random>
+#include <string>
+#include <utility>
 
 #include "fe_test_util.hpp"
 #include "fem/dynamic_relaxation.hpp"
@@ -162,9 +164,10 @@ struct Relaxed {
 // A formation block with its cavity switched off, under gravity, its base fixed and its top
 // pushed down by a prescribed displacement that is not a round number (the nodes on the top are
 // shared between ranks), relaxed with automatic mass scaling for a requested step.
-Relaxed relax_formation(MPI_Comm comm, const HexMesh &serial, DampingMode damping) {
+Relaxed relax_formation(MPI_Comm comm, const HexMesh &serial, DampingMode damping,
+                        hex8::ElementType element) {
   FeMesh mesh(comm, serial);
-  FeModel model(mesh, {kConcrete, kConcrete}, hex8::Kinematics::small_strain);
+  FeModel model(mesh, {kConcrete, kConcrete}, hex8::Kinematics::small_strain, element);
   model.deactivate_group(mesh.group_index("formation_cavity"));
   fix_box(model, NodeBox{{-1, -1, -1}, {1, 1, 0}});
   fix_box(model, NodeBox{{-1, -1, 0.2}, {0.1, 1, 0.2}}, {false, false, true}, {0, 0, -1e-4 / 3});
@@ -198,10 +201,17 @@ TEST(RankInvariance, RelaxationRunIsTheSameBitForBit) {
   fp.cavity = {0.2, 0.4, 0, 0.1, 0.1, 0.2};
   fp.element_size = 0.025;
   const HexMesh ordered = build_formation(fp);
-  for (DampingMode mode : {DampingMode::adaptive, DampingMode::fixed}) {
-    const Relaxed run = relax_formation(comm, shuffled_cells(ordered, 5), mode);
-    const Relaxed ref = relax_formation(PETSC_COMM_SELF, ordered, mode);
-    const char *name = mode == DampingMode::adaptive ? "adaptive" : "fixed";
+  // hex8 with both damping modes, and the incompatible-modes brick (its condensed kernel, stiffness
+  // and stable step) with the adaptive one.
+  const std::pair<DampingMode, hex8::ElementType> cases[3] = {
+      {DampingMode::adaptive, hex8::ElementType::hex8},
+      {DampingMode::fixed, hex8::ElementType::hex8},
+      {DampingMode::adaptive, hex8::ElementType::hex8_im}};
+  for (const auto &[mode, element] : cases) {
+    const Relaxed run = relax_formation(comm, shuffled_cells(ordered, 5), mode, element);
+    const Relaxed ref = relax_formation(PETSC_COMM_SELF, ordered, mode, element);
+    const std::string name =
+        std::string(hex8::element_name(element)) + (mode == DampingMode::adaptive ? ", adaptive" : ", fixed");
     EXPECT_TRUE(same_bits(run.u, ref.u)) << name << ": displacements";
     EXPECT_TRUE(same_bits(run.v, ref.v)) << name << ": velocities";
     EXPECT_TRUE(same_bits(run.f_int, ref.f_int)) << name << ": internal forces";
@@ -214,6 +224,6 @@ TEST(RankInvariance, RelaxationRunIsTheSameBitForBit) {
     EXPECT_GT(run.mass_scale, 1.0) << name;
     if (rank_of(comm) == 0)
       std::printf("[invariance] formation, %s damping: dt %.6e s, mass x %.6g, c %.6e 1/s, max |u| %.4e m\n",
-                  name, run.dt, run.mass_scale, run.damping, umax);
+                  name.c_str(), run.dt, run.mass_scale, run.damping, umax);
   }
 }
