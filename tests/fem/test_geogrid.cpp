@@ -196,3 +196,66 @@ TEST(Geogrid, SameDisplacementsAtAnyRankCount) {
                 {ref.dt, ref.damping, ref.residual, ref.gershgorin, ref.lanczos, ref.total_mass, ref.area}))
       << "dt, damping, residual ratio, Gershgorin, Lanczos, total mass, loaded area";
 }
+
+namespace {
+
+// A strip of the SS-0 sheet (3 longitudinal ribs, 21 transverse, 760 mm long) clamped over its end
+// faces and loaded by a uniform pressure on its top faces, small strain, direct solve: the mean
+// deflection of the nodes within 10 mm of midspan on the top face.
+double strip_sag(MPI_Comm comm, int seg, int width, int thick, hex8::ElementType element, double pressure) {
+  GeogridParams p;
+  p.longitudinal_ribs = 3;
+  p.width = 2 * 0.0297 + p.rib_width;  // the SS-0 pitch
+  p.segment_elements = seg;
+  p.width_elements = width;
+  p.thickness_elements = thick;
+  FeMesh mesh(comm, build_geogrid(p, 0.0, "g"));
+  FeModel model(mesh, {kSS0}, hex8::Kinematics::small_strain, element);
+  fix_box(model, NodeBox{{-1, -1, -1}, {p.x_min(), 1, 1}});
+  fix_box(model, NodeBox{{p.x_max(), -1, -1}, {2, 1, 1}});
+  add_traction_box(model, NodeBox{{-1, -1, 0.5 * p.rib_thickness}, {2, 1, 0.5 * p.rib_thickness}},
+                   {0, 0, -pressure});
+  Vec u = model.create_global_vec();
+  solve_static_direct(model, u);
+  double s = 0, n = 0;
+  const PetscScalar *a;
+  VecGetArrayRead(u, &a);
+  for (PetscInt v = 0; v < mesh.num_nodes(); ++v) {
+    const double *x = mesh.reference_position(v);
+    if (mesh.owned(v) && std::fabs(x[0] - p.center_x) < 0.01 && x[2] > 0.5 * p.rib_thickness - 1e-9) {
+      s += a[mesh.owned_dof(v) + 2];
+      n += 1;
+    }
+  }
+  VecRestoreArrayRead(u, &a);
+  VecDestroy(&u);
+  return -sum_over_ranks(comm, s) / sum_over_ranks(comm, n);
+}
+
+}  // namespace
+
+// The sheet in bending at the paper's mesh (4 bricks per segment, 1 across, 1 through the 1.3 mm
+// thickness: bricks 8.7 mm long, aspect 6.7): hex8 locks, 15 times too stiff (1 + (a/h)^2 /
+// (2 (1 + nu)) = 18 for a beam); hex8_im is 3 % softer than converged. The reference is hex8_im at
+// 16/2/2, which 8/2/2 matches to 1 %; hex8 with 8 times the bricks through the thickness and 8
+// times along (32/2/4) still locks.
+TEST(Geogrid, SheetBendingAtThePapersMesh) {
+  MPI_Comm comm = PETSC_COMM_WORLD;
+  const double q = 1;  // Pa: a linear problem, the ratios do not depend on it
+  const double full = strip_sag(comm, 4, 1, 1, hex8::ElementType::hex8, q);
+  const double im = strip_sag(comm, 4, 1, 1, hex8::ElementType::hex8_im, q);
+  const double im8 = strip_sag(comm, 8, 2, 2, hex8::ElementType::hex8_im, q);
+  const double ref = strip_sag(comm, 16, 2, 2, hex8::ElementType::hex8_im, q);
+  const double full_fine = strip_sag(comm, 32, 2, 4, hex8::ElementType::hex8, q);
+  if (rank_of(comm) == 0)
+    std::printf(
+        "[sheet bending] midspan sag under %.0f Pa, clamped 760 mm strip of 3 ribs (mm): hex8_im 4/1/1 %.4f, "
+        "8/2/2 %.4f, 16/2/2 %.4f (reference); hex8 4/1/1 %.4f, 32/2/4 %.4f; over the reference: hex8_im "
+        "4/1/1 %.4f, hex8 4/1/1 %.4f, hex8 32/2/4 %.4f\n",
+        q, 1e3 * im, 1e3 * im8, 1e3 * ref, 1e3 * full, 1e3 * full_fine, im / ref, full / ref,
+        full_fine / ref);
+  EXPECT_NEAR(im8 / ref, 1.0, 0.01);  // hex8_im has converged
+  EXPECT_NEAR(im / ref, 1.0, 0.05);
+  EXPECT_LT(full / ref, 0.1);       // hex8 at the paper's mesh bends a small fraction of what it should
+  EXPECT_LT(full_fine / ref, 0.9);  // and still locks with 32 times the bricks
+}
