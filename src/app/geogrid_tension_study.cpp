@@ -127,8 +127,9 @@ void run_geogrid_tension_study(const StudyContext &ctx) {
   summary.set("secant_stiffness_definition",
               "grip to grip: pull_force_N / (strain x tributary_width_m), strain = grip stretch / "
               "grip_length_m; the whole sheet, junctions included (the SS-0 index-test measure, the one "
-              "required within 2 % of expected_stiffness_kN_per_m); mesh-dependent, +5.1 % at 4/1/1 "
-              "bricks per segment/width/thickness, +1.9 % at 32/2/1, about +1.2 % converged");
+              "required within 2 % of expected_stiffness_kN_per_m); mesh-dependent, +5.1 % (hex8) / +4.8 % "
+              "(hex8_im) at 4/1/1 bricks per segment/width/thickness, +1.9 % / +1.6 % at 32/2/1, about "
+              "+1.2 % converged");
   summary.set("rib_gauge_strain", rib_strain);
   summary.set("rib_secant_stiffness_kN_per_m", rib_stiffness / 1e3);
   summary.set("rib_secant_stiffness_definition",

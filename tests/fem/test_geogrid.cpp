@@ -20,10 +20,11 @@ namespace {
 const hex8::Material kSS0{1.4e9, 0.3, 910};
 
 // The mesh of inputs/geogrid-tension.opts (keep the two in step): 32 bricks per rib segment, 2
-// across a rib, 1 through its thickness. Refinement study (direct solve, grip-to-grip secant
-// stiffness against E A/pitch = 182 kN/m): 4/1/1 (the paper's 1,951 bricks) +5.1 %, 16/4/1
-// +2.0 %, 32/2/1 +1.9 %, 32/8/1 +1.6 %, 64/8/1 +1.4 %, extrapolated +1.2 %; the thickness
-// subdivision changes nothing; the rib-gauge value is within 1 % at every resolution.
+// across a rib, 1 through its thickness. Refinement study (tools/bench_fe_tension.sh, direct
+// solve, grip-to-grip secant stiffness against E A/pitch = 183.84 kN/m), hex8: 4/1/1 (the paper's
+// 1,951 bricks) +5.11 %, 16/4/1 +2.04 %, 32/2/1 +1.88 %, 32/8/1 +1.59 %, 64/8/1 +1.43 %,
+// extrapolated +1.2 %; hex8_im 0.1-0.4 % lower at each; the thickness subdivision changes
+// nothing; the rib-gauge value is within 1 % at every resolution.
 constexpr int kDeckSegment = 32, kDeckWidth = 2, kDeckThickness = 1;
 
 struct Tension {
