@@ -1,6 +1,8 @@
 #include "fem/fe_options.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "mpi/error.hpp"
@@ -11,10 +13,10 @@ namespace fedem {
 namespace {
 
 struct Raw {
-  long long layers, long_ribs, trans_ribs, seg_el, width_el, thick_el, substeps, max_steps, check_every,
-      lanczos;
+  long long layers, long_ribs, trans_ribs, seg_el, width_el, thick_el, substeps, subcycles, max_steps,
+      check_every, lanczos;
   std::vector<double> center, fbox, fcavity;
-  std::string kinematics = "small_strain", mass_scaling = "none", damping = "adaptive";
+  std::string kinematics = "small_strain", element = "hex8", mass_scaling = "none", damping = "adaptive";
 };
 
 PetscErrorCode read_material(PetscOptionItems *PetscOptionsObject, const char *prefix, const char *what,
@@ -42,9 +44,9 @@ PetscErrorCode read_all(MPI_Comm comm, FeOptions &o, Raw &r) {
   PetscCall(opt_real(PetscOptionsObject, "-fe_grid_spacing",
                      "Vertical distance between sheets, downwards (m)", &o.grid_spacing));
   PetscCall(opt_real(PetscOptionsObject, "-fe_grid_length",
-                     "Sheet length along x between outer rib centre lines (m)", &g.length));
+                     "Sheet size along x, outer face to outer face of the end ribs (m)", &g.length));
   PetscCall(opt_real(PetscOptionsObject, "-fe_grid_width",
-                     "Sheet width along y between outer rib centre lines (m)", &g.width));
+                     "Sheet size along y, outer face to outer face of the edge ribs (m)", &g.width));
   PetscCall(opt_int(PetscOptionsObject, "-fe_grid_long_ribs", "Longitudinal ribs (along x) per sheet",
                     &r.long_ribs));
   PetscCall(opt_int(PetscOptionsObject, "-fe_grid_trans_ribs", "Transverse ribs (along y) per sheet",
@@ -72,6 +74,11 @@ PetscErrorCode read_all(MPI_Comm comm, FeOptions &o, Raw &r) {
                        "Venant-Kirchhoff, large rotations)",
                        {"small_strain", "total_lagrangian"}, &r.kinematics));
   PetscCall(
+      opt_choice(PetscOptionsObject, "-fe_element",
+                 "Brick: hex8 (fully integrated trilinear, the paper's; locks in bending when slender) or "
+                 "hex8_im (Wilson-Taylor incompatible modes, bends right; small strain only)",
+                 {"hex8", "hex8_im"}, &r.element));
+  PetscCall(
       opt_real(PetscOptionsObject, "-fe_dt", "FE time step (s); 0: dt_safety x 2/sqrt(lambda_max)", &d.dt));
   PetscCall(opt_real(PetscOptionsObject, "-fe_dt_safety",
                      "Safety factor on the stable FE step 2/sqrt(lambda_max) (-)", &d.dt_safety));
@@ -82,7 +89,11 @@ PetscErrorCode read_all(MPI_Comm comm, FeOptions &o, Raw &r) {
   PetscCall(opt_real(PetscOptionsObject, "-fe_mass_factor", "Mass factor for -fe_mass_scaling factor (-)",
                      &d.mass_factor));
   PetscCall(opt_int(PetscOptionsObject, "-fe_substeps",
-                    "DE steps per FE step (multiple time stepping, dt_FE = n dt_DE)", &r.substeps));
+                    "DE steps per FE interval n (multiple time stepping, dt_FE = n dt_DE / k)", &r.substeps));
+  PetscCall(opt_int(PetscOptionsObject, "-fe_subcycles",
+                    "FE steps k per interval of n DE steps (sub-cycling: a k^2 smaller FE mass scale; k > n "
+                    "lets a grid whose stable step is below the DE step run unscaled)",
+                    &r.subcycles));
   PetscCall(opt_choice(PetscOptionsObject, "-fe_damping",
                        "Dynamic-relaxation damping: adaptive (critical for the current motion) or fixed "
                        "(-fe_damping_coefficient)",
@@ -96,7 +107,13 @@ PetscErrorCode read_all(MPI_Comm comm, FeOptions &o, Raw &r) {
   PetscCall(opt_int(PetscOptionsObject, "-fe_check_every",
                     "FE steps between residual checks and damping updates", &r.check_every));
   PetscCall(opt_int(PetscOptionsObject, "-fe_lanczos_its",
-                    "CG (Lanczos) iterations of the lambda_max estimate", &r.lanczos));
+                    "Most Lanczos iterations of the lambda_max estimate (the Gershgorin bound is used if it "
+                    "has not converged by then)",
+                    &r.lanczos));
+  PetscCall(
+      opt_real(PetscOptionsObject, "-fe_lanczos_tol",
+               "Lanczos estimate accepted when its Ritz residual bound is below this fraction of it (-)",
+               &d.lanczos_tolerance));
   PetscCall(opt_bool(PetscOptionsObject, "-fe_output",
                      "Write the FE mesh, displacement and element stresses (HDF5 + XDMF)", &o.output));
   PetscOptionsEnd();
@@ -121,6 +138,7 @@ FeOptions read_fe_options(MPI_Comm comm) {
   r.width_el = o.grid.width_elements;
   r.thick_el = o.grid.thickness_elements;
   r.substeps = o.substeps;
+  r.subcycles = o.subcycles;
   r.max_steps = o.dr.max_steps;
   r.check_every = o.dr.check_every;
   r.lanczos = o.dr.lanczos_iterations;
@@ -137,9 +155,11 @@ FeOptions read_fe_options(MPI_Comm comm) {
   e.require(r.long_ribs >= 2 && r.trans_ribs >= 2, "-fe_grid_long_ribs and -fe_grid_trans_ribs must be >= 2");
   e.require(g.rib_width > 0 && g.rib_thickness > 0,
             "-fe_grid_rib_width and -fe_grid_rib_thickness must be > 0 (m)");
+  // The pitch is (size - rib width)/(ribs - 1); an aperture needs pitch > rib width.
   if (r.long_ribs >= 2 && r.trans_ribs >= 2)
-    e.require(g.rib_width < g.length / (r.trans_ribs - 1) && g.rib_width < g.width / (r.long_ribs - 1),
-              "-fe_grid_rib_width must be smaller than the rib pitch (no apertures left)");
+    e.require(g.rib_width * r.trans_ribs < g.length && g.rib_width * r.long_ribs < g.width,
+              "-fe_grid_rib_width must be smaller than the rib pitch ((size - rib width)/(ribs - 1)): no "
+              "apertures left; widen -fe_grid_length/-fe_grid_width or thin the ribs");
   e.require(r.center.size() == 2, "-fe_grid_center needs 2 values x,y (m)");
   e.require(r.seg_el >= 1 && r.width_el >= 1 && r.thick_el >= 1,
             "-fe_grid_segment_elements, -fe_grid_width_elements, -fe_grid_thickness_elements must be >= 1");
@@ -160,11 +180,17 @@ FeOptions read_fe_options(MPI_Comm comm) {
   e.require(o.dr.dt_safety > 0 && o.dr.dt_safety <= 1, "-fe_dt_safety must be in (0, 1]");
   e.require(o.dr.mass_factor > 0, "-fe_mass_factor must be > 0");
   e.require(r.substeps >= 1, "-fe_substeps must be >= 1");
+  e.require(r.subcycles >= 1 && r.subcycles <= 1000, "-fe_subcycles must be in [1, 1000]");
   e.require(o.dr.damping >= 0, "-fe_damping_coefficient must be >= 0 (1/s)");
   e.require(o.dr.tolerance > 0, "-fe_tolerance must be > 0");
   e.require(r.max_steps >= 1, "-fe_max_steps must be >= 1");
   e.require(r.check_every >= 1, "-fe_check_every must be >= 1");
   e.require(r.lanczos >= 2 && r.lanczos <= 10000, "-fe_lanczos_its must be in [2, 10000]");
+  e.require(o.dr.lanczos_tolerance > 0 && o.dr.lanczos_tolerance < 1, "-fe_lanczos_tol must be in (0, 1)");
+  e.require(
+      !(r.element == "hex8_im" && r.kinematics == "total_lagrangian"),
+      "-fe_element hex8_im is small-strain only: use -fe_kinematics small_strain, or -fe_element hex8 for "
+      "total_lagrangian");
   e.throw_if_any();
 
   o.grid_layers = static_cast<int>(r.layers);
@@ -181,13 +207,39 @@ FeOptions read_fe_options(MPI_Comm comm) {
   }
   o.kinematics = r.kinematics == "total_lagrangian" ? hex8::Kinematics::total_lagrangian
                                                     : hex8::Kinematics::small_strain;
+  o.element = r.element == "hex8_im" ? hex8::ElementType::hex8_im : hex8::ElementType::hex8;
   o.dr.mass_scaling = parse_mass_scaling(r.mass_scaling);
   o.dr.damping_mode = parse_damping_mode(r.damping);
   o.dr.max_steps = r.max_steps;
   o.dr.check_every = static_cast<int>(r.check_every);
   o.dr.lanczos_iterations = static_cast<int>(r.lanczos);
   o.substeps = static_cast<int>(r.substeps);
+  o.subcycles = static_cast<int>(r.subcycles);
   return o;
+}
+
+void check_sheets_inside(const FeOptions &o, const std::array<double, 3> &lo, const std::array<double, 3> &hi,
+                         const std::string &box_option) {
+  if (o.grid_layers < 1) return;
+  const GeogridParams &g = o.grid;
+  const std::vector<double> z = o.layer_heights();
+  const double z_lo = z.back() - 0.5 * g.rib_thickness, z_hi = z.front() + 0.5 * g.rib_thickness;
+  const double sheet_lo[3] = {g.x_min(), g.y_min(), z_lo}, sheet_hi[3] = {g.x_max(), g.y_max(), z_hi};
+  // A sheet may touch the box (the deck's sheets span the container): allow a round-off's worth.
+  const double tol = 1e-9 * std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
+  OptionErrors e;
+  const char *axis = "xyz";
+  const char *options[3] = {"-fe_grid_length and -fe_grid_center", "-fe_grid_width and -fe_grid_center",
+                            "-fe_grid_top_z, -fe_grid_layers and -fe_grid_spacing"};
+  for (int i = 0; i < 3; ++i) {
+    char msg[320];
+    std::snprintf(msg, sizeof msg,
+                  "the geogrid sheet spans %c = [%.6g, %.6g] m, outside %s [%.6g, %.6g] m: change %s or %s",
+                  axis[i], sheet_lo[i], sheet_hi[i], box_option.c_str(), lo[i], hi[i], options[i],
+                  box_option.c_str());
+    e.require(sheet_lo[i] >= lo[i] - tol && sheet_hi[i] <= hi[i] + tol, msg);
+  }
+  e.throw_if_any();  // collective: every rank reads the same options
 }
 
 HexMesh build_fe_mesh(const FeOptions &o) {

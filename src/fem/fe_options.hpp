@@ -4,6 +4,8 @@
 #pragma once
 #include <mpi.h>
 
+#include <array>
+#include <string>
 #include <vector>
 
 #include "fem/dynamic_relaxation.hpp"
@@ -23,8 +25,10 @@ struct FeOptions {
   FormationParams formation_params;
   hex8::Material formation_material{30e9, 0.2, 2400};
   hex8::Kinematics kinematics = hex8::Kinematics::small_strain;
+  hex8::ElementType element = hex8::ElementType::hex8;
   DrParams dr;
-  int substeps = 1;    // DE steps per FE step (multiple time stepping)
+  int substeps = 1;    // DE steps per FE interval (multiple time stepping)
+  int subcycles = 1;   // FE steps per interval (dt_FE = substeps x dt_DE / subcycles)
   bool output = true;  // write the FE mesh and fields (HDF5 + XDMF)
 
   std::vector<double> layer_heights() const;
@@ -32,6 +36,12 @@ struct FeOptions {
 
 // Reads every -fe_ option (printing its help under -help).
 FeOptions read_fe_options(MPI_Comm comm);
+
+// A one-line collective Error (every rank reads the same options) naming the options if the sheets
+// (outer faces, all layers) do not lie inside the box [lo, hi] (m) that `box_option` sets (the DEM
+// domain, "-dem_box").
+void check_sheets_inside(const FeOptions &o, const std::array<double, 3> &lo, const std::array<double, 3> &hi,
+                         const std::string &box_option);
 
 // The FE mesh the options describe (sheets "geogrid<k>", then the formation's groups) and one
 // material per group, in the mesh's group order.

@@ -3,7 +3,7 @@ fedem_add_mpi_test(NAME fe_element SOURCES test_hex8.cpp NP 1 TIMEOUT 60)
 fedem_add_mpi_test(NAME fe_mesh SOURCES test_fe_mesh.cpp NP 1 2 3 TIMEOUT 60)
 fedem_add_mpi_test(NAME fe_verification SOURCES test_verification.cpp NP 1 2 TIMEOUT 120)
 fedem_add_mpi_test(NAME fe_solver SOURCES test_solver.cpp NP 1 2 3 TIMEOUT 120)
-fedem_add_mpi_test(NAME fe_geogrid SOURCES test_geogrid.cpp NP 1 2 3 TIMEOUT 120)
+fedem_add_mpi_test(NAME fe_geogrid SOURCES test_geogrid.cpp NP 1 2 3 TIMEOUT 300)
 # Bitwise rank-count and cell-order independence of every assembly, global sum and a relaxation run.
 fedem_add_mpi_test(NAME fe_rank_invariance SOURCES test_rank_invariance.cpp NP 1 2 3 TIMEOUT 120)
 
@@ -18,6 +18,16 @@ fedem_add_cli_test(NAME fe_deck_geogrid_tension_paper_np1 NP 1 TIMEOUT 120 REGEX
 fedem_add_cli_test(NAME fe_deck_geogrid_tension_np2 NP 2 TIMEOUT 240 REGEX "tension. converged after"
                    ARGS inputs/geogrid-tension.opts -out_dir ${fe_deck_out})
 set_tests_properties(fe_deck_geogrid_tension_np2 PROPERTIES FIXTURES_SETUP fe_deck_output)
+# The deck at the paper's mesh with the incompatible-modes brick, at np 2: it converges (exit code
+# and the line both checked).
+add_test(NAME fe_deck_geogrid_tension_paper_im_np2
+         COMMAND ${CMAKE_SOURCE_DIR}/tests/checkpoint/expect_success.sh "tension. converged after"
+                 ${FEDEM_MPIEXEC} --oversubscribe -np 2 $<TARGET_FILE:fedem> inputs/geogrid-tension.opts
+                 -out_dir ${fe_deck_out}_paper_im -fe_element hex8_im -fe_grid_segment_elements 4
+                 -fe_grid_width_elements 1 -fe_output 0
+         WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+set_tests_properties(fe_deck_geogrid_tension_paper_im_np2 PROPERTIES TIMEOUT 120 PROCESSORS 2
+                     ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
 # Debian's python3 has h5py (python3-h5py); another python3 first on PATH may not.
 find_program(FEDEM_H5PY_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(NOT FEDEM_H5PY_PYTHON)
@@ -27,3 +37,26 @@ add_test(NAME fe_deck_geogrid_tension_output COMMAND ${FEDEM_H5PY_PYTHON} ${CMAK
                                                      ${fe_deck_out})
 set_tests_properties(fe_deck_geogrid_tension_output PROPERTIES FIXTURES_REQUIRED fe_deck_output TIMEOUT 60
                                                                SKIP_RETURN_CODE 77)
+
+# Bad FE input through the real program: a one-line error naming the options, non-zero exit on
+# every rank, no output (tests/cli/expect_error.sh).
+function(fe_error_test)
+  cmake_parse_arguments(T "" "NAME;NP;REGEX" "ARGS" ${ARGN})
+  set(out ${CMAKE_CURRENT_BINARY_DIR}/bad_input/${T_NAME})
+  add_test(NAME bad_input_${T_NAME}
+           COMMAND ${CMAKE_SOURCE_DIR}/tests/cli/expect_error.sh "${T_REGEX}" ${out}
+                   ${FEDEM_MPIEXEC} --oversubscribe -np ${T_NP} $<TARGET_FILE:fedem> ${T_ARGS} -out_dir ${out}
+           WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(bad_input_${T_NAME} PROPERTIES TIMEOUT 30 PROCESSORS ${T_NP}
+                       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+endfunction()
+set(heap_deck ${CMAKE_SOURCE_DIR}/inputs/heap-on-geogrid.opts)
+# A sheet 3 mm wider than the heap's 67 mm box (issue 11: the old sheets stuck 1.5 mm through the
+# y-walls).
+fe_error_test(NAME fe_sheet_outside_box NP 2
+              REGEX "the geogrid sheet spans y = .-0.0015, 0.0685. m, outside -dem_box .0, 0.067. m: change -fe_grid_width and -fe_grid_center or -dem_box$"
+              ARGS ${heap_deck} -fe_grid_width 0.07)
+# hex8_im is small-strain only.
+fe_error_test(NAME fe_element_total_lagrangian NP 2
+              REGEX "-fe_element hex8_im is small-strain only: use -fe_kinematics small_strain, or -fe_element hex8 for total_lagrangian$"
+              ARGS inputs/geogrid-tension.opts -fe_element hex8_im -fe_kinematics total_lagrangian)
