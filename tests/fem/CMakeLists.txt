@@ -20,14 +20,9 @@ fedem_add_cli_test(NAME fe_deck_geogrid_tension_np2 NP 2 TIMEOUT 240 REGEX "tens
 set_tests_properties(fe_deck_geogrid_tension_np2 PROPERTIES FIXTURES_SETUP fe_deck_output)
 # The deck at the paper's mesh with the incompatible-modes brick, at np 2: it converges (exit code
 # and the line both checked).
-add_test(NAME fe_deck_geogrid_tension_paper_im_np2
-         COMMAND ${CMAKE_SOURCE_DIR}/tests/checkpoint/expect_success.sh "tension. converged after"
-                 ${FEDEM_MPIEXEC} --oversubscribe -np 2 $<TARGET_FILE:fedem> inputs/geogrid-tension.opts
-                 -out_dir ${fe_deck_out}_paper_im -fe_element hex8_im -fe_grid_segment_elements 4
-                 -fe_grid_width_elements 1 -fe_output 0
-         WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
-set_tests_properties(fe_deck_geogrid_tension_paper_im_np2 PROPERTIES TIMEOUT 120 PROCESSORS 2
-                     ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+fedem_add_cli_test(NAME fe_deck_geogrid_tension_paper_im_np2 NP 2 TIMEOUT 120 REGEX "tension. converged after"
+                   ARGS inputs/geogrid-tension.opts -out_dir ${fe_deck_out}_paper_im -fe_element hex8_im
+                        -fe_grid_segment_elements 4 -fe_grid_width_elements 1 -fe_output 0)
 # Debian's python3 has h5py (python3-h5py); another python3 first on PATH may not.
 find_program(FEDEM_H5PY_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(NOT FEDEM_H5PY_PYTHON)
