@@ -13,6 +13,7 @@
 #include "fem/fe_options.hpp"
 #include "fem/fe_output.hpp"
 #include "fem/geogrid_tension.hpp"
+#include "fem/static_solve.hpp"
 #include "mpi/error.hpp"
 #include "mpi/options.hpp"
 
@@ -20,7 +21,8 @@ namespace fedem {
 
 namespace {
 
-PetscErrorCode read_tension_options(MPI_Comm comm, double &strain, bool &allow_unconverged) {
+PetscErrorCode read_tension_options(MPI_Comm comm, double &strain, bool &allow_unconverged,
+                                    std::string &solver) {
   PetscFunctionBeginUser;
   PetscOptionsBegin(comm, "", "fedem geogrid tension study", "");
   PetscCall(opt_real(PetscOptionsObject, "-tension_strain", "Imposed grip-to-grip strain of the sheet (-)",
@@ -28,6 +30,10 @@ PetscErrorCode read_tension_options(MPI_Comm comm, double &strain, bool &allow_u
   PetscCall(opt_bool(PetscOptionsObject, "-tension_allow_unconverged",
                      "Report instead of failing when -fe_max_steps is reached (for timing runs)",
                      &allow_unconverged));
+  PetscCall(opt_choice(PetscOptionsObject, "-tension_solver",
+                       "Equilibrium by explicit dynamic relaxation (the FE solver of the coupled studies) or "
+                       "by a direct sparse solve (MUMPS; the same linear problem, for refinement studies)",
+                       {"relaxation", "direct"}, &solver));
   PetscOptionsEnd();
   PetscFunctionReturn(0);
 }
@@ -39,7 +45,8 @@ void run_geogrid_tension_study(const StudyContext &ctx) {
   const FeOptions fe = read_fe_options(ctx.comm);
   double strain = 0.02;
   bool allow_unconverged = false;
-  FEDEM_PETSC_ALL(read_tension_options(ctx.comm, strain, allow_unconverged));
+  std::string solver = "relaxation";
+  FEDEM_PETSC_ALL(read_tension_options(ctx.comm, strain, allow_unconverged, solver));
   if (ctx.help) return;
   check_leftover_options(ctx.comm);
   OptionErrors e;
@@ -51,7 +58,7 @@ void run_geogrid_tension_study(const StudyContext &ctx) {
   double t0 = MPI_Wtime();
   const HexMesh serial = build_geogrid(fe.grid, fe.grid_top_z, "geogrid0");
   FeMesh mesh(ctx.comm, serial);
-  FeModel model(mesh, {fe.grid_material}, fe.kinematics);
+  FeModel model(mesh, {fe.grid_material}, fe.kinematics, fe.element);
   summary.phase("setup", MPI_Wtime() - t0);
   int ranks = 1;
   MPI_Comm_size(ctx.comm, &ranks);
@@ -64,18 +71,29 @@ void run_geogrid_tension_study(const StudyContext &ctx) {
   summary.phase("stable_step", MPI_Wtime() - t0);
   if (!summary.rank())
     std::printf(
-        "[tension] %lld bricks, %lld nodes, %d rank(s); lambda_max: Gershgorin %.4e, Lanczos %.4e 1/s^2; "
-        "dt = %.4e s, mass scale %.4g\n",
-        static_cast<long long>(mesh.global_cells()), static_cast<long long>(mesh.global_nodes()), ranks,
-        dr.eigen_unscaled().gershgorin, dr.eigen_unscaled().lanczos, dr.dt(), model.mass_scale());
+        "[tension] %lld %s bricks, %lld nodes, %d rank(s); lambda_max: Gershgorin %.4e, Lanczos %.4e 1/s^2 "
+        "(%d its, %s); dt = %.4e s, mass scale %.4g\n",
+        static_cast<long long>(mesh.global_cells()), hex8::element_name(model.element()),
+        static_cast<long long>(mesh.global_nodes()), ranks, dr.eigen_unscaled().gershgorin,
+        dr.eigen_unscaled().lanczos, dr.eigen_unscaled().iterations,
+        dr.eigen_unscaled().converged ? "converged" : "NOT converged: Gershgorin used", dr.dt(),
+        model.mass_scale());
   Progress progress(ctx.comm, "tension", 0, 5.0);  // runs to convergence: no known end
   PetscLogStage stage;
   FEDEM_PETSC(PetscLogStageRegister("FE relaxation", &stage));
   FEDEM_PETSC(PetscLogStagePush(stage));
   t0 = MPI_Wtime();
-  const DrResult r = dr.solve([&](std::int64_t step, double ratio) {
-    progress.update(step, step * dr.dt(), [ratio] { return ratio; });
-  });
+  DrResult r;
+  if (solver == "direct") {
+    solve_static_direct(model, model.displacement());
+    model.refresh_local();
+    r.converged = true;
+    r.residual_ratio = dr.residual_ratio();
+  } else {
+    r = dr.solve([&](std::int64_t step, double ratio) {
+      progress.update(step, step * dr.dt(), [ratio] { return ratio; });
+    });
+  }
   const double relax_seconds = MPI_Wtime() - t0;
   FEDEM_PETSC(PetscLogStagePop());
   progress.finish(r.steps, r.steps * dr.dt(), r.residual_ratio);
@@ -109,8 +127,9 @@ void run_geogrid_tension_study(const StudyContext &ctx) {
   summary.set("secant_stiffness_definition",
               "grip to grip: pull_force_N / (strain x tributary_width_m), strain = grip stretch / "
               "grip_length_m; the whole sheet, junctions included (the SS-0 index-test measure, the one "
-              "required within 2 % of expected_stiffness_kN_per_m); mesh-dependent, +5.1 % at 4/1/1 "
-              "bricks per segment/width/thickness, +1.9 % at 32/2/1, about +1.2 % converged");
+              "required within 2 % of expected_stiffness_kN_per_m); mesh-dependent, +5.1 % (hex8) / +4.8 % "
+              "(hex8_im) at 4/1/1 bricks per segment/width/thickness, +1.9 % / +1.6 % at 32/2/1, about "
+              "+1.2 % converged");
   summary.set("rib_gauge_strain", rib_strain);
   summary.set("rib_secant_stiffness_kN_per_m", rib_stiffness / 1e3);
   summary.set("rib_secant_stiffness_definition",
@@ -129,7 +148,11 @@ void run_geogrid_tension_study(const StudyContext &ctx) {
   summary.set("dt_stable", dr.dt_stable());
   summary.set("lambda_max_gershgorin", dr.eigen_unscaled().gershgorin);
   summary.set("lambda_max_lanczos", dr.eigen_unscaled().lanczos);
+  summary.set("lanczos_iterations", static_cast<std::int64_t>(dr.eigen_unscaled().iterations));
+  summary.set("lanczos_converged", dr.eigen_unscaled().converged);
+  summary.set("element", hex8::element_name(model.element()));
   summary.set("mass_scale", model.mass_scale());
+  summary.set("solver", solver);
   summary.set("steps", r.steps);
   summary.set("converged", r.converged);
   summary.set("residual_ratio", r.residual_ratio);
