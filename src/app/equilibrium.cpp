@@ -4,13 +4,14 @@
 #include <cstdio>
 
 #include "app/study_run.hpp"
+#include "coupling/coupling.hpp"
 #include "fem/dynamic_relaxation.hpp"
 
 namespace fedem {
 
 bool EquilibriumWatch::met(StudyRun &run) {
   unbalanced_ = run.dem().unbalanced_force_ratio();
-  fe_residual_ = run.relaxation() != nullptr ? run.relaxation()->last_residual_ratio() : 0.0;
+  fe_residual_ = run.relaxation() != nullptr ? run.relaxation()->last_residual_ratio() : -1.0;
   if (std::isfinite(unbalanced_) && unbalanced_ > 0) {
     trend_.emplace_back(static_cast<double>(run.stage_steps()), std::log10(unbalanced_));
     if (trend_.size() > 8) trend_.pop_front();

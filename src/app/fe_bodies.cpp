@@ -21,7 +21,7 @@ FeBodies::FeBodies(DemSystem &dem, const FeOptions &fe, const CouplingParams &cp
     throw Error("the study needs an FE body here: -fe_grid_layers >= 1 or -fe_formation", true);
   const HexMesh serial = build_fe_mesh(o);
   mesh_ = std::make_unique<FeMesh>(dem.comm(), serial);
-  model_ = std::make_unique<FeModel>(*mesh_, group_materials(o, serial), o.kinematics);
+  model_ = std::make_unique<FeModel>(*mesh_, group_materials(o, serial), o.kinematics, o.element);
   // Sheets are "geogrid<k>" from the top down; sheet_groups_ lists them from the lowest up.
   for (int k = sheets_ - 1; k >= 0; --k)
     sheet_groups_.push_back(mesh_->group_index("geogrid" + std::to_string(k)));

@@ -324,6 +324,7 @@ FootingStudy::FootingStudy(const StudyContext &ctx, const DemOptions &o, const F
   // The sheets sit u and u + h below the surface, which the packing trims flat at -pack_top_z.
   fe_.grid_top_z = po.top_z - f.u;
   fe_.grid_spacing = f.h;
+  check_sheets_inside(fe_, {box.lo.x, box.lo.y, box.lo.z}, {box.hi.x, box.hi.y, box.hi.z}, "-dem_box");
   // "{N}" in -pack_file stands for the number of sheets: one packing per reinforcement.
   pack_path_ = po.file.empty() ? ctx.out_dir + "/packing.h5" : po.file;
   for (std::size_t at = pack_path_.find("{N}"); at != std::string::npos; at = pack_path_.find("{N}"))
@@ -649,6 +650,7 @@ void run_footing_study(const StudyContext &ctx) {
   const FeOptions fe = read_fe_options(ctx.comm);
   CouplingParams cp = read_coupling_options(ctx.comm).params;
   cp.substeps = fe.substeps;
+  cp.subcycles = fe.subcycles;
   const PackOptions po = read_pack_options(ctx.comm);
   const FootingOptions f = read_footing_options(ctx.comm);
   const CheckpointOptions co = read_checkpoint_options(ctx.comm);

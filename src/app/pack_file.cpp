@@ -42,8 +42,8 @@ PackFileInfo finish_packing(StudyRun &run, Packing &packing, const std::string &
     return box_porosity(comm, grid, p.x.data(), p.r.data(), p.n_owned).at(0).porosity;
   };
   info.porosity = porosity_of(whole);
-  const bool has_interior = interior.hi.x > interior.lo.x && interior.hi.y > interior.lo.y &&
-                            interior.hi.z > interior.lo.z;
+  const bool has_interior =
+      interior.hi.x > interior.lo.x && interior.hi.y > interior.lo.y && interior.hi.z > interior.lo.z;
   info.porosity_interior = has_interior ? porosity_of(interior) : info.porosity;
   const DemCounts c = dem.counts();
   info.particles = c.particles;
@@ -60,7 +60,9 @@ PackFileInfo finish_packing(StudyRun &run, Packing &packing, const std::string &
     const std::filesystem::path parent = std::filesystem::path(path).parent_path();
     std::error_code ec;
     if (!parent.empty()) std::filesystem::create_directories(parent, ec);
-    if (ec) bad_dir = "cannot create the directory of packing file '" + path + "': " + ec.message() + " (-pack_file)";
+    if (ec)
+      bad_dir =
+          "cannot create the directory of packing file '" + path + "': " + ec.message() + " (-pack_file)";
   }
   check_collective(comm, bad_dir);
   {
@@ -86,9 +88,10 @@ PackFileInfo finish_packing(StudyRun &run, Packing &packing, const std::string &
     w.commit();
   }
   if (run.rank() == 0) {
-    std::printf("[pack] %lld particles, porosity %.4f (interior %.4f, target %.3f), coordination number %.3f\n",
-                static_cast<long long>(info.particles), info.porosity, info.porosity_interior, o.porosity,
-                info.coordination_number);
+    std::printf(
+        "[pack] %lld particles, porosity %.4f (interior %.4f, target %.3f), coordination number %.3f\n",
+        static_cast<long long>(info.particles), info.porosity, info.porosity_interior, o.porosity,
+        info.coordination_number);
     std::printf("[pack] fabric diagonal %.4f %.4f %.4f, eigenvalues %.4f %.4f %.4f; saved to %s\n",
                 f.phi[0][0], f.phi[1][1], f.phi[2][2], f.eigenvalues[0], f.eigenvalues[1], f.eigenvalues[2],
                 path.c_str());

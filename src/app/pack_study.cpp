@@ -56,12 +56,15 @@ void run_pack_study(const StudyContext &ctx) {
   const FeOptions fe = read_fe_options(ctx.comm);
   CouplingParams cp = read_coupling_options(ctx.comm).params;
   cp.substeps = fe.substeps;
+  cp.subcycles = fe.subcycles;
   const PackOptions po = read_pack_options(ctx.comm);
   const CheckpointOptions co = read_checkpoint_options(ctx.comm);
   const MeasureOptions mo = Measurements::read(ctx.comm);
   const RunLoopOptions lo = read_run_loop_options(ctx.comm, o, fe);
   if (ctx.help) return;
   check_leftover_options(ctx.comm);
+  const Box &box = o.params.domain;
+  check_sheets_inside(fe, {box.lo.x, box.lo.y, box.lo.z}, {box.hi.x, box.hi.y, box.hi.z}, "-dem_box");
 
   RunSummary summary(ctx.comm, ctx.out_dir);
   const double t0 = MPI_Wtime();

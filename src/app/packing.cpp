@@ -48,8 +48,8 @@ PetscErrorCode read_all(MPI_Comm comm, PackOptions &o, long long &seed, long lon
                      "Particles deeper than this below the surface are held still while a layer settles "
                      "(m); 0: none",
                      &o.freeze_depth));
-  PetscCall(opt_real(PetscOptionsObject, "-pack_damping", "Cundall local damping while packing (-), in [0, 1)",
-                     &o.damping));
+  PetscCall(opt_real(PetscOptionsObject, "-pack_damping",
+                     "Cundall local damping while packing (-), in [0, 1)", &o.damping));
   PetscCall(opt_real(PetscOptionsObject, "-pack_shake_amplitude",
                      "Amplitude of the box's lateral shaking while a layer settles (m); 0: none",
                      &o.shake_amplitude));

@@ -34,15 +34,15 @@ struct PackOptions {
   double porosity = 0.36;         // target porosity: each cloud's solid volume (-)
   double cloud_fraction = 0.25;   // solid fraction of a cloud's box (-): sets its height
   std::int64_t seed = 1;
-  double friction = 0;              // friction of particles, walls and facets while packing (-)
-  bool rolling = false;             // rolling resistance while packing
-  double damping = 0.2;             // Cundall local damping while packing (-)
+  double friction = 0;   // friction of particles, walls and facets while packing (-)
+  bool rolling = false;  // rolling resistance while packing
+  double damping = 0.2;  // Cundall local damping while packing (-)
   // Particles deeper than this below the surface are frozen while a layer settles (m); 0: none.
   double freeze_depth = 0.1;
   double shake_amplitude = 0.25e-3;  // m
   double shake_frequency = 20;       // Hz
   double shake_time = 0.3;           // s of shaking from a cloud's release (then still, to settle)
-  std::string shake_axis = "x";     // x, y or xy
+  std::string shake_axis = "x";      // x, y or xy
   EquilibriumRule settle{5e-2, 0, 500, 0, 400000};  // per layer; the cap is an error
   std::vector<double> region;  // xlo,xhi,ylo,yhi of the clouds (m); empty: the box inside
   // A two-part shear box (experiments.md C) to pack into: lx,ly,lower height,upper height (m),
