@@ -6,3 +6,7 @@ fedem_add_mpi_test(NAME dem_measure_rank_invariance SOURCES test_measure_rank_in
 target_compile_definitions(dem_measure_rank_invariance PRIVATE FEDEM_TEST_DATA="${CMAKE_SOURCE_DIR}/tests/data")
 fedem_add_mpi_test(NAME dem_options SOURCES test_dem_options.cpp NP 1 TIMEOUT 30)
 fedem_add_mpi_test(NAME dem_particle_io SOURCES test_particle_io.cpp NP 1 TIMEOUT 30)
+# Rigid bodies: face geometry, body materials as given, prescribed motion, the footing's servo on a
+# settled bed (bitwise against a serial run at np 2), particles added and removed.
+fedem_add_mpi_test(NAME dem_bodies SOURCES test_bodies.cpp NP 1 2 TIMEOUT 240)
+target_compile_definitions(dem_bodies PRIVATE FEDEM_TEST_DATA="${CMAKE_SOURCE_DIR}/tests/data")
