@@ -50,6 +50,10 @@ PetscErrorCode read_all(MPI_Comm comm, PackOptions &o, long long &seed, long lon
                      &o.freeze_depth));
   PetscCall(opt_real(PetscOptionsObject, "-pack_damping",
                      "Cundall local damping while packing (-), in [0, 1)", &o.damping));
+  PetscCall(opt_real(PetscOptionsObject, "-pack_viscous_damping",
+                     "Background viscous damping while packing (1/s): each step v <- v / (1 + c dt); it "
+                     "stops a frictionless layer's slow sloshing; 0: none",
+                     &o.viscous));
   PetscCall(opt_real(PetscOptionsObject, "-pack_shake_amplitude",
                      "Amplitude of the box's lateral shaking while a layer settles (m); 0: none",
                      &o.shake_amplitude));
@@ -123,6 +127,7 @@ PackOptions read_pack_options(MPI_Comm comm) {
             "-pack_cloud_fraction must be in (0, 0.4] (random placement jams above about 0.38)");
   e.require(o.friction >= 0, "-pack_friction must be >= 0");
   e.require(o.damping >= 0 && o.damping < 1, "-pack_damping must be in [0, 1)");
+  e.require(o.viscous >= 0, "-pack_viscous_damping must be >= 0 (1/s)");
   e.require(o.freeze_depth >= 0, "-pack_freeze_depth must be >= 0 (m)");
   e.require(o.shake_amplitude >= 0, "-pack_shake_amplitude must be >= 0 (m)");
   e.require(o.shake_frequency > 0, "-pack_shake_frequency must be > 0 (Hz)");
@@ -437,6 +442,7 @@ void Packing::set_packing_materials(bool packing) {
   dem_.set_particle_materials(m);
   dem_.set_body_material(0, wall);
   dem_.set_damping(packing ? o_.damping : dem_o_.params.damping);
+  dem_.set_viscous_damping(packing ? o_.viscous : 0.0);
 }
 
 }  // namespace fedem

@@ -1,4 +1,4 @@
-// The multilayer gravitational packing (experiments.md A, "Packing"), as stages any study can
+// The multilayer gravitational packing (the paper's method, docs/model.md), as stages any study can
 // run before its own: the sand is built in layers. For each layer a cloud of non-overlapping
 // spheres (particle_cloud.hpp) with the solid volume that the target porosity needs for the
 // layer's thickness is placed above the current surface; it falls under gravity with zero
@@ -37,6 +37,7 @@ struct PackOptions {
   double friction = 0;   // friction of particles, walls and facets while packing (-)
   bool rolling = false;  // rolling resistance while packing
   double damping = 0.2;  // Cundall local damping while packing (-)
+  double viscous = 0;    // background viscous damping while packing (1/s)
   // Particles deeper than this below the surface are frozen while a layer settles (m); 0: none.
   double freeze_depth = 0.1;
   double shake_amplitude = 0.25e-3;  // m
@@ -45,7 +46,7 @@ struct PackOptions {
   std::string shake_axis = "x";      // x, y or xy
   EquilibriumRule settle{5e-2, 0, 500, 0, 400000};  // per layer; the cap is an error
   std::vector<double> region;  // xlo,xhi,ylo,yhi of the clouds (m); empty: the box inside
-  // A two-part shear box (experiments.md C) to pack into: lx,ly,lower height,upper height (m),
+  // A two-part shear box (the direct-shear study) to pack into: lx,ly,lower height,upper height (m),
   // centred on the box's floor; empty: none. Its halves are bodies 1 and 2.
   std::vector<double> shear_box;
   std::string file;      // -pack_file: the packing to write (pack study) or read

@@ -666,6 +666,7 @@ void DemSystem::integrate() {
   {
     PhaseScope s(t_integ_);
     const double dt = dt_, lambda = p_.damping;
+    const double keep = 1.0 / (1.0 + p_.viscous * dt);  // exactly 1 without viscous damping
     const Vec3 g = p_.gravity;
     // Cundall local damping: each component of the net force (torque) is scaled by
     // 1 - lambda*sign(F_k v_k), v the stored mid-step velocity (spin); branch-free.
@@ -691,13 +692,13 @@ void DemSystem::integrate() {
       acc2[i] = norm2(a);  // for the unbalanced force (a measurement)
       const Vec3 al = ii[i] * ts[i];
       fs[i] = ts[i] = Vec3{};  // zeroed here, where they are read last: no separate pass
-      v.x += dt * damp(a.x, v.x);
-      v.y += dt * damp(a.y, v.y);
-      v.z += dt * damp(a.z, v.z);
+      v.x = keep * (v.x + dt * damp(a.x, v.x));
+      v.y = keep * (v.y + dt * damp(a.y, v.y));
+      v.z = keep * (v.z + dt * damp(a.z, v.z));
       x += dt * v;
-      w.x += dt * damp(al.x, w.x);
-      w.y += dt * damp(al.y, w.y);
-      w.z += dt * damp(al.z, w.z);
+      w.x = keep * (w.x + dt * damp(al.x, w.x));
+      w.y = keep * (w.y + dt * damp(al.y, w.y));
+      w.z = keep * (w.z + dt * damp(al.z, w.z));
       const double d2 = norm2(x - xb[i]);
       // A NaN (a non-finite force or velocity) counts as infinitely far: the rebuild it asks for
       // reports the particle (check_domain).

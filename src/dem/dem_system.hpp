@@ -1,7 +1,7 @@
 // The distributed DEM engine: particles in x-slabs with ghost layers, a cell-grid Verlet list,
 // contact forces (Eq. 4-10), walls, gravity, Cundall local damping, leapfrog integration.
 //
-// One step (design.md "One cycle", DEM part):
+// One step (docs/design.md, DEM part):
 //   1. if any particle moved more than skin/2 since the last rebuild (a global decision):
 //      migrate, rebalance the slabs now and then, exchange ghosts, rebuild the neighbour lists;
 //      otherwise refresh the ghosts' positions and velocities;
@@ -48,6 +48,7 @@ struct DemParams {
   double dt = 0.0;         // s; 0: P-wave estimate dt_safety * min r sqrt(rho/E)
   double dt_safety = 0.3;  // of the P-wave estimate
   double damping = 0.2;    // Cundall local damping lambda
+  double viscous = 0.0;    // background viscous damping c (1/s): v <- v / (1 + c dt) each step
   Vec3 gravity{0.0, 0.0, -9.81};
   double skin = 0.0;                // Verlet skin, m; 0: 0.2 * mean radius
   bool rolling = true;              // rolling resistance (Eq. 8-10) between particles
@@ -155,6 +156,10 @@ class DemSystem {
   double freeze_level() const { return freeze_level_; }
   // Cundall local damping lambda from now on (collective in effect: every rank the same value).
   void set_damping(double lambda) { p_.damping = lambda; }
+  // Background viscous damping c (1/s) from now on (the same on every rank): each step the
+  // velocities and spins are divided by 1 + c dt. A packing aid (it stops a frictionless layer's
+  // slow sloshing); 0 (the default) leaves the step untouched.
+  void set_viscous_damping(double c) { p_.viscous = c; }
   // Collective: the reference positions of the displacement output become the current ones.
   void reset_reference_positions();
 
@@ -299,7 +304,7 @@ class DemSystem {
   const std::vector<PhaseTimer *> &timers() const { return timer_list_; }
   std::size_t memory_bytes() const;  // this rank's particle, list and history arrays
 
-  // The P-wave estimate of model.md for the particles held now (collective).
+  // The P-wave estimate of docs/model.md for the particles held now (collective).
   double pwave_dt() const;
 
  private:
