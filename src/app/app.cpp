@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "app/study.hpp"
+#include "fem/fe_options.hpp"
 #include "mpi/error.hpp"
 #include "mpi/options.hpp"
 
@@ -26,7 +27,8 @@ const std::vector<std::string> &study_names() {
 PetscErrorCode read_app_options(MPI_Comm comm, AppOptions &o) {
   PetscFunctionBeginUser;
   PetscOptionsBegin(comm, "", "fedem program options", "");
-  PetscCall(opt_string(PetscOptionsObject, "-out_dir", "Output directory (created if missing)", &o.out_dir));
+  PetscCall(opt_string(PetscOptionsObject, "-out_dir",
+                       "Output directory (created if missing); {N} stands for -fe_grid_layers", &o.out_dir));
   PetscCall(opt_choice(PetscOptionsObject, "-study", "What to run", study_names(), &o.study));
   PetscOptionsEnd();
   PetscFunctionReturn(0);
@@ -48,10 +50,21 @@ void make_out_dir(MPI_Comm comm, const std::string &dir) {
 
 }  // namespace
 
+std::string with_sheet_count(std::string path, int n) {
+  for (std::size_t at = path.find("{N}"); at != std::string::npos; at = path.find("{N}", at))
+    path.replace(at, 3, std::to_string(n));
+  return path;
+}
+
 int run_fedem(MPI_Comm comm) {
   AppOptions app;
   FEDEM_PETSC_ALL(read_app_options(comm, app));
   OptionErrors().throw_if_any();
+  if (app.out_dir.find("{N}") != std::string::npos) {  // the FE options check the value itself
+    PetscInt n = FeOptions{}.grid_layers;
+    FEDEM_PETSC(PetscOptionsGetInt(nullptr, nullptr, "-fe_grid_layers", &n, nullptr));
+    app.out_dir = with_sheet_count(app.out_dir, static_cast<int>(n));
+  }
   PetscBool help = PETSC_FALSE;
   FEDEM_PETSC(PetscOptionsHasHelp(nullptr, &help));  // -help or -h, as PETSc itself reads them
   StudyContext ctx{comm, app.out_dir, help == PETSC_TRUE};

@@ -1,4 +1,4 @@
-// The strip footing on (geogrid-reinforced) sand, experiments.md A: `-study footing`.
+// The strip footing on (geogrid-reinforced) sand (the paper's study A): `-study footing`.
 //
 // Stages:
 //   packing       (only without a saved packing) the multilayer gravitational packing with the
@@ -326,9 +326,7 @@ FootingStudy::FootingStudy(const StudyContext &ctx, const DemOptions &o, const F
   fe_.grid_spacing = f.h;
   check_sheets_inside(fe_, {box.lo.x, box.lo.y, box.lo.z}, {box.hi.x, box.hi.y, box.hi.z}, "-dem_box");
   // "{N}" in -pack_file stands for the number of sheets: one packing per reinforcement.
-  pack_path_ = po.file.empty() ? ctx.out_dir + "/packing.h5" : po.file;
-  for (std::size_t at = pack_path_.find("{N}"); at != std::string::npos; at = pack_path_.find("{N}"))
-    pack_path_.replace(at, 3, std::to_string(fe.grid_layers));
+  pack_path_ = with_sheet_count(po.file.empty() ? ctx.out_dir + "/packing.h5" : po.file, fe.grid_layers);
   std::string bad;
   if (center_x_ - 0.5 * f.width < box.lo.x || center_x_ + 0.5 * f.width > box.hi.x ||
       width_y_ > box.hi.y - box.lo.y + 1e-12)

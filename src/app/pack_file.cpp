@@ -20,7 +20,6 @@ PackFileInfo finish_packing(StudyRun &run, Packing &packing, const std::string &
   DemSystem &dem = run.dem();
   MPI_Comm comm = run.comm();
   const PackOptions &o = packing.options();
-  const Box &box = dem.params().domain;
   PackFileInfo info;
   info.base_z = packing.base();
   info.top_z = o.top_z;

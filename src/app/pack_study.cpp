@@ -108,7 +108,8 @@ void run_pack_study(const StudyContext &ctx) {
   run.run(study, from);
   FEDEM_PETSC(PetscLogStagePop());
   summary.phase("stages", MPI_Wtime() - t1);
-  const std::string path = po.file.empty() ? ctx.out_dir + "/packing.h5" : po.file;
+  const std::string path =
+      with_sheet_count(po.file.empty() ? ctx.out_dir + "/packing.h5" : po.file, fe.grid_layers);
   const double t2 = MPI_Wtime();
   finish_packing(run, packing, path, summary);
   run.snapshot();
