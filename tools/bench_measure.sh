@@ -6,12 +6,13 @@
 # x = 0.55 m; porosity 0.1 x 0.3 x 0.1 m). Prints seconds per measurement (the maximum over ranks)
 # and their equivalent in DE steps. Timings are wall clock: noisy on a shared machine, so repeat.
 # Usage: tools/bench_measure.sh [PACKING] [NP=2] [STEPS=20]
-#   PACKING: 'x y z r' lines, plain or .gz (default: $FEDEM_BENCH_DIR/packing_245k.txt.gz, with
-#   FEDEM_BENCH_DIR defaulting to ../shared/bench beside the repository); FEDEM: build/src/fedem.
+#   PACKING: 'x y z r' lines, plain or .gz (default: $FEDEM_BENCH_DIR/packing_245k.txt.gz; see
+#   tools/bench_bed.sh); FEDEM: build/src/fedem.
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
-bench=${FEDEM_BENCH_DIR:-$here/../shared/bench}
-packing=${1:-$bench/packing_245k.txt.gz}
+# shellcheck source=tools/bench_bed.sh
+. "$here/tools/bench_bed.sh"
+packing=$(bench_bed "$0" "${1:-}")
 np=${2:-2}
 steps=${3:-20}
 fedem=${FEDEM:-$here/build/src/fedem}

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Rose diagrams of the contact orientations (model.md section 4) from a fedem run's
+"""Rose diagrams of the contact orientations (docs/model.md section 4) from a fedem run's
 rose_<stage>.csv and fabric_<stage>.csv (-measure_fabric_at STAGE): one polar histogram per plane
 (xz, yz, xy), each bin drawn twice (theta and theta + 180 deg: a contact has no sign), radius the
 fraction of that plane's contacts, with the fabric tensor and its principal values in the titles.

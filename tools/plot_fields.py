@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Maps of fedem's box measurements (model.md section 4) at the end of a stage, as PNG files in
+"""Maps of fedem's box measurements (docs/model.md section 4) at the end of a stage, as PNG files in
 OUT_DIR, from whichever of these the run wrote:
   stress_<STAGE>.csv          -> stress_<STAGE>.png: vertical (s_zz) and horizontal (s_xx)
                                  Love-Weber stress in the xz plane, kPa, compression positive

@@ -33,7 +33,7 @@ if command -v pvpython >/dev/null && command -v xvfb-run >/dev/null; then
 else
   echo "readme_pictures.sh: no pvpython/xvfb-run: the force network picture is left out" >&2
 fi
-# The fabric table of the packing (model.md: an isotropic packing has Phi_xx ~ Phi_yy ~ 0.33, Phi_zz ~ 0.34).
+# The fabric table of the packing (docs/model.md: an isotropic packing has Phi_xx ~ Phi_yy ~ 0.33, Phi_zz ~ 0.34).
 "$python" -c "
 import sys; sys.path.insert(0, '$here/tools'); import measure_csv
 c, _ = measure_csv.read('$pack/fabric_$p.csv')

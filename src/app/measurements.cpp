@@ -22,7 +22,7 @@ const char *const kLabels = "comma-separated stage labels, 'all': every stage";
 
 PetscErrorCode read_all(MPI_Comm comm, MeasureOptions &o) {
   PetscFunctionBeginUser;
-  PetscOptionsBegin(comm, "", "fedem measurements at the end of stages (model.md section 4)", "");
+  PetscOptionsBegin(comm, "", "fedem measurements at the end of stages (docs/model.md section 4)", "");
   const std::string at = std::string(" (") + kLabels + ")";
   PetscCall(opt_strings(PetscOptionsObject, "-measure_fabric_at",
                         ("Stages at whose end the fabric tensor (Eq. 13) and contact-orientation roses are "

@@ -1,4 +1,4 @@
-// The paper's measurements inside the sample (model.md section 4), requested by -measure_*
+// The paper's measurements inside the sample (docs/model.md section 4), requested by -measure_*
 // options and taken at the end of named stages: a study's run loop calls at_stage_end(label, dem)
 // when a stage ends, and every measurement asked for at that label is written into -out_dir, in
 // files named after the measurement and the stage (the label with every character outside

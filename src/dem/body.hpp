@@ -1,4 +1,4 @@
-// Rigid bodies the particles touch (design.md "Rigid bodies, servos and stages"): a body is a set
+// Rigid bodies the particles touch (docs/design.md): a body is a set
 // of faces (wall.hpp: planes, rectangles, cuboids) moved as one by a motion law, with its own
 // contact material (used as given, not mixed with the particles'), and reports the resultant
 // force and moment the particles exert on it every step. The container walls, the packing's
@@ -12,7 +12,7 @@
 //               the particles): with sigma = -(force of the particles on the body) . axis / area
 //               and K the sum of the normal stiffnesses of its contacts, each step the body moves
 //               by dz = gain (target - sigma) area / K along the axis, |dz| <= max_step
-//               (model.md: the footing's servo; with no contact it advances by max_step).
+//               (docs/model.md: the footing's servo; with no contact it advances by max_step).
 // The motion is the same on every rank (bodies are replicated; the resultants are exact sums), so
 // a servo follows the same path at any rank count.
 #pragma once

@@ -1,5 +1,5 @@
 // A regular grid of equal axis-aligned boxes tiling a region: the measurement boxes of the
-// Love-Weber stress and the porosity (model.md section 4). Box (i, j, k) spans
+// Love-Weber stress and the porosity (docs/model.md section 4). Box (i, j, k) spans
 // [lo + (i, j, k) * size, lo + (i + 1, j + 1, k + 1) * size]; boxes are numbered with x fastest,
 // then y, then z.
 #pragma once

@@ -1,4 +1,4 @@
-// Porosity of the boxes of a grid (model.md section 4): n = 1 - V_solid / V_box, with V_solid the
+// Porosity of the boxes of a grid (docs/model.md section 4): n = 1 - V_solid / V_box, with V_solid the
 // exact volume of the sphere parts inside the box (sphere_box_volume.hpp), each owned particle
 // counted once. The few overlaps between touching spheres (of the order of 1e-3 of a radius) are
 // counted twice, as a solid fraction from sphere volumes always does.

@@ -1,4 +1,4 @@
-// Love-Weber average stress in the boxes of a grid (model.md section 4, Eq. 14):
+// Love-Weber average stress in the boxes of a grid (docs/model.md section 4, Eq. 14):
 //   sigma_ij = (1/V) sum_c w_c l_i f_j,   compression positive,
 // with, for a particle pair, l = xB - xA (the branch vector) and f the contact force on B; for a
 // particle against a wall (a rigid body, an interface facet), l = x_particle - x_contact (from the

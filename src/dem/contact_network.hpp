@@ -1,5 +1,5 @@
 // The contact force network as data ParaView draws: one line cell between the centres of each
-// pair of touching particles, with its normal and tangential force (model.md section 4).
+// pair of touching particles, with its normal and tangential force (docs/model.md section 4).
 //
 // Datasets (rows of this rank after the lower ranks', as Hdf5Writer places them):
 //   contact_ids    (Nc x 2, int64)  ids of A (the lower) and B

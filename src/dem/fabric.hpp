@@ -1,4 +1,4 @@
-// Fabric of the particle contacts (model.md section 4, Eq. 13): Phi_ij = (1/Nc) sum n_i n_j over
+// Fabric of the particle contacts (docs/model.md section 4, Eq. 13): Phi_ij = (1/Nc) sum n_i n_j over
 // the Nc contacts of a region (n the unit branch vector), its principal values, and the
 // contact-orientation histograms (rose diagrams) in the xz, yz and xy planes.
 //

@@ -144,7 +144,7 @@ void DemSystem::check_domain() const {
   const double m = p_.domain_margin;
   std::string bad;
   auto finite = [](Vec3 a) { return std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z); };
-  // The hint of a state that blew up: the step against the P-wave estimate of model.md.
+  // The hint of a state that blew up: the step against the P-wave estimate of docs/model.md.
   auto hint = [&] {
     double pwave = std::numeric_limits<double>::infinity();  // this rank's share of pwave_dt()
     for (std::size_t k = 0; k < ps_.n_owned; ++k) {

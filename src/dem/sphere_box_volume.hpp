@@ -1,5 +1,5 @@
 // Exact volume of the intersection of a sphere with an axis-aligned box, in closed form (no
-// sampling): the porosity boxes of model.md section 4.
+// sampling): the porosity boxes of docs/model.md section 4.
 //
 // Method. In the sphere's frame scaled to radius 1, let O(a, b, c) be the volume of the ball inside
 // the "octant box" [0, a] x [0, b] x [0, c], a, b, c >= 0. The ball's mirror symmetries make the

@@ -10,7 +10,7 @@
 // c = 2 omega with omega^2 the Rayleigh quotient of the current motion,
 //   omega^2 = v.(f_int(u_n) - f_int(u_n-1)) / (dt v.M v),
 // i.e. critical damping of the mode the structure is moving in, updated every check.
-// Mass scaling (fictitious masses; model.md section 2): `none`; `factor` (M times a given number);
+// Mass scaling (fictitious masses; docs/model.md section 2): `none`; `factor` (M times a given number);
 // `auto`: the smallest factor >= 1 that makes a requested dt (n DE steps, dt_FE = n dt_DE) stable.
 // Convergence: |P - f_int| on the free dofs over the applied load, max(|P|, |reactions|).
 //

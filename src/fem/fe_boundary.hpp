@@ -1,4 +1,4 @@
-// Boundary conditions and loads on an FeModel, by geometry or by node set (model.md section 2):
+// Boundary conditions and loads on an FeModel, by geometry or by node set (docs/model.md section 2):
 // fixed nodes (a box, a list of node ids, or every node of a group: a rigid, non-deformable
 // body), prescribed nodal loads and surface tractions. Element deactivation is
 // FeModel::deactivate_group. Every function is collective; each rank selects among its local

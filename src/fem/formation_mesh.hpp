@@ -1,4 +1,4 @@
-// A rigid formation block (experiments.md B, the void study): a box of hex8 bricks with a
+// A rigid formation block (the paper's void study): a box of hex8 bricks with a
 // rectangular cavity whose bricks form their own group, so that the void is created later by
 // deactivating that group. The lattice has lines on the cavity's faces, so no brick straddles
 // the cavity boundary.

@@ -1,4 +1,4 @@
-// Biaxial geogrid sheets of hex8 bricks (experiments.md: Tensar SS-0 by default). Longitudinal ribs
+// Biaxial geogrid sheets of hex8 bricks (the paper's Tensar SS-0 by default). Longitudinal ribs
 // run along x, transverse ribs along y. The sheet's length and width are its outer size: the outer
 // faces of the first and last transverse ribs lie at x = center_x -+ length/2, those of the outer
 // longitudinal ribs at y = center_y -+ width/2 (exactly: those are the first and last lattice

@@ -1,4 +1,4 @@
-// The 8-node trilinear hexahedron ("brick", model.md section 2) as pure kernels: inputs in, result
+// The 8-node trilinear hexahedron ("brick", docs/model.md section 2) as pure kernels: inputs in, result
 // out, no state. Node order is HexMesh's (VTK). 2x2x2 Gauss rule, isotropic linear elasticity;
 // small-strain kinematics (the paper's) or total-Lagrangian St. Venant-Kirchhoff (large rotations,
 // so that a sagging grid carries membrane tension). SI units throughout.
