@@ -1,5 +1,6 @@
-// The plain DEM study: read a packing (or resume a checkpoint), run to step -dem_steps, write
-// snapshots, checkpoints, the export file and summary.json.
+// The plain DEM study: read a packing (a particle file, or a saved packing: -pack_file) or resume
+// a checkpoint, run to step -dem_steps, write snapshots, checkpoints, the export file and
+// summary.json.
 #include <malloc.h>
 #include <petscsys.h>
 
@@ -8,6 +9,8 @@
 #include "app/checkpointing.hpp"
 #include "app/dem_checkpoint.hpp"
 #include "app/measurements.hpp"
+#include "app/pack_file.hpp"
+#include "app/packing.hpp"
 #include "app/progress.hpp"
 #include "app/study.hpp"
 #include "app/summary.hpp"
@@ -23,10 +26,13 @@ void run_dem_study(const StudyContext &ctx) {
   const DemOptions o = read_dem_options(ctx.comm);
   const CheckpointOptions co = read_checkpoint_options(ctx.comm);
   const MeasureOptions mo = Measurements::read(ctx.comm);
+  const std::string pack_file = read_pack_options(ctx.comm).file;
   if (ctx.help) return;
   check_leftover_options(ctx.comm);
-  if (o.particles_file.empty() && co.restart.empty())
-    throw Error("no particles: give -dem_particles_file FILE (text 'x y z r' per line)", true);
+  if (o.particles_file.empty() && pack_file.empty() && co.restart.empty())
+    throw Error("no particles: give -dem_particles_file FILE (text 'x y z r' per line) or -pack_file", true);
+  if (!o.particles_file.empty() && !pack_file.empty())
+    throw Error("give -dem_particles_file or -pack_file, not both", true);
 
   RunSummary summary(ctx.comm, ctx.out_dir);
   const std::size_t rss_before = current_rss_bytes();
@@ -44,6 +50,11 @@ void run_dem_study(const StudyContext &ctx) {
                   checkpoints.restart_file().path().c_str(), static_cast<long long>(dem.step_count()),
                   dem.time(), read_seconds);
     checkpoints.close_restart_file();
+  } else if (!pack_file.empty()) {
+    const PackFileInfo info = read_pack_file(ctx.comm, pack_file, dem);
+    if (!summary.rank())
+      std::printf("[dem] packing %s: %lld particles, porosity %.4f\n", pack_file.c_str(),
+                  static_cast<long long>(info.particles), info.porosity);
   } else {
     auto particles = read_particles_text(ctx.comm, o.particles_file, o.particles_max);
     dem.set_particles(particles);

@@ -325,10 +325,7 @@ FootingStudy::FootingStudy(const StudyContext &ctx, const DemOptions &o, const F
   fe_.grid_top_z = po.top_z - f.u;
   fe_.grid_spacing = f.h;
   check_sheets_inside(fe_, {box.lo.x, box.lo.y, box.lo.z}, {box.hi.x, box.hi.y, box.hi.z}, "-dem_box");
-  // "{N}" in -pack_file stands for the number of sheets: one packing per reinforcement.
-  pack_path_ = po.file.empty() ? ctx.out_dir + "/packing.h5" : po.file;
-  for (std::size_t at = pack_path_.find("{N}"); at != std::string::npos; at = pack_path_.find("{N}"))
-    pack_path_.replace(at, 3, std::to_string(fe.grid_layers));
+  pack_path_ = pack_file_path(po, ctx.out_dir, fe.grid_layers);
   std::string bad;
   if (center_x_ - 0.5 * f.width < box.lo.x || center_x_ + 0.5 * f.width > box.hi.x ||
       width_y_ > box.hi.y - box.lo.y + 1e-12)

@@ -1,7 +1,10 @@
 #include "app/pack_file.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 
 #include "app/checkpoint_options.hpp"
 #include "app/dem_checkpoint.hpp"
@@ -13,14 +16,55 @@
 #include "dem/measured_contacts.hpp"
 #include "io/checkpoint.hpp"
 #include "mpi/error.hpp"
+#include "mpi/reduce.hpp"
 
 namespace fedem {
+
+namespace {
+
+// Collective: each trim's record, with what became of the particles added after it: how many have
+// their centre below the level, and how many lie wholly under the cut (under a sheet's bottom
+// face: through the grid, or into a pocket of the surface under an aperture), and the lowest
+// centre among them (m; the level if there are none).
+JsonObject trim_report(const DemSystem &dem, const Packing &packing) {
+  const ParticleStore &p = dem.particles();
+  JsonObject all;
+  for (std::size_t k = 0; k < packing.trims().size(); ++k) {
+    const TrimRecord &t = packing.trims()[k];
+    std::int64_t later = 0, below_level = 0, under_cut = 0;
+    double lowest = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < p.n_owned; ++i) {
+      if (p.gid[i] <= t.last_id) continue;
+      ++later;
+      lowest = std::min(lowest, p.x[i].z);
+      below_level += p.x[i].z < t.level;
+      under_cut += p.x[i].z + p.r[i] < t.cut;
+    }
+    JsonObject r;
+    r.set("level", t.level);
+    r.set("cut", t.cut);
+    r.set("sheet", t.sheet);
+    r.set("before", t.before);
+    r.set("above_cut", t.above_cut);
+    r.set("removed", t.removed);
+    r.set("after", t.after);
+    r.set("last_id", t.last_id);
+    r.set("later", global_sum(dem.comm(), later));
+    r.set("later_below_level", global_sum(dem.comm(), below_level));
+    r.set("later_under_cut", global_sum(dem.comm(), under_cut));
+    lowest = -global_max(dem.comm(), -lowest);
+    r.set("later_lowest_centre", std::isfinite(lowest) ? lowest : t.level);
+    all.set(std::to_string(k), r);
+  }
+  return all;
+}
+
+}  // namespace
 
 PackFileInfo finish_packing(StudyRun &run, Packing &packing, const std::string &path, RunSummary &summary) {
   DemSystem &dem = run.dem();
   MPI_Comm comm = run.comm();
   const PackOptions &o = packing.options();
-  const Box &box = dem.params().domain;
   PackFileInfo info;
   info.base_z = packing.base();
   info.top_z = o.top_z;
@@ -107,6 +151,9 @@ PackFileInfo finish_packing(StudyRun &run, Packing &packing, const std::string &
   summary.set("fabric_eigenvalues",
               std::vector<double>(info.fabric_eigenvalues.begin(), info.fabric_eigenvalues.end()));
   summary.set("pack_sheet_levels", info.sheet_levels);
+  summary.set("pack_trims", trim_report(dem, packing));
+  summary.set("pack_facet_contacts",
+              packing.fe() != nullptr ? packing.fe()->coupling().contact_count() : std::int64_t{0});
   return info;
 }
 

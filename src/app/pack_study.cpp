@@ -16,6 +16,7 @@
 #include "app/study_run.hpp"
 #include "coupling/coupling_options.hpp"
 #include "dem/dem_options.hpp"
+#include "dem/particle_io.hpp"
 #include "fem/fe_options.hpp"
 #include "mpi/error.hpp"
 #include "mpi/options.hpp"
@@ -40,6 +41,9 @@ class PackStudy : public Study {
     SavedState s;
     s.scalars["sheets"] = packing_.sheets_inserted();
     s.scalars["fe"] = b != nullptr;
+    std::vector<double> &trims = s.series["trims"];
+    for (const TrimRecord &t : packing_.trims())
+      for (double v : t.flat()) trims.push_back(v);
     s.write(w, "pack_state");
     return note;
   }
@@ -80,6 +84,11 @@ void run_pack_study(const StudyContext &ctx) {
     const SavedState s = SavedState::read(r, "pack_state");
     read_dem_checkpoint(r, dem);
     const int sheets = static_cast<int>(s.get("sheets"));
+    const std::vector<double> &flat = s.list("trims");
+    std::vector<TrimRecord> trims;
+    for (std::size_t k = 0; k + TrimRecord::kFields <= flat.size(); k += TrimRecord::kFields)
+      trims.push_back(TrimRecord::from(&flat[k]));
+    packing.set_trims(trims);
     if (s.get("fe") != 0) {
       packing.rebuild_sheets(sheets, false);
       FeBodies &b = *packing.fe();
@@ -108,10 +117,11 @@ void run_pack_study(const StudyContext &ctx) {
   run.run(study, from);
   FEDEM_PETSC(PetscLogStagePop());
   summary.phase("stages", MPI_Wtime() - t1);
-  const std::string path = po.file.empty() ? ctx.out_dir + "/packing.h5" : po.file;
+  const std::string path = pack_file_path(po, ctx.out_dir, fe.grid_layers);
   const double t2 = MPI_Wtime();
   finish_packing(run, packing, path, summary);
   run.snapshot();
+  if (!o.export_file.empty()) export_particles_text(dem, o.export_file);
   summary.phase("output", run.output_seconds() + MPI_Wtime() - t2);
   for (const PhaseTimer *t : dem.timers()) summary.phase(t->name(), t->seconds(), true);
   if (packing.fe() != nullptr)

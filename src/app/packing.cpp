@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <limits>
 
 #include "app/study_run.hpp"
@@ -98,6 +99,13 @@ std::vector<PackStep> make_plan(double base, const PackOptions &o, const std::ve
   return plan;
 }
 
+std::int64_t count_if_owned(const DemSystem &dem, const std::function<bool(Vec3, double)> &f) {
+  const ParticleStore &p = dem.particles();
+  std::int64_t n = 0;
+  for (std::size_t i = 0; i < p.n_owned; ++i) n += f(p.x[i], p.r[i]);
+  return global_sum(dem.comm(), n);
+}
+
 double max_particle_id(const DemSystem &dem) {
   const ParticleStore &p = dem.particles();
   double m = 0;
@@ -141,6 +149,13 @@ PackOptions read_pack_options(MPI_Comm comm) {
   o.settle.check_every = check_every;
   o.settle.max_steps = max_steps;
   return o;
+}
+
+std::string pack_file_path(const PackOptions &o, const std::string &out_dir, int sheets) {
+  std::string path = o.file.empty() ? out_dir + "/packing.h5" : o.file;
+  for (std::size_t at = path.find("{N}"); at != std::string::npos; at = path.find("{N}"))
+    path.replace(at, 3, std::to_string(sheets));
+  return path;
 }
 
 double surface_height(const DemSystem &dem, double empty) {
@@ -192,6 +207,16 @@ class PackLayerStage : public Stage {
       throw Error("the cloud of " + label() + " reaches z = " + fmt(c.hi.z) + " m, above the box top " +
                       fmt(box.hi.z) + " m: raise -dem_box's zhi or -pack_cloud_fraction",
                   true);
+    // A cloud that stands above the shear box's rim spreads over it while it falls, and a grain
+    // that comes down on a plate's top edge meets the plate already deep inside it (a face has no
+    // rim) and is thrown out of the box.
+    const double rim = o.shear_box.size() == 4 ? box.lo.z + o.shear_box[2] + o.shear_box[3] : c.hi.z;
+    if (c.hi.z > rim)
+      throw Error("the cloud of " + label() + " reaches z = " + fmt(c.hi.z) +
+                      " m, above the shear box's top " + fmt(rim) +
+                      " m: raise its upper height (-pack_shear_box), -pack_cloud_fraction, or make "
+                      "the layers thinner (-pack_layer_thickness)",
+                  true);
     std::string error;
     std::vector<ParticleInit> mine;
     if (run.rank() == 0) {
@@ -206,6 +231,11 @@ class PackLayerStage : public Stage {
     check_collective(run.comm(), error);
     cloud_ = static_cast<std::int64_t>(global_sum(run.comm(), static_cast<std::int64_t>(mine.size())));
     if (o.freeze_depth > 0) dem.set_freeze_level(surface - o.freeze_depth);
+    // A particle released at rest from the cloud's top reaches the surface after this long.
+    // Before that the ratio says nothing: the impacts' contact forces dwarf the weights of the
+    // particles still falling, and a layer could pass the tolerance in mid-air.
+    const double g = norm(dem.params().gravity);
+    fall_time_ = g > 0 ? std::sqrt(2 * (c.hi.z - surface) / g) : 0.0;
     dem.add_particles(mine);
     shake(run, true);
   }
@@ -224,7 +254,7 @@ class PackLayerStage : public Stage {
       phase_ = kStill;
     }
     if (!watch_.due(run.stage_steps())) return StageStatus::running;
-    if (watch_.met(run) && phase_ == kStill) return StageStatus::done;
+    if (watch_.met(run) && phase_ == kStill && run.stage_time() >= fall_time_) return StageStatus::done;
     if (watch_.capped(run.stage_steps())) return StageStatus::failed;
     return StageStatus::running;
   }
@@ -243,11 +273,13 @@ class PackLayerStage : public Stage {
     s.scalars["phase"] = phase_;
     s.scalars["stop_time"] = stop_time_;
     s.scalars["cloud"] = static_cast<double>(cloud_);
+    s.scalars["fall_time"] = fall_time_;
   }
   void load(const SavedState &s) override {
     phase_ = static_cast<int>(s.get("phase"));
     stop_time_ = s.get("stop_time");
     cloud_ = static_cast<std::int64_t>(s.get("cloud"));
+    fall_time_ = s.get("fall_time");
   }
 
  private:
@@ -266,7 +298,10 @@ class PackLayerStage : public Stage {
       m.amplitude = {o.shake_axis != "y" ? a : 0.0, o.shake_axis != "x" ? a : 0.0, 0.0};
       m.frequency = o.shake_frequency;
     }
-    run.dem().set_body_motion(0, m);
+    // The container, and the shear box's halves (-pack_shear_box) that the clouds fill: they
+    // shake with it (the particles inside touch no other wall).
+    const int shaken = o.shear_box.empty() ? 1 : 3;  // bodies 0; 1 and 2
+    for (int body = 0; body < shaken; ++body) run.dem().set_body_motion(body, m);
     if (on && o.shake_amplitude == 0) phase_ = kStill;  // nothing to stop
   }
 
@@ -275,7 +310,7 @@ class PackLayerStage : public Stage {
   PackStep step_;
   EquilibriumWatch watch_;
   int phase_ = kShaking;
-  double stop_time_ = 0;
+  double stop_time_ = 0, fall_time_ = 0;
   std::int64_t cloud_ = 0;
 };
 
@@ -299,7 +334,17 @@ class PackTrimStage : public Stage {
     if (!final_) {
       // A sheet's bottom face is half its thickness below the level.
       const double cut = step_.top - (step_.sheet >= 0 ? 0.5 * p_.fe_o_.grid.rib_thickness : 0.0);
+      TrimRecord t;
+      t.level = step_.top;
+      t.cut = cut;
+      t.sheet = step_.sheet;
+      t.before = dem.counts().particles;
+      t.above_cut = count_if_owned(dem, [cut](Vec3 x, double r) { return x.z + r > cut; });
       removed_ = dem.remove_particles([cut](std::int64_t, Vec3 x, double r) { return x.z + r > cut; });
+      t.removed = removed_;
+      t.after = dem.counts().particles;
+      t.last_id = static_cast<std::int64_t>(max_particle_id(dem));
+      p_.trims_.push_back(t);
       if (step_.sheet >= 0) {
         p_.rebuild_sheets(step_.sheet + 1, true);
         p_.fe()->coupling().hold(true);
@@ -331,6 +376,30 @@ class PackTrimStage : public Stage {
   EquilibriumWatch watch_;
   std::int64_t removed_ = 0;
 };
+
+std::vector<double> TrimRecord::flat() const {
+  return {level,
+          cut,
+          static_cast<double>(sheet),
+          static_cast<double>(before),
+          static_cast<double>(above_cut),
+          static_cast<double>(removed),
+          static_cast<double>(after),
+          static_cast<double>(last_id)};
+}
+
+TrimRecord TrimRecord::from(const double *v) {
+  TrimRecord t;
+  t.level = v[0];
+  t.cut = v[1];
+  t.sheet = static_cast<int>(v[2]);
+  t.before = static_cast<std::int64_t>(v[3]);
+  t.above_cut = static_cast<std::int64_t>(v[4]);
+  t.removed = static_cast<std::int64_t>(v[5]);
+  t.after = static_cast<std::int64_t>(v[6]);
+  t.last_id = static_cast<std::int64_t>(v[7]);
+  return t;
+}
 
 // ---- Packing --------------------------------------------------------------------------------
 

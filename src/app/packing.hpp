@@ -55,11 +55,29 @@ struct PackOptions {
 // Reads the -pack_* options (printing help under -help). Range errors are collective.
 PackOptions read_pack_options(MPI_Comm comm);
 
+// Where a packing is written or read: -pack_file (default <out_dir>/packing.h5) with "{N}"
+// standing for the number of sheets, one packing per reinforcement (the pack study writes the
+// file that the footing study with the same -fe_grid_layers reads).
+std::string pack_file_path(const PackOptions &o, const std::string &out_dir, int sheets);
+
 // One step of the plan.
 struct PackStep {
   enum Kind { layer, trim, settle } kind;
   double bottom = 0, top = 0;  // layer: the planned interval (m); trim: the level (top)
   int sheet = -1;              // trim at a grid level: the sheet inserted (0 = lowest); -1: the top
+};
+
+// What a trim did (the record behind the "removes exactly the particles above it" check): counts
+// over all ranks before and after, and the highest id kept (every later particle has a larger
+// one, so the particles of later layers can be told apart at the end).
+struct TrimRecord {
+  double level = 0;  // m: the grid's mid-plane or the sample's top
+  double cut = 0;    // m: particles with z + r above it were removed (the sheet's bottom face)
+  int sheet = -1;    // the sheet inserted (0 = lowest); -1: the top
+  std::int64_t before = 0, above_cut = 0, removed = 0, after = 0, last_id = 0;
+  static constexpr int kFields = 8;
+  std::vector<double> flat() const;  // for a checkpoint's series, and back
+  static TrimRecord from(const double *v);
 };
 
 // The packing's stages and the FE sheets it inserts. The DEM must have its container body (body
@@ -89,6 +107,9 @@ class Packing {
 
   const PackOptions &options() const { return o_; }
   double base() const { return base_; }
+  // The trims done so far, in order (a resumed run gets the earlier ones back with set_trims).
+  const std::vector<TrimRecord> &trims() const { return trims_; }
+  void set_trims(std::vector<TrimRecord> t) { trims_ = std::move(t); }
   // The x-y region the clouds fill (m): the box, -pack_region, or the shear box's inside.
   void cloud_region(double &x0, double &x1, double &y0, double &y1) const;
 
@@ -105,6 +126,7 @@ class Packing {
   double base_ = 0;
   std::vector<PackStep> plan_;
   std::unique_ptr<FeBodies> fe_;
+  std::vector<TrimRecord> trims_;
 };
 
 // Collective: the highest particle top (z + r) over all ranks (m), or `empty` with no particles.
