@@ -10,3 +10,5 @@ fedem_add_mpi_test(NAME dem_particle_io SOURCES test_particle_io.cpp NP 1 TIMEOU
 # settled bed (bitwise against a serial run at np 2), particles added and removed.
 fedem_add_mpi_test(NAME dem_bodies SOURCES test_bodies.cpp NP 1 2 TIMEOUT 240)
 target_compile_definitions(dem_bodies PRIVATE FEDEM_TEST_DATA="${CMAKE_SOURCE_DIR}/tests/data")
+# The packing's clouds: no overlap, the truncated-normal sizes, the same cloud on every rank.
+fedem_add_mpi_test(NAME dem_particle_cloud SOURCES test_particle_cloud.cpp NP 1 2 3 TIMEOUT 60)

@@ -1,0 +1,100 @@
+# The multilayer gravitational packing (-study pack) on small samples through the real program
+# (inputs/pack-demo.opts with a smaller box and looser settling: -pack_tolerance 0.15 instead of
+# 0.05, 0.15 s of shaking instead of 0.3 s), each test 20-50 s at np 2 on an idle machine.
+set(deck ${CMAKE_SOURCE_DIR}/inputs/pack-demo.opts)
+set(check_export ${CMAKE_SOURCE_DIR}/tests/cli/check_export.py)
+set(fast -pack_shake_time 0.15 -pack_check_every 250 -pack_tolerance 0.15)
+set(env "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+
+# A 0.1 x 0.1 m box filled to 0.1 m in two layers (955 particles): the interior (one largest
+# diameter from the walls, floor and top) at the target porosity 0.36 +- 0.02, an isotropic fabric
+# (each diagonal within 0.02 of 1/3, the vertical the largest). Saves the packing and its particles
+# for pack_reload.
+set(small ${CMAKE_CURRENT_BINARY_DIR}/small)
+fedem_add_cli_test(NAME pack_porosity_fabric NP 2 TIMEOUT 180
+                   ARGS ${deck} -out_dir ${small} -dem_box 0,0.1,0,0.1,0,0.3 -pack_top_z 0.1
+                        -pack_layer_thickness 0.06 ${fast} -dem_export_file ${small}/particles.txt
+                   REGEX "^\\[pack\\] [0-9]+ particles, porosity"
+                   SUMMARY ${small}/summary.json "abs(porosity_interior - 0.36) <= 0.02"
+                           ${small}/summary.json "max(abs(fabric[0] - 1/3), abs(fabric[4] - 1/3), abs(fabric[8] - 1/3)) <= 0.02"
+                           ${small}/summary.json "fabric[8] >= max(fabric[0], fabric[4])"
+                           ${small}/summary.json "pack_particles > 800 and pack_trims['0']['removed'] == pack_trims['0']['above_cut']")
+set_tests_properties(pack_porosity_fabric PROPERTIES FIXTURES_SETUP pack_small)
+
+# The saved packing reloads bitwise (a DEM run from -pack_file with zero steps), at np 1 and 3.
+add_test(NAME pack_reload_bitwise
+         COMMAND ${CMAKE_SOURCE_DIR}/tests/cli/rank_invariance.sh $<TARGET_FILE:fedem> ${FEDEM_MPIEXEC}
+                 ${CMAKE_CURRENT_BINARY_DIR}/reload 1 3 -- -study dem -pack_file ${small}/packing.h5 -dem_steps 0
+                 -dem_box 0,0.1,0,0.1,0,0.3 -dem_walls x0,x1,y0,y1,z0)
+set_tests_properties(pack_reload_bitwise PROPERTIES TIMEOUT 60 PROCESSORS 2 FIXTURES_REQUIRED pack_small
+                     ENVIRONMENT "${env};REFERENCE=${small}/particles.txt")
+
+# A geogrid level: a 76 x 76 mm sheet of 3 x 3 ribs at z = 0.04 m in a 0.08 x 0.08 m box. The trim
+# removes exactly the particles reaching above the sheet's bottom face (counted before the removal;
+# the rest stay), the next layer rests on the grid (facet contacts), and no later particle goes
+# deeper than one largest diameter (14.2 mm) under the sheet: the 34 mm apertures let grains into
+# the pockets of the surface below, not through the sample.
+set(grid ${CMAKE_CURRENT_BINARY_DIR}/geogrid)
+fedem_add_cli_test(NAME pack_geogrid_level NP 2 TIMEOUT 180
+                   ARGS ${deck} -out_dir ${grid} -dem_box 0,0.08,0,0.08,0,0.3 -pack_top_z 0.08
+                        -pack_layer_thickness 0.06 ${fast} -fe_grid_layers 1 -fe_grid_top_z 0.04
+                        -fe_grid_length 0.076 -fe_grid_width 0.076 -fe_grid_center 0.04,0.04
+                        -fe_grid_long_ribs 3 -fe_grid_trans_ribs 3 -fe_substeps 10 -fe_mass_scaling auto
+                   REGEX "^\\[pack\\] stage 1: geogrid 1 at z = 0.04"
+                   SUMMARY ${grid}/summary.json "pack_trims['0']['sheet'] == 0 and pack_trims['0']['removed'] == pack_trims['0']['above_cut'] > 0"
+                           ${grid}/summary.json "pack_trims['0']['after'] == pack_trims['0']['before'] - pack_trims['0']['removed'] > 0"
+                           ${grid}/summary.json "pack_trims['0']['later'] > 100 and pack_facet_contacts > 0"
+                           ${grid}/summary.json "pack_trims['0']['later_lowest_centre'] > pack_trims['0']['cut'] - 0.0142"
+                           ${grid}/summary.json "0.3 < porosity_interior < 0.45")
+
+# Around a formation block (0.03 m thick, its cavity filled) and inside the two-part shear box
+# (80 x 80 mm, halves 30 and 240 mm tall: the upper one above the clouds): no particle inside the
+# bodies, every particle inside the container, a sensible porosity.
+set(formation ${CMAKE_CURRENT_BINARY_DIR}/formation)
+fedem_add_cli_test(NAME pack_formation NP 2 TIMEOUT 180
+                   ARGS ${deck} -out_dir ${formation} -dem_box 0,0.08,0,0.08,0,0.3 -pack_top_z 0.08
+                        -pack_layer_thickness 0.07 ${fast} -fe_formation -fe_formation_box 0,0.08,0,0.08,0,0.03
+                        -fe_formation_cavity 0.03,0.05,0,0.08,0.01,0.03 -fe_formation_h 0.01
+                        -dem_export_file ${formation}/particles.txt
+                   REGEX "sample from z = 0.03 to 0.08 m"
+                   SUMMARY ${formation}/summary.json "pack_base_z == 0.03 and 0.3 < porosity_interior < 0.45")
+add_test(NAME pack_formation_outside_block
+         COMMAND ${check_export} ${formation}/particles.txt --tolerance 0.05 --min-count 200
+                 --outside 0,0.08,0,0.08,0,0.03 --inside 0,0.08,0,0.08,0.03,0.3)
+set_tests_properties(pack_formation PROPERTIES FIXTURES_SETUP pack_formation_run)
+set_tests_properties(pack_formation_outside_block PROPERTIES TIMEOUT 30 FIXTURES_REQUIRED pack_formation_run)
+
+set(shear ${CMAKE_CURRENT_BINARY_DIR}/shear_box)
+fedem_add_cli_test(NAME pack_shear_box NP 2 TIMEOUT 180
+                   ARGS ${deck} -out_dir ${shear} -dem_box 0,0.1,0,0.1,0,0.3 -pack_top_z 0.055
+                        -pack_layer_thickness 0.07 ${fast} -pack_shear_box 0.08,0.08,0.03,0.24
+                        -pack_cloud_fraction 0.3 -dem_export_file ${shear}/particles.txt
+                   REGEX "^\\[pack\\] [0-9]+ particles, porosity"
+                   SUMMARY ${shear}/summary.json "0.3 < porosity_interior < 0.45 and pack_particles > 200")
+add_test(NAME pack_shear_box_inside
+         COMMAND ${check_export} ${shear}/particles.txt --tolerance 0.05 --min-count 200
+                 --inside 0.01,0.09,0.01,0.09,0,0.06)
+# A cloud taller than the box's rim is a clear error (it threw grains out over the plates' edges).
+add_test(NAME bad_input_pack_cloud_above_shear_box
+         COMMAND ${CMAKE_SOURCE_DIR}/tests/cli/expect_error.sh
+                 "^fedem: the cloud of layer 1 .* above the shear box's top 0.06 m: raise its upper height"
+                 ${CMAKE_CURRENT_BINARY_DIR}/shear_box_low ${FEDEM_MPIEXEC} --oversubscribe -np 2 $<TARGET_FILE:fedem>
+                 ${deck} -out_dir ${CMAKE_CURRENT_BINARY_DIR}/shear_box_low -dem_box 0,0.1,0,0.1,0,0.3
+                 -pack_top_z 0.055 -pack_layer_thickness 0.07 -pack_shear_box 0.08,0.08,0.03,0.03)
+set_tests_properties(bad_input_pack_cloud_above_shear_box PROPERTIES TIMEOUT 30 PROCESSORS 2 ENVIRONMENT "${env}")
+set_tests_properties(pack_shear_box PROPERTIES FIXTURES_SETUP pack_shear_run)
+set_tests_properties(pack_shear_box_inside PROPERTIES TIMEOUT 30 FIXTURES_REQUIRED pack_shear_run)
+
+# The full-scale footing deck parses and sets up (the box, the sheets, the 18,000-particle first
+# cloud), then stops at its first equilibrium check with the step cap of one step.
+foreach(n 0 2)
+  add_test(NAME pack_footing_deck_sets_up_N${n}
+           COMMAND ${CMAKE_SOURCE_DIR}/tests/cli/expect_error.sh
+                   "^fedem: layer 1 \\(0-0.047[0-9]* m\\) did not settle in 1 steps" ${CMAKE_CURRENT_BINARY_DIR}/footing_N${n}
+                   ${FEDEM_MPIEXEC} --oversubscribe -np 2 $<TARGET_FILE:fedem> ${CMAKE_SOURCE_DIR}/inputs/pack-footing.opts
+                   -out_dir ${CMAKE_CURRENT_BINARY_DIR}/footing_N${n} -fe_grid_layers ${n}
+                   -pack_file ${CMAKE_CURRENT_BINARY_DIR}/footing_N${n}/packing.h5 -checkpoint_minutes 0
+                   -pack_max_steps 1 -pack_check_every 1
+           WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(pack_footing_deck_sets_up_N${n} PROPERTIES TIMEOUT 60 PROCESSORS 2 ENVIRONMENT "${env}")
+endforeach()
