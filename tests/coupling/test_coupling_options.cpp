@@ -1,5 +1,5 @@
 // The interface options (-iface_*) are read by the coupling module, in one place: the values as
-// given, the interface material of model.md section 3 by default, and a range error that every
+// given, the interface material of docs/model.md section 3 by default, and a range error that every
 // rank throws alike. Run at np = 1 and 2 (the errors are collective).
 #include <gtest/gtest.h>
 #include <petscsys.h>
