@@ -4,7 +4,7 @@
 // physics check), stop_signal.hpp (the signals, the resume command), dem_checkpoint.hpp and
 // coupled_checkpoint.hpp (the modules' sections of the file).
 //
-// A study drives it like this (dem_study.cpp):
+// A study builds it and reads the restart file; the run loop (study_run.cpp) calls after_step():
 //   Checkpointing ck(comm, read_checkpoint_options(comm), out_dir, last_step);
 //   DemSystem dem(...);
 //   if (ck.restarting()) read_dem_checkpoint(ck.restart_file(), dem);  // instead of set_particles
@@ -14,7 +14,8 @@
 //                   [&](CheckpointWriter &w) { return write_dem_checkpoint(w, dem); });
 //   }
 // A coupled study writes and reads more sections in the same callback and after the same
-// read: each module its own group ("fe", "coupling"), through CheckpointWriter/Reader.
+// read: each module its own group ("fe", "coupling"), through CheckpointWriter/Reader; the run
+// loop adds the stage position (group "study").
 //
 // Signals (StopSignals): after_step() looks at the flag on every rank every kPollSteps steps (one
 // small MPI_Allreduce, which also carries the -checkpoint_minutes verdict of rank 0's clock), so

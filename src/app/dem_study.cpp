@@ -1,28 +1,63 @@
-// The plain DEM study: read a packing (or resume a checkpoint), run to step -dem_steps, write
-// snapshots, checkpoints, the export file and summary.json.
+// The plain DEM study, `-study dem`: a packing read from -dem_particles_file (or a checkpoint
+// resumed) run to step -dem_steps in one stage, "final" (fixed_steps.hpp), by the run loop of
+// study_run.hpp. Measurements may ask for "initial" (the particles as read; not on a resumed run)
+// and "final". At the end: the final snapshot, the export file (-dem_export_file) and
+// summary.json, with the particle-steps per second of the stepping alone.
 #include <malloc.h>
 #include <petscsys.h>
 
 #include <cstdio>
 
-#include "app/checkpointing.hpp"
 #include "app/dem_checkpoint.hpp"
+#include "app/fixed_steps.hpp"
 #include "app/measurements.hpp"
-#include "app/progress.hpp"
 #include "app/study.hpp"
-#include "app/summary.hpp"
+#include "app/study_run.hpp"
 #include "dem/dem_options.hpp"
 #include "dem/particle_io.hpp"
-#include "dem/particle_snapshot.hpp"
 #include "mpi/error.hpp"
 #include "mpi/options.hpp"
 
 namespace fedem {
 
+namespace {
+
+class DemStudy : public Study {
+ public:
+  DemStudy(DemSystem &dem, std::int64_t last_step) : dem_(dem), last_step_(last_step) {}
+  std::string name() const override { return "dem"; }
+  std::unique_ptr<Stage> stage(int index) override;
+  std::string save(CheckpointWriter &w) override { return write_dem_checkpoint(w, dem_); }
+  // The resident set when the stepping ended, before the "final" measurements (summary.json's
+  // memory figure is the stepping's).
+  std::size_t rss_stepping = 0;
+
+ private:
+  DemSystem &dem_;
+  std::int64_t last_step_;
+};
+
+class FinalStage : public FixedStepsStage {
+ public:
+  FinalStage(DemStudy &study, std::int64_t last_step) : FixedStepsStage("final", last_step), study_(study) {}
+  void end(StudyRun &, StageStatus) override { study_.rss_stepping = current_rss_bytes(); }
+
+ private:
+  DemStudy &study_;
+};
+
+std::unique_ptr<Stage> DemStudy::stage(int index) {
+  if (index > 0) return nullptr;
+  return std::make_unique<FinalStage>(*this, last_step_);
+}
+
+}  // namespace
+
 void run_dem_study(const StudyContext &ctx) {
   const DemOptions o = read_dem_options(ctx.comm);
   const CheckpointOptions co = read_checkpoint_options(ctx.comm);
   const MeasureOptions mo = Measurements::read(ctx.comm);
+  const RunLoopOptions lo = read_run_loop_options(ctx.comm, o);
   if (ctx.help) return;
   check_leftover_options(ctx.comm);
   if (o.particles_file.empty() && co.restart.empty())
@@ -30,13 +65,17 @@ void run_dem_study(const StudyContext &ctx) {
 
   RunSummary summary(ctx.comm, ctx.out_dir);
   const std::size_t rss_before = current_rss_bytes();
-  double t0 = MPI_Wtime();
+  const double t0 = MPI_Wtime();
   Checkpointing checkpoints(ctx.comm, co, ctx.out_dir, o.steps);
   Measurements measurements(ctx.comm, mo, ctx.out_dir, o.params.domain);
   DemSystem dem(ctx.comm, o.params, MaterialTable(o.materials), o.wall_materials, o.walls);
+  StudyRun run(ctx.comm, ctx.out_dir, dem, checkpoints, lo);
+  run.set_measurements(&measurements);
+  StudyPosition from;
   if (checkpoints.restarting()) {
     const double r0 = MPI_Wtime();
     read_dem_checkpoint(checkpoints.restart_file(), dem);
+    from = read_fixed_steps_position(checkpoints.restart_file(), {o.steps}, dem.dt());
     const double read_seconds = MPI_Wtime() - r0;
     summary.phase("restart_read", read_seconds);
     if (!summary.rank())
@@ -58,49 +97,27 @@ void run_dem_study(const StudyContext &ctx) {
     std::printf("[dem] %lld particles, %lld neighbour pairs, dt = %.6e s (%s), skin = %.3e m, %d rank(s)\n",
                 static_cast<long long>(c0.particles), static_cast<long long>(c0.list_pairs), dem.dt(),
                 o.params.dt > 0 ? "fixed" : "P-wave", dem.skin(), dem.slabs().size());
-  std::fflush(stdout);  // the stepping starts: a pipe (mpirun, a batch log) shows it now
-
-  // Until the stage-based run loop: two stages, "initial" (the particles as read; not on a
-  // resume) and "final".
+  std::fflush(stdout);  // the stepping starts soon: a pipe (mpirun, a batch log) shows it now
   if (!checkpoints.restarting()) measurements.at_stage_end("initial", dem);
-  ParticleSnapshots snapshots(ctx.out_dir);
-  if (checkpoints.restarting()) snapshots.resume(ctx.comm, dem.step_count());
-  Progress progress(ctx.comm, "dem", o.steps, 5.0);
-  double output_seconds = 0;
+
+  DemStudy study(dem, o.steps);
   PetscLogStage stage;
   FEDEM_PETSC(PetscLogStageRegister("DEM run", &stage));
   FEDEM_PETSC(PetscLogStagePush(stage));
-  MPI_Barrier(ctx.comm);
-  const double loop_start = MPI_Wtime();
-  const CheckpointSections dem_section = [&](CheckpointWriter &w) { return write_dem_checkpoint(w, dem); };
-  while (dem.step_count() < o.steps) {
-    dem.step();
-    if (o.output_every > 0 && dem.step_count() % o.output_every == 0 && dem.step_count() < o.steps) {
-      const double s = MPI_Wtime();
-      snapshots.write(dem);
-      output_seconds += MPI_Wtime() - s;
-    }
-    progress.update(dem.step_count(), dem.time(), [&] { return dem.unbalanced_force_ratio(); });
-    checkpoints.after_step(dem.step_count(), dem.time(), dem_section);
-  }
-  MPI_Barrier(ctx.comm);
-  const double loop_seconds = MPI_Wtime() - loop_start - output_seconds - checkpoints.seconds();
-  const std::size_t rss_stepping = current_rss_bytes();
+  run.run(study, from);
   FEDEM_PETSC(PetscLogStagePop());
-  const double unbalanced = dem.unbalanced_force_ratio();
-  progress.finish(dem.step_count(), dem.time(), unbalanced);
-
-  t0 = MPI_Wtime();
-  snapshots.write(dem);
+  run.snapshot();
+  const double e0 = MPI_Wtime();
   if (!o.export_file.empty()) export_particles_text(dem, o.export_file);
-  output_seconds += MPI_Wtime() - t0;
-  measurements.at_stage_end("final", dem);
+  const double export_seconds = MPI_Wtime() - e0;
 
+  const double unbalanced = dem.unbalanced_force_ratio();
   const DemCounts c = dem.counts();
   const std::int64_t steps_run = o.steps - first_step;
+  const double loop_seconds = run.stepping_seconds();
   const double psps = steps_run > 0 ? static_cast<double>(c.particles) * steps_run / loop_seconds : 0.0;
   summary.phase("stepping", loop_seconds);
-  summary.phase("output", output_seconds);
+  summary.phase("output", run.output_seconds() + export_seconds);
   checkpoints.summarize(summary);
   measurements.summarize(summary);
   for (const PhaseTimer *t : dem.timers()) summary.phase(t->name(), t->seconds(), true);
@@ -121,9 +138,10 @@ void run_dem_study(const StudyContext &ctx) {
   summary.set("neighbor_rebuilds", dem.rebuild_count());
   summary.set("slab_imbalance_max", dem.max_imbalance_seen());
   summary.set("skin", dem.skin());
-  summary.set_memory(dem.memory_bytes(), rss_stepping - rss_before, c.particles);
+  summary.set_memory(dem.memory_bytes(), study.rss_stepping - rss_before, c.particles);
   std::vector<double> bounds(dem.slabs().bounds().begin() + 1, dem.slabs().bounds().end() - 1);
   summary.set("slab_bounds", bounds);
+  summary.set("stages", run.stage_report());
   summary.write();
   if (!summary.rank())
     std::printf(

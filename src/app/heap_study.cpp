@@ -2,24 +2,28 @@
 // particles fall onto the FE geogrid, the coupling carries their weight through the interface
 // facets into the grid, and the clamps carry it to the ground. At equilibrium the vertical clamp
 // reaction equals the particles' weight plus the grid's own.
+//
+// Stages (fixed_steps.hpp, run by study_run.hpp): "hold", the FE bodies held rigid to step
+// -iface_hold_steps (only if it is > 0), then "settle", the coupled run to step -dem_steps. Every
+// -heap_history_every steps of both, a row of heap_history.csv.
 #include <petscsys.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <memory>
 
-#include "app/checkpointing.hpp"
 #include "app/coupled_checkpoint.hpp"
 #include "app/dem_checkpoint.hpp"
+#include "app/fixed_steps.hpp"
 #include "app/progress.hpp"
 #include "app/study.hpp"
-#include "app/summary.hpp"
+#include "app/study_run.hpp"
 #include "coupling/coupling.hpp"
 #include "coupling/coupling_options.hpp"
 #include "coupling/fe_supports.hpp"
 #include "dem/dem_options.hpp"
 #include "dem/particle_io.hpp"
-#include "dem/particle_snapshot.hpp"
 #include "fem/fe_options.hpp"
-#include "fem/fe_output.hpp"
 #include "mpi/error.hpp"
 #include "mpi/options.hpp"
 
@@ -49,6 +53,82 @@ PetscErrorCode read_heap_options(MPI_Comm comm, HeapOptions &o) {
   PetscFunctionReturn(0);
 }
 
+// The approach to rest, heap_history.csv (collective measurements; rank 0 writes). A resumed run
+// appends.
+class HeapHistory {
+ public:
+  HeapHistory(MPI_Comm comm, const std::string &out_dir, std::int64_t every, bool resumed) : every_(every) {
+    int rank = 0;
+    MPI_Comm_rank(comm, &rank);
+    if (every_ <= 0 || rank != 0) return;
+    const std::string path = out_dir + "/heap_history.csv";
+    file_.reset(std::fopen(path.c_str(), resumed ? "a" : "w"));
+    if (!file_) throw Error("cannot write " + path);
+    if (!resumed)
+      std::fprintf(file_.get(),
+                   "step,time_s,grid_max_sag_m,clamp_reaction_N,unbalanced_force_ratio,kinetic_energy_J,fe_"
+                   "residual_ratio\n");
+  }
+  // Collective, after every step: a row on the steps it is due.
+  void after_step(DemSystem &dem, FeModel &model, const DynamicRelaxation &dr) {
+    if (every_ <= 0 || dem.step_count() % every_ != 0) return;
+    const double sag = -model.displacement_extremes(2)[0], clamps = support_reaction(model, 2);
+    const double ub = dem.unbalanced_force_ratio(), ke = dem.kinetic_energy();
+    if (file_)
+      std::fprintf(file_.get(), "%lld,%.9e,%.9e,%.9e,%.6e,%.6e,%.6e\n",
+                   static_cast<long long>(dem.step_count()), dem.time(), sag, clamps, ub, ke,
+                   dr.last_residual_ratio());
+  }
+
+ private:
+  struct Close {
+    void operator()(std::FILE *f) const { std::fclose(f); }
+  };
+  std::int64_t every_;
+  std::unique_ptr<std::FILE, Close> file_;
+};
+
+// A stage of the heap: the FE bodies held rigid or free from its start, a history row when due.
+// The hold flag is in the coupled checkpoint, so a resumed stage has it without begin().
+class HeapStage : public FixedStepsStage {
+ public:
+  HeapStage(std::string label, std::int64_t last_step, bool hold, Coupling &coupling, HeapHistory &history)
+      : FixedStepsStage(std::move(label), last_step), hold_(hold), coupling_(coupling), history_(history) {}
+  void begin(StudyRun &) override { coupling_.hold(hold_); }
+  StageStatus after_step(StudyRun &run) override {
+    history_.after_step(run.dem(), *run.fe_model(), *run.relaxation());
+    return FixedStepsStage::after_step(run);
+  }
+
+ private:
+  bool hold_;
+  Coupling &coupling_;
+  HeapHistory &history_;
+};
+
+class HeapStudy : public Study {
+ public:
+  // `last_steps`: of "hold" (if held) and "settle".
+  HeapStudy(StudyRun &run, Coupling &coupling, HeapHistory &history, std::vector<std::int64_t> last_steps)
+      : run_(run), coupling_(coupling), history_(history), last_(std::move(last_steps)) {}
+  std::string name() const override { return "heap"; }
+  std::unique_ptr<Stage> stage(int index) override {
+    if (index >= static_cast<int>(last_.size())) return nullptr;
+    const bool hold = index + 1 < static_cast<int>(last_.size());
+    return std::make_unique<HeapStage>(hold ? "hold" : "settle", last_[index], hold, coupling_, history_);
+  }
+  std::string save(CheckpointWriter &w) override {
+    const std::string d = write_dem_checkpoint(w, run_.dem());
+    return d + "; " + write_coupled_checkpoint(w, *run_.fe_model(), *run_.relaxation(), coupling_);
+  }
+
+ private:
+  StudyRun &run_;
+  Coupling &coupling_;
+  HeapHistory &history_;
+  std::vector<std::int64_t> last_;
+};
+
 }  // namespace
 
 void run_heap_study(const StudyContext &ctx) {
@@ -58,6 +138,7 @@ void run_heap_study(const StudyContext &ctx) {
   HeapOptions h;
   FEDEM_PETSC_ALL(read_heap_options(ctx.comm, h));
   const CheckpointOptions co = read_checkpoint_options(ctx.comm);
+  const RunLoopOptions lo = read_run_loop_options(ctx.comm, o, fe);
   if (ctx.help) return;
   check_leftover_options(ctx.comm);
   OptionErrors e;
@@ -72,7 +153,7 @@ void run_heap_study(const StudyContext &ctx) {
 
   // 1. Particles and FE bodies (or a checkpoint of them).
   RunSummary summary(ctx.comm, ctx.out_dir);
-  double t0 = MPI_Wtime();
+  const double t0 = MPI_Wtime();
   Checkpointing checkpoints(ctx.comm, co, ctx.out_dir, o.steps);
   DemSystem dem(ctx.comm, o.params, MaterialTable(o.materials), o.wall_materials, o.walls);
   if (checkpoints.restarting())
@@ -90,8 +171,15 @@ void run_heap_study(const StudyContext &ctx) {
   cp.substeps = fe.substeps;
   cp.subcycles = fe.subcycles;
   Coupling coupling(dem, model, dr, cp, !checkpoints.restarting());
+  StudyRun run(ctx.comm, ctx.out_dir, dem, checkpoints, lo);
+  run.attach(&coupling, &model, &dr);
+  std::vector<std::int64_t> last_steps;
+  if (cpl.hold_steps > 0) last_steps.push_back(std::min<std::int64_t>(cpl.hold_steps, o.steps));
+  last_steps.push_back(o.steps);
+  StudyPosition from;
   if (checkpoints.restarting()) {
     read_coupled_checkpoint(checkpoints.restart_file(), model, dr, coupling);
+    from = read_fixed_steps_position(checkpoints.restart_file(), last_steps, dem.dt());
     if (!summary.rank())
       std::printf("[checkpoint] resuming %s at step %lld (t = %.6e s), DE step %d of an FE interval\n",
                   checkpoints.restart_file().path().c_str(), static_cast<long long>(dem.step_count()),
@@ -107,59 +195,17 @@ void run_heap_study(const StudyContext &ctx) {
         "%.4g, FE stable step %.4e s\n",
         static_cast<long long>(c0.particles), static_cast<long long>(mesh.global_cells()), dem.slabs().size(),
         dem.dt(), coupling.substeps(), model.mass_scale(), dr.dt_stable());
+  std::fflush(stdout);  // the stepping starts: a pipe (mpirun, a batch log) shows it now
 
   // 2. The run.
-  ParticleSnapshots snapshots(ctx.out_dir);
-  if (checkpoints.restarting()) snapshots.resume(ctx.comm, dem.step_count());
-  FeOutput fe_out(ctx.out_dir, "geogrid");
-  if (checkpoints.restarting()) fe_out.resume(ctx.comm, dem.step_count());
-  Progress progress(ctx.comm, "heap", o.steps, 5.0);
-  double output_seconds = 0;
+  HeapHistory history(ctx.comm, ctx.out_dir, h.history_every, checkpoints.restarting());
+  HeapStudy study(run, coupling, history, last_steps);
   PetscLogStage stage;
   FEDEM_PETSC(PetscLogStageRegister("Coupled run", &stage));
   FEDEM_PETSC(PetscLogStagePush(stage));
-  const double loop_start = MPI_Wtime();
-  const CheckpointSections sections = [&](CheckpointWriter &w) {
-    const std::string d = write_dem_checkpoint(w, dem);
-    return d + "; " + write_coupled_checkpoint(w, model, dr, coupling);
-  };
-  // The approach to rest (collective measurements; rank 0 writes). A resumed run appends.
-  std::FILE *history = nullptr;
-  if (h.history_every > 0 && !summary.rank()) {
-    const std::string path = ctx.out_dir + "/heap_history.csv";
-    history = std::fopen(path.c_str(), checkpoints.restarting() ? "a" : "w");
-    if (!history) throw Error("cannot write " + path);
-    if (!checkpoints.restarting())
-      std::fprintf(history,
-                   "step,time_s,grid_max_sag_m,clamp_reaction_N,unbalanced_force_ratio,kinetic_energy_J,fe_"
-                   "residual_ratio\n");
-  }
-  while (dem.step_count() < o.steps) {
-    coupling.hold(dem.step_count() < cpl.hold_steps);
-    dem.step();
-    coupling.after_dem_step();
-    if (h.history_every > 0 && dem.step_count() % h.history_every == 0) {
-      const double sag = -model.displacement_extremes(2)[0], clamps = support_reaction(model, 2);
-      const double ub = dem.unbalanced_force_ratio(), ke = dem.kinetic_energy();
-      if (history)
-        std::fprintf(history, "%lld,%.9e,%.9e,%.9e,%.6e,%.6e,%.6e\n",
-                     static_cast<long long>(dem.step_count()), dem.time(), sag, clamps, ub, ke,
-                     dr.last_residual_ratio());
-    }
-    if (o.output_every > 0 && dem.step_count() % o.output_every == 0 && dem.step_count() < o.steps) {
-      const double s = MPI_Wtime();
-      snapshots.write(dem);
-      if (fe.output) fe_out.write(model, dem.time(), dem.step_count());
-      output_seconds += MPI_Wtime() - s;
-    }
-    progress.update(dem.step_count(), dem.time(), [&] { return dem.unbalanced_force_ratio(); });
-    checkpoints.after_step(dem.step_count(), dem.time(), sections);
-  }
-  if (history) std::fclose(history);
-  const double loop_seconds = MPI_Wtime() - loop_start - output_seconds - checkpoints.seconds();
+  run.run(study, from);
   FEDEM_PETSC(PetscLogStagePop());
   const double unbalanced = dem.unbalanced_force_ratio();
-  progress.finish(dem.step_count(), dem.time(), unbalanced);
 
   // 3. Measurements and output.
   const double reaction = support_reaction(model, 2);
@@ -167,15 +213,14 @@ void run_heap_study(const StudyContext &ctx) {
   const double weight = dem.weight();
   const double grid_weight = h.grid_gravity ? -g.z * model.total_physical_mass() : 0.0;
   const Vec3 iface = coupling.last_interval_force();
-  t0 = MPI_Wtime();
-  snapshots.write(dem);
-  if (fe.output) fe_out.write(model, dem.time(), dem.step_count());
+  run.snapshot();
+  const double e0 = MPI_Wtime();
   if (!o.export_file.empty()) export_particles_text(dem, o.export_file);
-  output_seconds += MPI_Wtime() - t0;
+  const double export_seconds = MPI_Wtime() - e0;
 
   const DemCounts c = dem.counts();
-  summary.phase("stepping", loop_seconds);
-  summary.phase("output", output_seconds);
+  summary.phase("stepping", run.stepping_seconds());
+  summary.phase("output", run.output_seconds() + export_seconds);
   for (const PhaseTimer *t : dem.timers()) summary.phase(t->name(), t->seconds(), true);
   for (const PhaseTimer *t : coupling.timers()) summary.phase(t->name(), t->seconds(), true);
   summary.set("study", "heap");
@@ -204,6 +249,7 @@ void run_heap_study(const StudyContext &ctx) {
   summary.set("interface_force_N", -iface.z);
   summary.set("clamp_reaction_over_weight", reaction / (weight + grid_weight));
   summary.set("neighbor_rebuilds", dem.rebuild_count());
+  summary.set("stages", run.stage_report());
   checkpoints.summarize(summary);
   summary.write();
   if (!summary.rank())

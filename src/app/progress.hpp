@@ -1,6 +1,8 @@
-// Progress lines for long stages: step, simulated time, unbalanced force, steps/s and ETA, printed
-// by rank 0 about every `interval` seconds (the decision is rank 0's clock, broadcast, so every
-// rank takes part in the same collectives).
+// Progress lines for a run outside the staged studies' loop (the FE-only geogrid tension; the
+// staged studies' lines are StudyRun's, study_run.hpp): step, simulated time, unbalanced force,
+// steps/s and ETA, printed by rank 0 about every `interval` seconds (the decision is rank 0's
+// clock, broadcast, so every rank takes part in the same collectives). And the unbalanced-force
+// ratio as every progress line prints it.
 #pragma once
 #include <mpi.h>
 

@@ -8,6 +8,7 @@
 // that a resumed run needs goes through save()/load() as named numbers (SavedState), which a
 // checkpoint stores; everything else must be derived from the engine's state.
 #pragma once
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <string>
@@ -54,6 +55,11 @@ class Stage {
   // Collective. Sets the stage up (bodies, targets, particles, holds) when it starts afresh; not
   // called when a run resumes inside the stage (load() is, after the engine was restored).
   virtual void begin(StudyRun &run) {}
+  // The step of the run at which the stage ends, when that is known as it starts (a fixed number
+  // of steps, fixed_steps.hpp); -1: it ends by its stop rule alone. The progress line then shows
+  // it and the ETA follows from it, and a stage whose last step is reached already (none asked,
+  // or a run resumed from a checkpoint of that step) ends without a step.
+  virtual std::int64_t last_step() const { return -1; }
   // Collective, after every DE step (and the coupling's part of it): the stop rule. Cheap on most
   // steps; collective measurements only on steps every rank agrees on (e.g. every k steps).
   virtual StageStatus after_step(StudyRun &run) = 0;
@@ -62,8 +68,8 @@ class Stage {
   // Why the stage failed (after after_step returned failed): one line.
   virtual std::string failure() const { return ""; }
   // Collective: the stage's own part of a progress line ("unbalanced 3e-3 (tol 1e-3), s = 2.1
-  // mm"), and an estimate of the seconds left at the current speed (negative: unknown). Called on
-  // every rank when a progress line is due.
+  // mm"), and an estimate of the seconds left at the current speed (negative: unknown; not asked
+  // of a stage with a last_step()). Called on every rank when a progress line is due.
   virtual std::string progress(StudyRun &run) { return ""; }
   virtual double eta_seconds(double steps_per_second) const { return -1; }
 

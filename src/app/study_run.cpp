@@ -66,6 +66,8 @@ SavedState SavedState::read(const CheckpointReader &r, const std::string &group)
 }
 
 StudyPosition read_study_position(const CheckpointReader &r) {
+  r.check(r.has("study") ? ""
+                         : "has no stage position (group 'study'): it is not a checkpoint of this study");
   StudyPosition p;
   p.resumed = true;
   p.stage = static_cast<int>(r.int_attribute("study", "stage"));
@@ -88,13 +90,19 @@ PetscErrorCode read_progress(MPI_Comm comm, double &seconds) {
 
 }  // namespace
 
-RunLoopOptions read_run_loop_options(MPI_Comm comm, const DemOptions &dem, const FeOptions &fe) {
+RunLoopOptions read_run_loop_options(MPI_Comm comm, const DemOptions &dem) {
   RunLoopOptions o;
   FEDEM_PETSC_ALL(read_progress(comm, o.progress_seconds));
   OptionErrors e;
   e.require(o.progress_seconds > 0, "-progress_seconds must be > 0");
   e.throw_if_any();
   o.output_every = dem.output_every;
+  o.fe_output = false;
+  return o;
+}
+
+RunLoopOptions read_run_loop_options(MPI_Comm comm, const DemOptions &dem, const FeOptions &fe) {
+  RunLoopOptions o = read_run_loop_options(comm, dem);
   o.fe_output = fe.output;
   return o;
 }
@@ -130,6 +138,8 @@ double StudyRun::stage_wall_seconds() const {
 }
 
 void StudyRun::snapshot() {
+  if (dem_.step_count() == snapshot_step_) return;
+  snapshot_step_ = dem_.step_count();
   const double t0 = MPI_Wtime();
   particle_snapshots_.write(dem_);
   if (model_ != nullptr && o_.fe_output) fe_snapshots_.write(*model_, dem_.time(), dem_.step_count());
@@ -163,8 +173,28 @@ int StudyRun::run(Study &study, const StudyPosition &from) {
                   resuming ? " (resumed)" : "");
       std::fflush(stdout);
     }
-    StageStatus status = StageStatus::running;
-    while (status == StageStatus::running) status = step(*stage, study);
+    // Built once per stage (a std::function of three pointers allocates).
+    const CheckpointSections sections = [this, &study, s = stage.get()](CheckpointWriter &w) {
+      const std::string note = study.save(w);
+      w.group("study");
+      w.attribute("study", "stage", static_cast<std::int64_t>(stage_index_));
+      w.attribute("study", "stage_label", s->label());
+      w.attribute("study", "stage_start_step", stage_start_step_);
+      w.attribute("study", "stage_start_time", stage_start_time_);
+      SavedState state;
+      s->save(state);
+      state.write(w, "study/stage");
+      // The position first: a module's note may end a line that scripts read.
+      return "stage " + std::to_string(stage_index_) + " (" + s->label() + "); " + note;
+    };
+    const bool over = stage->last_step() >= 0 && dem_.step_count() >= stage->last_step();
+    StageStatus status = over ? StageStatus::done : StageStatus::running;
+    MPI_Barrier(comm_);
+    const double loop_start = MPI_Wtime(), output0 = output_seconds_, checkpoint0 = checkpoints_.seconds();
+    while (status == StageStatus::running) status = step(*stage, study, sections);
+    MPI_Barrier(comm_);
+    stepping_seconds_ +=
+        MPI_Wtime() - loop_start - (output_seconds_ - output0) - (checkpoints_.seconds() - checkpoint0);
     progress_line(*stage, study.name());
     stage->end(*this, status);
     if (measurements_ != nullptr) measurements_->at_stage_end(stage->label(), dem_);
@@ -183,47 +213,45 @@ int StudyRun::run(Study &study, const StudyPosition &from) {
   return ran;
 }
 
-StageStatus StudyRun::step(Stage &stage, Study &study) {
+StageStatus StudyRun::step(Stage &stage, Study &study, const CheckpointSections &sections) {
   dem_.step();
   if (coupling_ != nullptr) coupling_->after_dem_step();
   const StageStatus status = stage.after_step(*this);
   const std::int64_t step = dem_.step_count();
   if (o_.output_every > 0 && step % o_.output_every == 0) snapshot();
   // Progress: rank 0's clock decides, every 50 steps, for every rank (the line's measurements are
-  // collective).
-  if (step % 50 == 0) {
+  // collective). Not on a stage's last step: the loop prints the stage's last line then.
+  if (status == StageStatus::running && step % 50 == 0) {
     int due = rank_ == 0 && MPI_Wtime() - last_line_ >= o_.progress_seconds;
     MPI_Bcast(&due, 1, MPI_INT, 0, comm_);
     if (due) progress_line(stage, study.name());
   }
-  const CheckpointSections sections = [&](CheckpointWriter &w) {
-    const std::string note = study.save(w);
-    w.group("study");
-    w.attribute("study", "stage", static_cast<std::int64_t>(stage_index_));
-    w.attribute("study", "stage_label", stage.label());
-    w.attribute("study", "stage_start_step", stage_start_step_);
-    w.attribute("study", "stage_start_time", stage_start_time_);
-    SavedState s;
-    stage.save(s);
-    s.write(w, "study/stage");
-    return note + "; stage " + std::to_string(stage_index_) + " (" + stage.label() + ")";
-  };
   checkpoints_.after_step(step, dem_.time(), sections);
   return status;
 }
 
+// "[dem] step 1000/2000  final (+1000)  t = 2.000000e-02 s  <stage's note>  4012 steps/s  stage ETA
+// 0 s": the step first (with the stage's last step, if it has one), then the stage and its steps.
 void StudyRun::progress_line(Stage &stage, const std::string &tag) {
   const std::string note = stage.progress(*this);
   const double now = MPI_Wtime();
-  const double rate = (dem_.step_count() - line_step_) / std::max(1e-9, now - last_line_);
-  const double eta = stage.eta_seconds(rate);
+  const std::int64_t step = dem_.step_count(), last = stage.last_step();
+  const double rate = (step - line_step_) / std::max(1e-9, now - last_line_);
+  double eta = -1;
+  if (last < 0)
+    eta = stage.eta_seconds(rate);
+  else if (step >= last)
+    eta = 0;
+  else if (rate > 0)
+    eta = (last - step) / rate;
   last_line_ = now;
-  line_step_ = dem_.step_count();
+  line_step_ = step;
   if (rank_ != 0) return;
-  char eta_text[64] = "";
+  char last_text[32] = "", eta_text[64] = "";
+  if (last >= 0) std::snprintf(last_text, sizeof last_text, "/%lld", static_cast<long long>(last));
   if (eta >= 0) std::snprintf(eta_text, sizeof eta_text, "  stage ETA %.0f s", eta);
-  std::printf("[%s] %s  step %lld (+%lld)  t = %.5f s  %s  %.0f steps/s%s\n", tag.c_str(),
-              stage.label().c_str(), static_cast<long long>(dem_.step_count()),
+  std::printf("[%s] step %lld%s  %s (+%lld)  t = %.6e s  %s  %.0f steps/s%s\n", tag.c_str(),
+              static_cast<long long>(step), last_text, stage.label().c_str(),
               static_cast<long long>(stage_steps()), dem_.time(), note.c_str(), rate, eta_text);
   std::fflush(stdout);
 }

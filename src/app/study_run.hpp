@@ -12,7 +12,8 @@
 //
 // Checkpoints: the study writes its modules' sections (Study::save); the loop adds group "study"
 // with the stage index, the step and time the stage began, and the stage's own state. A resumed
-// run reads that position back (read_study_position) and passes it to run(): the study has
+// run reads that position back (read_study_position; for the fixed-steps studies, also from
+// checkpoints written before there was one: fixed_steps.hpp) and passes it to run(): the study has
 // rebuilt and restored its objects, the stage is rebuilt by Study::stage() and given its state by
 // Stage::load() instead of begin().
 #pragma once
@@ -56,6 +57,8 @@ struct RunLoopOptions {
 // -progress_seconds, and the snapshot options of the DEM and FE modules (-dem_output_every,
 // -fe_output). Collective.
 RunLoopOptions read_run_loop_options(MPI_Comm comm, const DemOptions &dem, const FeOptions &fe);
+// The same for a DEM-only study (no FE snapshots).
+RunLoopOptions read_run_loop_options(MPI_Comm comm, const DemOptions &dem);
 
 class StudyRun {
  public:
@@ -88,14 +91,20 @@ class StudyRun {
   int stage_index() const { return stage_index_; }
   // Wall seconds since the current stage began (in this run: a resumed stage counts from the resume).
   double stage_wall_seconds() const;
-  // Collective: a particle snapshot (and an FE one, if attached and enabled) now.
+  // Collective: a particle snapshot (and an FE one, if attached and enabled) now; nothing if
+  // this run has written one at this step already (the loop's -dem_output_every one).
   void snapshot();
   // Wall seconds and steps each stage took, for summary.json ("stages").
   const JsonObject &stage_report() const { return stage_report_; }
   double output_seconds() const { return output_seconds_; }
+  // Wall seconds of this rank in the stages' step loops, without the snapshots and checkpoints
+  // written in them (the progress lines' measurements are in): what a particle-steps-per-second
+  // figure divides by. Each loop starts and ends at a barrier, so the maximum over ranks is the
+  // loop's time, not a rank's wait for the others' set-up.
+  double stepping_seconds() const { return stepping_seconds_; }
 
  private:
-  StageStatus step(Stage &stage, Study &study);
+  StageStatus step(Stage &stage, Study &study, const CheckpointSections &sections);
   void progress_line(Stage &stage, const std::string &tag);
 
   MPI_Comm comm_;
@@ -113,8 +122,8 @@ class StudyRun {
   int stage_index_ = 0;
   std::int64_t stage_start_step_ = 0;
   double stage_start_time_ = 0;
-  double last_line_ = 0, stage_wall_start_ = 0, output_seconds_ = 0;
-  std::int64_t line_step_ = 0;
+  double last_line_ = 0, stage_wall_start_ = 0, output_seconds_ = 0, stepping_seconds_ = 0;
+  std::int64_t line_step_ = 0, snapshot_step_ = -1;
   JsonObject stage_report_;
 };
 
