@@ -45,6 +45,9 @@ ck_test(NAME checkpoint_sigkill_while_writing SCRIPT sigkill.sh PROCESSORS 2 REQ
         ARGS ${ck_run} ${FEDEM_H5PY_PYTHON} -- ${ck_deck})
 ck_test(NAME checkpoint_sigterm_resumes SCRIPT sigterm.sh PROCESSORS 2 REQUIRES ck_np2
         ARGS ${ck_run} ${FEDEM_H5PY_PYTHON} -- ${ck_deck})
+# A checkpoint of the loop before the stages (no stage position) resumes all the same.
+ck_test(NAME checkpoint_old_format_resumes SCRIPT old_format.sh PROCESSORS 2 REQUIRES ck_np2
+        ARGS ${ck_run} ${FEDEM_H5PY_PYTHON} -- ${ck_deck})
 ck_test(NAME checkpoint_xdmf_after_restart SCRIPT xdmf_resume.sh PROCESSORS 2
         ARGS ${ck_run} dem particles -- ${ck_deck})
 ck_test(NAME checkpoint_damaged_copies SCRIPT make_damaged.sh PROCESSORS 1 SETUP ck_damaged REQUIRES ck_np2
