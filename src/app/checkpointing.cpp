@@ -77,8 +77,17 @@ void Checkpointing::open_restart() {
   }
 }
 
-void Checkpointing::after_step(std::int64_t step, double time, const CheckpointSections &sections) {
-  if (o_.every > 0 && (step % o_.every == 0 || step == last_step_)) write(step, time, sections);
+void Checkpointing::after_step(std::int64_t step, double time, const CheckpointSections &sections,
+                               bool between_stages) {
+  const bool scheduled = o_.every > 0 && (step % o_.every == 0 || step == last_step_);
+  if (between_stages) {
+    deferred_ = deferred_ || scheduled;
+    return;
+  }
+  if (scheduled || deferred_) {
+    write(step, time, sections);
+    deferred_ = false;
+  }
   if (step % kPollSteps != 0) return;
   // One reduction: [a signal arrived on some rank, rank 0's clock says a checkpoint is due].
   int local[2] = {StopSignals::received(),

@@ -54,7 +54,12 @@ class Checkpointing {
 
   // Collective, after every step: writes a checkpoint when one is due. After a signal it writes
   // one (if this step has none yet), prints how to resume and throws a collective Error.
-  void after_step(std::int64_t step, double time, const CheckpointSections &sections);
+  // `between_stages` (a staged study, study_run.hpp: the step a stage ended on, the same on every
+  // rank): nothing is written or polled now, because the state belongs to no stage yet (a
+  // checkpoint would resume the ended stage and step it on); a checkpoint due now is written
+  // after the next step instead.
+  void after_step(std::int64_t step, double time, const CheckpointSections &sections,
+                  bool between_stages = false);
   // Collective: writes <out_dir>/checkpoints/ckpt_<step>.h5 now, then drops the old ones beyond
   // -checkpoint_keep.
   void write(std::int64_t step, double time, const CheckpointSections &sections);
@@ -79,6 +84,7 @@ class Checkpointing {
   std::string restart_path_;
   std::int64_t restart_step_ = -1;
   std::int64_t last_written_step_ = -1;
+  bool deferred_ = false;   // a checkpoint was due at a step between stages
   double last_write_time_;  // MPI_Wtime of the last checkpoint (or of the start), rank 0's clock
   int count_ = 0;
   std::uint64_t bytes_ = 0;

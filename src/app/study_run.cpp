@@ -208,7 +208,8 @@ StageStatus StudyRun::step(Stage &stage, Study &study) {
     s.write(w, "study/stage");
     return note + "; stage " + std::to_string(stage_index_) + " (" + stage.label() + ")";
   };
-  checkpoints_.after_step(step, dem_.time(), sections);
+  // The step a stage ended on is no stage's: the checkpoint waits for the next step.
+  checkpoints_.after_step(step, dem_.time(), sections, status != StageStatus::running);
   return status;
 }
 

@@ -8,7 +8,9 @@
 //   stage.after_step()          the stop rule
 //   snapshots                   every -dem_output_every steps
 //   progress line               about every -progress_seconds (rank 0's clock, broadcast)
-//   checkpoints.after_step()    every -checkpoint_every steps / minutes, or after a signal
+//   checkpoints.after_step()    every -checkpoint_every steps / minutes, or after a signal; not
+//                               on the step a stage ended (a checkpoint there would resume the
+//                               ended stage): one due then is written after the next step
 //
 // Checkpoints: the study writes its modules' sections (Study::save); the loop adds group "study"
 // with the stage index, the step and time the stage began, and the stage's own state. A resumed
