@@ -209,6 +209,8 @@ class FootingStudy : public Study {
   void write_curves(StudyRun &run);
   void record_profiles(StudyRun &run, double q);
   void add_footing_body(double base_z);
+  // Table 1 for the loading: the run's particle and wall materials and damping (-dem_*).
+  void use_run_materials();
   Vec3 gravity() const { return o_.params.gravity; }
 
   const StudyContext &ctx_;
@@ -356,6 +358,13 @@ StudyPosition FootingStudy::start(StudyRun &run) {
     profiles_ = s.list("profiles");
     if (pack_stages_ > 0) packing_ = std::make_unique<Packing>(po_, o_, fe_, cp_, dem_);
     if (footing_ >= 0) add_footing_body(base_z_);
+    // The materials before the state: setting them asks for a neighbour rebuild, which the
+    // restored state must be able to say no to (a rebuild the interrupted run did not make
+    // changes the run), and the restored particles take their masses from them.
+    if (released_)
+      use_run_materials();
+    else if (packing_)
+      packing_->set_packing_materials(true);
     read_dem_checkpoint(r, dem_);
     const int sheets = static_cast<int>(s.get("sheets"));
     if (released_ && fe_.grid_layers > 0) {
@@ -367,11 +376,6 @@ StudyPosition FootingStudy::start(StudyRun &run) {
       FeBodies &b = *packing_->fe();
       read_coupled_checkpoint(r, b.model(), b.relaxation(), b.coupling());
       run.attach(&b.coupling(), &b.model(), &b.relaxation());
-    }
-    if (!released_ && packing_) packing_->set_packing_materials(true);
-    if (released_) {
-      dem_.set_particle_materials(o_.materials);
-      dem_.set_body_material(0, o_.wall_materials.at(0));
     }
     StudyPosition p = read_study_position(r);
     ck_.close_restart_file();
@@ -426,14 +430,20 @@ std::unique_ptr<Stage> FootingStudy::stage(int index) {
 void FootingStudy::release_sheets(StudyRun &run) {
   if (packing_) packing_->rebuild_sheets(0, false);
   run.attach(nullptr, nullptr, nullptr);
-  dem_.set_particle_materials(o_.materials);
-  dem_.set_body_material(0, o_.wall_materials.at(0));
+  use_run_materials();
   if (fe_.grid_layers > 0) {
     fe_bodies_ = std::make_unique<FeBodies>(dem_, fe_, cp_, gravity(), -1, true);
     fe_bodies_->coupling().hold(false);
     run.attach(&fe_bodies_->coupling(), &fe_bodies_->model(), &fe_bodies_->relaxation());
   }
   released_ = true;
+}
+
+void FootingStudy::use_run_materials() {
+  dem_.set_particle_materials(o_.materials);
+  dem_.set_body_material(0, o_.wall_materials.at(0));
+  // The packing's damping (-pack_damping) ends with the packing, as its friction does.
+  dem_.set_damping(o_.params.damping);
 }
 
 void FootingStudy::add_footing_body(double base_z) {
