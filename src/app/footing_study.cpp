@@ -79,8 +79,8 @@ PetscErrorCode read_all(MPI_Comm comm, FootingOptions &f, long long &check_every
                      &f.failure_settlement));
   PetscCall(opt_real(PetscOptionsObject, "-footing_max_settlement", "Stop at this settlement / B (-)",
                      &f.max_settlement));
-  PetscCall(opt_real(PetscOptionsObject, "-footing_max_pressure", "Stop after this pressure (Pa)",
-                     &f.max_pressure));
+  PetscCall(opt_real(PetscOptionsObject, "-footing_max_pressure",
+                     "Largest pressure applied: the loading stops once it is held (Pa)", &f.max_pressure));
   PetscCall(opt_real(PetscOptionsObject, "-footing_gain", "Servo gain (-), in (0, 1]", &f.gain));
   PetscCall(opt_real(PetscOptionsObject, "-footing_max_speed",
                      "Fastest footing motion the servo may ask for (m/s)", &f.max_speed));
@@ -147,8 +147,9 @@ FootingOptions read_footing_options(MPI_Comm comm) {
 
 namespace {
 
-// One row of the load-settlement curve, kept flat in the study's state (series "curve").
-constexpr int kCurveWidth = 9;  // q, sigma, s, converged, steps, unbalanced, fe residual, wall s, increment
+// One row of the load-settlement curve, kept flat in the study's state (series "curve"): q, sigma,
+// s, converged, steps, unbalanced, fe residual, wall s, increment, footing speed.
+constexpr int kCurveWidth = 10;
 // One row of geogrid_profiles.csv (series "profiles").
 constexpr int kProfileWidth = 5;  // q, sheet, max downward displacement, max Sxx, min Sxx
 
@@ -169,6 +170,8 @@ class FootingStage : public Stage {
   double target() const { return target_; }
   bool release() const { return release_; }
   double sigma() const { return sigma_; }
+  // The footing's speed over the last check interval (m/s).
+  double speed() const { return speed_; }
   const EquilibriumWatch &watch() const { return watch_; }
   double start_settlement() const { return s_start_; }
 
@@ -273,12 +276,16 @@ StageStatus FootingStage::after_step(StudyRun &run) {
     return StageStatus::failed;
   }
   if (watch_.capped(steps)) {
-    char b[256];
+    // Every measure with its tolerance: the one not met is the one to look at (the FE residual
+    // too, which the equilibrium needs as much as the DE ratio).
+    char b[512];
     std::snprintf(
         b, sizeof b,
-        "%s: no equilibrium within %lld steps (unbalanced %.2e, footing at %.2e m/s, pressure %.4g kPa)%s",
-        label().c_str(), static_cast<long long>(watch_.rule().max_steps), watch_.unbalanced(), speed_,
-        1e-3 * sigma_, release_ ? ": raise -footing_max_steps or the tolerances" : "");
+        "%s: no equilibrium within %lld steps (%s, footing at %.2e m/s (rest %.1e), pressure %.4g kPa "
+        "(target %.4g))%s",
+        label().c_str(), static_cast<long long>(watch_.rule().max_steps), watch_.progress().c_str(), speed_,
+        f.rest_speed, 1e-3 * sigma_, 1e-3 * target_,
+        release_ ? ": raise -footing_max_steps or the tolerances" : "");
     failure_ = b;
     return StageStatus::failed;
   }
@@ -356,6 +363,13 @@ StudyPosition FootingStudy::start(StudyRun &run) {
     failed_ = s.get("failed") != 0;
     curve_ = s.list("curve");
     profiles_ = s.list("profiles");
+    // The rows are stored flat: a checkpoint from a fedem with other columns cannot be read as ours.
+    const int width = static_cast<int>(s.get("curve_width", 9));
+    if (width != kCurveWidth || curve_.size() % kCurveWidth != 0)
+      throw Error("checkpoint '" + r.path() + "' holds load-settlement rows of " + std::to_string(width) +
+                      " numbers; this fedem keeps " + std::to_string(kCurveWidth) +
+                      " (resume it with the fedem that wrote it)",
+                  true);
     if (pack_stages_ > 0) packing_ = std::make_unique<Packing>(po_, o_, fe_, cp_, dem_);
     if (footing_ >= 0) add_footing_body(base_z_);
     // The materials before the state: setting them asks for a neighbour rebuild, which the
@@ -378,6 +392,12 @@ StudyPosition FootingStudy::start(StudyRun &run) {
       run.attach(&b.coupling(), &b.model(), &b.relaxation());
     }
     StudyPosition p = read_study_position(r);
+    const std::string label = r.string_attribute("study", "stage_label");  // collective
+    if (run.rank() == 0)
+      std::printf(
+          "[checkpoint] resuming %s at step %lld (t = %.6e s), stage %d (%s), %zu increment(s) recorded\n",
+          r.path().c_str(), static_cast<long long>(dem_.step_count()), dem_.time(), p.stage, label.c_str(),
+          curve_.size() / kCurveWidth);
     ck_.close_restart_file();
     return p;
   }
@@ -502,7 +522,7 @@ bool FootingStudy::stage_finished(StudyRun &run, int index, Stage &stage, StageS
   if (fs.release()) {
     seated_dz_ = dem_.body(footing_).displacement.z;
     dq_ = f_.increment;
-    q_next_ = f_.increment;
+    q_next_ = std::min(f_.increment, f_.max_pressure);
     write_curves(run);
     return true;
   }
@@ -516,7 +536,8 @@ bool FootingStudy::stage_finished(StudyRun &run, int index, Stage &stage, StageS
                                    fs.watch().unbalanced(),
                                    fs.watch().fe_residual(),
                                    run.stage_wall_seconds(),
-                                   static_cast<double>(index - pack_stages_)};
+                                   static_cast<double>(index - pack_stages_),
+                                   fs.speed()};
   curve_.insert(curve_.end(), row, row + kCurveWidth);
   run.snapshot();
   if (done) {
@@ -531,6 +552,8 @@ bool FootingStudy::stage_finished(StudyRun &run, int index, Stage &stage, StageS
       dq_ = std::max(0.5 * dq_, f_.min_increment);
     q_next_ = q + dq_;
     if (q < f_.field_pressure && q_next_ > f_.field_pressure) q_next_ = f_.field_pressure;
+    // The last increment ends on the cap: no pressure beyond -footing_max_pressure is applied.
+    q_next_ = std::min(q_next_, f_.max_pressure);
     finished_ = s >= f_.max_settlement * f_.width || q >= f_.max_pressure;
   } else {
     failed_ = finished_ = true;
@@ -574,13 +597,13 @@ void FootingStudy::write_curves(StudyRun &run) {
       "# strip footing load-settlement curve (fedem -study footing); B = " + std::to_string(f_.width) +
       " m; settlement from the seated footing; converged = 1 for an increment held in equilibrium\n"
       "pressure_kPa,settlement_mm,s_over_B,measured_pressure_kPa,converged,steps,unbalanced_force_ratio,"
-      "fe_residual_ratio,wall_seconds,increment\n";
+      "fe_residual_ratio,wall_seconds,increment,footing_speed_m_s\n";
   char b[320];
   for (std::size_t k = 0; k + kCurveWidth <= curve_.size(); k += kCurveWidth) {
     const double *r = &curve_[k];
-    std::snprintf(b, sizeof b, "%.6g,%.6g,%.6g,%.6g,%d,%lld,%.4e,%.4e,%.2f,%d\n", 1e-3 * r[0], 1e3 * r[2],
-                  r[2] / f_.width, 1e-3 * r[1], static_cast<int>(r[3]), static_cast<long long>(r[4]), r[5],
-                  r[6], r[7], static_cast<int>(r[8]));
+    std::snprintf(b, sizeof b, "%.6g,%.6g,%.6g,%.6g,%d,%lld,%.4e,%.4e,%.2f,%d,%.4e\n", 1e-3 * r[0],
+                  1e3 * r[2], r[2] / f_.width, 1e-3 * r[1], static_cast<int>(r[3]),
+                  static_cast<long long>(r[4]), r[5], r[6], r[7], static_cast<int>(r[8]), r[9]);
     t += b;
   }
   write_file_atomic(run.out_dir() + "/load_settlement.csv", t);
@@ -614,6 +637,7 @@ std::string FootingStudy::save(CheckpointWriter &w) {
   s.scalars["failed"] = failed_;
   s.scalars["sheets"] = b != nullptr ? b->sheets() : 0;
   s.scalars["fe"] = b != nullptr;
+  s.scalars["curve_width"] = kCurveWidth;
   s.series["curve"] = curve_;
   s.series["profiles"] = profiles_;
   s.write(w, "footing");
