@@ -6,6 +6,12 @@ add_library(fedem_gtest_main STATIC mpi_gtest_main.cpp)
 target_link_libraries(fedem_gtest_main PUBLIC libfedem GTest::gtest)
 
 set(FEDEM_MPIEXEC ${MPIEXEC_EXECUTABLE})
+# The Python with h5py, numpy and matplotlib (Debian's, /usr/bin), for the scripts that read HDF5
+# or plot; without it plain python3 (those tests then fail or skip, as each says).
+find_program(FEDEM_H5PY_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT FEDEM_H5PY_PYTHON)
+  set(FEDEM_H5PY_PYTHON python3)
+endif()
 function(fedem_add_mpi_test)
   cmake_parse_arguments(T "" "NAME;TIMEOUT" "SOURCES;NP" ${ARGN})
   if(NOT T_TIMEOUT)
@@ -181,3 +187,4 @@ foreach(np 1 2)
                        ARGS ${bed} -dem_dt 1e-4 -dem_steps 50)
 endforeach()
 add_subdirectory(measure)
+add_subdirectory(footing)

@@ -7,10 +7,6 @@ target_compile_definitions(checkpoint_dem_restore PRIVATE FEDEM_TEST_DATA="${CMA
 # The real program on the 4,000-particle bed (the deck of dem_bed_rank_invariance): the
 # reference runs at np = 1 and 2 are fixtures; restarts at np = 1, 2, 3, a SIGKILL while
 # writing, a SIGTERM, and bad checkpoints resume from them or are rejected.
-find_program(FEDEM_H5PY_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
-if(NOT FEDEM_H5PY_PYTHON)
-  set(FEDEM_H5PY_PYTHON python3)
-endif()
 set(ck_work ${CMAKE_CURRENT_BINARY_DIR}/work)
 set(ck_deck -dem_particles_file ${CMAKE_SOURCE_DIR}/tests/data/bed_4k.txt -dem_box 0,0.15,0,0.3,0,0.3
             -dem_steps 2000 -dem_dt 2e-5 -dem_balance_every 2 -dem_balance_tol 1.0)

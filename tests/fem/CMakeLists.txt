@@ -24,10 +24,6 @@ fedem_add_cli_test(NAME fe_deck_geogrid_tension_paper_im_np2 NP 2 TIMEOUT 120 RE
                    ARGS inputs/geogrid-tension.opts -out_dir ${fe_deck_out}_paper_im -fe_element hex8_im
                         -fe_grid_segment_elements 4 -fe_grid_width_elements 1 -fe_output 0)
 # Debian's python3 has h5py (python3-h5py); another python3 first on PATH may not.
-find_program(FEDEM_H5PY_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
-if(NOT FEDEM_H5PY_PYTHON)
-  set(FEDEM_H5PY_PYTHON python3)
-endif()
 add_test(NAME fe_deck_geogrid_tension_output COMMAND ${FEDEM_H5PY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_fe_output.py
                                                      ${fe_deck_out})
 set_tests_properties(fe_deck_geogrid_tension_output PROPERTIES FIXTURES_REQUIRED fe_deck_output TIMEOUT 60

@@ -2,10 +2,6 @@
 # are the same at np = 1, 2, 3; the plotting tools and ParaView read them; bad options are one-line
 # errors. The kernels' own tests are in tests/dem (dem_measure_kernels, dem_love_weber,
 # dem_measure_rank_invariance).
-find_program(FEDEM_H5PY_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
-if(NOT FEDEM_H5PY_PYTHON)
-  set(FEDEM_H5PY_PYTHON python3)
-endif()
 set(env "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
 set(measure_out ${CMAKE_CURRENT_BINARY_DIR}/rank_invariance)
 # The bed, 300 steps; the footing study's box sizes where the 0.15 m bed allows (x edges of 0.05 m).

@@ -1,0 +1,123 @@
+# The strip footing study (-study footing, issue 14) on a tiny fixture (fixture.opts: about 800
+# particles, one geogrid sheet, a 40 mm footing; a few increments to failure):
+#   footing_fixture_pack              the packing (-study pack), made once for the other tests
+#   footing_curve_np1, _np2           the loading; every recorded increment met the tolerances of
+#                                     the command line and the schedule (check_curve.py); np 2
+#                                     also writes the checkpoints the resume tests use
+#   footing_check_rejects_*           the check fails on the same rows with a tolerance they do
+#                                     not meet (the check can fail)
+#   footing_step_cap_stops_loading    an increment that cannot settle within -footing_max_steps
+#                                     is the failure stop: recorded as not held, the run ends
+#   footing_curve_rank_invariance     np 1 and np 2: the same curve to the last digit
+#   footing_resume_np1, _np2          the np 2 run resumed from its checkpoints at np 1 and 2: the
+#                                     same curve
+#   footing_plot                      tools/plot_footing.py writes its PNG files
+#   bad_input_footing_*               one-line errors, non-zero exit
+set(ft_env "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+set(ft_work ${CMAKE_CURRENT_BINARY_DIR}/work)
+set(ft_deck ${CMAKE_CURRENT_SOURCE_DIR}/fixture.opts)
+set(ft_pack ${ft_work}/pack-N1.h5)
+# The loading: increments of 20 kPa, halved (down to 10 kPa) after one that settled more than
+# 1 mm; failure when an increment settles 1.6 mm (0.04 B) without equilibrium. The tolerances are
+# loose (the FE residual of this sheet under a 40 mm footing settles near 0.15-0.2), but they are
+# what the check holds the recorded rows to.
+set(ft_footing ${ft_deck} -study footing -pack_file ${ft_work}/pack-N{N}.h5
+    -footing_width 0.04 -footing_friction 1.0 -footing_u 0.025 -footing_h 0.025 -footing_seat_pressure 1e3
+    -footing_increment 20e3 -footing_min_increment 10e3 -footing_refine_settlement 0.025
+    -footing_failure_settlement 0.04 -footing_max_settlement 0.3 -footing_max_steps 25000
+    -footing_tolerance 2e-2 -footing_fe_tolerance 0.2 -footing_rest_speed 1e-3 -footing_pressure_tolerance 0.02
+    -footing_check_every 200 -footing_gain 0.5 -footing_max_speed 0.01)
+set(ft_run ${CMAKE_CURRENT_SOURCE_DIR}/run.sh $<TARGET_FILE:fedem> ${FEDEM_MPIEXEC})
+
+function(ft_test name)
+  cmake_parse_arguments(T "" "PROCESSORS;SETUP;TIMEOUT" "REQUIRES;COMMAND;ENV" ${ARGN})
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 300)
+  endif()
+  add_test(NAME ${name} COMMAND ${T_COMMAND})
+  set_tests_properties(${name} PROPERTIES TIMEOUT ${T_TIMEOUT} PROCESSORS ${T_PROCESSORS}
+                       ENVIRONMENT "${ft_env};${T_ENV}")
+  if(T_SETUP)
+    set_tests_properties(${name} PROPERTIES FIXTURES_SETUP ${T_SETUP})
+  endif()
+  if(T_REQUIRES)
+    set_tests_properties(${name} PROPERTIES FIXTURES_REQUIRED "${T_REQUIRES}")
+  endif()
+endfunction()
+
+ft_test(footing_fixture_pack PROCESSORS 1 SETUP footing_pack ENV CHECK=0
+        COMMAND ${ft_run} 1 ${ft_work}/pack ${FEDEM_H5PY_PYTHON} -- ${ft_deck} -study pack -fe_grid_top_z 0.05
+                -fe_grid_spacing 0.025 -pack_file ${ft_pack})
+ft_test(footing_curve_np1 PROCESSORS 1 SETUP footing_np1 REQUIRES footing_pack ENV "CHECK_ARGS=--stop=failure"
+        COMMAND ${ft_run} 1 ${ft_work}/np1 ${FEDEM_H5PY_PYTHON} -- ${ft_footing})
+# Checkpoints every 400 steps (kept): increments end on equilibrium checks, every 200 steps of
+# theirs, so some end on a checkpoint step, whose checkpoint is written one step later.
+ft_test(footing_curve_np2 PROCESSORS 2 SETUP footing_np2 REQUIRES footing_pack ENV "CHECK_ARGS=--stop=failure"
+        COMMAND ${ft_run} 2 ${ft_work}/np2 ${FEDEM_H5PY_PYTHON} -- ${ft_footing} -checkpoint_every 400)
+
+# The check of footing_curve_np2 can fail: the same rows against a tolerance they do not all meet.
+foreach(c "fe_tolerance:0.15:held with the FE residual ratio"
+          "rest_speed:5e-4:held with the footing at"
+          "increment:25e3:the schedule's target is")
+  string(REPLACE ":" ";" c "${c}")
+  list(GET c 0 option)
+  list(GET c 1 value)
+  list(GET c 2 message)
+  ft_test(footing_check_rejects_${option} PROCESSORS 1 REQUIRES footing_np2 TIMEOUT 30
+          COMMAND ${FEDEM_H5PY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_curve.py ${ft_work}/np2
+                  --set=-footing_${option}=${value} "--expect-failure=${message}")
+endforeach()
+
+# A step cap the first increment cannot settle within (the release needs about 4,400 steps, the
+# first increment about 7,400): the failure stop, a row not held, bearing capacity 0.
+ft_test(footing_step_cap_stops_loading PROCESSORS 2 REQUIRES footing_pack ENV "CHECK_ARGS=--min-held=0 --stop=cap"
+        COMMAND ${ft_run} 2 ${ft_work}/step_cap ${FEDEM_H5PY_PYTHON} -- ${ft_footing} -footing_max_steps 6000)
+
+ft_test(footing_curve_rank_invariance PROCESSORS 1 REQUIRES "footing_np1;footing_np2" TIMEOUT 30
+        COMMAND ${FEDEM_H5PY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/same_curve.py ${ft_work}/np1 ${ft_work}/np2
+                "np 1 against np 2")
+foreach(np 1 2)
+  ft_test(footing_resume_np${np} PROCESSORS ${np} REQUIRES footing_np2
+          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/resume.sh $<TARGET_FILE:fedem> ${FEDEM_MPIEXEC} ${ft_work}/np2 ${np}
+                  ${ft_work}/resume_np${np} ${FEDEM_H5PY_PYTHON} -- ${ft_footing})
+endforeach()
+
+add_test(NAME footing_plot COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_plot.sh ${FEDEM_H5PY_PYTHON}
+                                   ${CMAKE_SOURCE_DIR}/tools ${ft_work}/plots ${ft_work}/np1 ${ft_work}/step_cap)
+set_tests_properties(footing_plot PROPERTIES TIMEOUT 60 SKIP_RETURN_CODE 77
+                     FIXTURES_REQUIRED "footing_np1")
+
+# Bad footing input: one line, non-zero exit on every rank, nothing written
+# (fedem_add_error_test, tests/CMakeLists.txt). A "]" in a REGEX is written "." (CMake's lists
+# would take it for the end of a bracket).
+fedem_add_error_test(NAME footing_wider_than_box NP 2
+                     REGEX "^fedem: the footing \\(-footing_width, -footing_length, -footing_center_x\\) does not fit in the box \\(-dem_box\\)$"
+                     ARGS ${ft_footing} -footing_width 0.25)
+fedem_add_error_test(NAME footing_off_centre NP 1
+                     REGEX "^fedem: the footing \\(-footing_width, -footing_length, -footing_center_x\\) does not fit in the box"
+                     ARGS ${ft_footing} -footing_center_x 0.19)
+fedem_add_error_test(NAME footing_negative_increment NP 2 REGEX "^fedem: -footing_increment must be > 0 \\(Pa\\)$"
+                     ARGS ${ft_footing} -footing_increment -5e3)
+fedem_add_error_test(NAME footing_min_increment_above_increment NP 1
+                     REGEX "^fedem: -footing_min_increment must be in \\(0, -footing_increment.$"
+                     ARGS ${ft_footing} -footing_min_increment 30e3)
+fedem_add_error_test(NAME footing_pressure_tolerance NP 2 REGEX "^fedem: -footing_pressure_tolerance must be in \\(0, 1\\)$"
+                     ARGS ${ft_footing} -footing_pressure_tolerance 1.5)
+fedem_add_error_test(NAME footing_gain NP 1 REGEX "^fedem: -footing_gain must be in \\(0, 1.$"
+                     ARGS ${ft_footing} -footing_gain 0)
+fedem_add_error_test(NAME footing_check_every NP 1 REGEX "^fedem: -footing_check_every must be >= 1$"
+                     ARGS ${ft_footing} -footing_check_every 0)
+fedem_add_error_test(NAME footing_misspelled NP 2 REGEX "unknown option -footing_incremnt 5e3 \\(did you mean -footing_increment\\?\\)"
+                     ARGS ${ft_footing} -footing_incremnt 5e3)
+# The fixture's packing has one sheet; a run with none must not load it.
+fedem_add_error_test(NAME footing_pack_file_other_sheets NP 2
+                     REGEX "^fedem: packing file '.*pack-N1.h5' has 1 geogrid sheet\\(s\\) .* this run asks for 0 \\(-fe_grid_layers\\)"
+                     ARGS ${ft_footing} -fe_grid_layers 0 -pack_file ${ft_pack})
+# An equilibrium tolerance no state meets: the release stage cannot seat the footing within its
+# step cap, and says which measure is out (every measure with its tolerance).
+fedem_add_error_test(NAME footing_tolerance_unreachable NP 2
+                     REGEX "^fedem: the footing could not be seated: release: no equilibrium within 2000 steps \\(unbalanced [0-9.e+-]+ \\(tol 1\\.0e-09\\), FE residual .*: raise -footing_max_steps or the tolerances$"
+                     ARGS ${ft_footing} -footing_tolerance 1e-9 -footing_max_steps 2000)
+foreach(t footing_pack_file_other_sheets footing_tolerance_unreachable)
+  set_tests_properties(bad_input_${t} PROPERTIES FIXTURES_REQUIRED footing_pack TIMEOUT 120)
+endforeach()

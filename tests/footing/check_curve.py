@@ -1,0 +1,200 @@
+#!/usr/bin/env python3
+"""Checks a footing study's load_settlement.csv (and geogrid_profiles.csv, summary.json) against
+the options the run was given (summary.json's "options": the -footing_* values of its command
+line and deck):
+  - every row held in equilibrium (converged = 1) was recorded with its measures within the
+    tolerances: unbalanced-force ratio < -footing_tolerance, FE residual ratio <
+    -footing_fe_tolerance (with a geogrid), footing speed < -footing_rest_speed, measured pressure
+    within -footing_pressure_tolerance x max(q, -footing_increment) of the target, on an
+    equilibrium check (steps a multiple of -footing_check_every, at most -footing_max_steps);
+  - the pressures are the targets the schedule gives (the first increment, halved after an
+    increment that settled more than -footing_refine_settlement x B, never below
+    -footing_min_increment, stopping at -footing_field_pressure and -footing_max_pressure), so
+    they increase; the settlement never decreases;
+  - a row without equilibrium (converged = 0) is the last one, and it is explained: it settled
+    more than -footing_failure_settlement x B or ran -footing_max_steps; then the summary reports
+    the failure and the bearing capacity is the last pressure held; without one the loading
+    stopped at a limit;
+  - geogrid_profiles.csv has one row per sheet for each increment held.
+The printed values carry 4 to 6 significant digits, so each bound is compared with a relative
+slack of 1e-4 (a measure printed as 5.0000e-02 may be 4.99996e-02 < 5e-2).
+
+Usage: check_curve.py OUT_DIR [--set=OPTION=VALUE ...] [--min-held=N] [--stop=failure|cap|limit]
+                      [--expect-failure=TEXT]
+  --set replaces an option's value for the check only;
+  --min-held: at least N increments held (default 2: a curve);
+  --stop: how the loading must have ended (the failure settlement, the step cap, a limit);
+  --expect-failure: the check must fail, with a failure that contains TEXT (the tests that show
+    the check can fail run it on good rows with a tolerance those rows do not meet).
+Exit 0: all checks pass (with --expect-failure: the expected failure was found); 1 otherwise.
+"""
+import argparse
+import json
+import os
+import re
+import sys
+
+SLACK = 1e-4
+DEFAULTS = {  # footing.hpp's defaults, for options the run did not give
+    "-footing_increment": 10e3, "-footing_min_increment": 1.25e3, "-footing_refine_settlement": 0.01,
+    "-footing_failure_settlement": 0.05, "-footing_max_settlement": 0.25, "-footing_max_pressure": 2e6,
+    "-footing_rest_speed": 1e-4, "-footing_pressure_tolerance": 0.02, "-footing_tolerance": 1e-2,
+    "-footing_fe_tolerance": 1e-3, "-footing_check_every": 500, "-footing_max_steps": 200000,
+    "-footing_field_pressure": 125e3, "-footing_width": 0.076, "-fe_grid_layers": 1,
+}
+
+
+def read_csv(path):
+    rows, header = [], None
+    with open(path) as f:
+        for line in f:
+            line = line.strip()
+            if not line or line.startswith("#"):
+                continue
+            if header is None:
+                header = line.split(",")
+            else:
+                rows.append(dict(zip(header, (float(v) for v in line.split(",")))))
+    return header or [], rows
+
+
+def options_of(summary):
+    """-name value pairs of the run's options string (a flag without a value maps to "")."""
+    words = summary["options"].split()
+    is_name = [re.match(r"^-[A-Za-z_]", w) is not None for w in words]
+    given = {}
+    for k, w in enumerate(words):
+        if is_name[k]:
+            given[w] = words[k + 1] if k + 1 < len(words) and not is_name[k + 1] else ""
+    return given
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("out_dir")
+    ap.add_argument("--set", action="append", default=[], metavar="OPTION=VALUE")
+    ap.add_argument("--min-held", type=int, default=2)
+    ap.add_argument("--stop", choices=("failure", "cap", "limit"))
+    ap.add_argument("--expect-failure", metavar="TEXT")
+    a = ap.parse_args()
+    with open(os.path.join(a.out_dir, "summary.json")) as f:
+        summary = json.load(f)
+    given = options_of(summary)
+    for kv in a.set:
+        k, v = kv.split("=", 1)
+        given[k] = v
+
+    def opt(name):
+        return float(given[name]) if name in given else DEFAULTS[name]
+
+    failures = []
+
+    def check(ok, what):
+        if not ok:
+            failures.append(what)
+
+    def below(value, bound):
+        return value < bound * (1 + SLACK)
+
+    B = opt("-footing_width")
+    sheets = int(opt("-fe_grid_layers"))
+    header, rows = read_csv(os.path.join(a.out_dir, "load_settlement.csv"))
+    for col in ("pressure_kPa", "settlement_mm", "measured_pressure_kPa", "converged", "steps",
+                "unbalanced_force_ratio", "fe_residual_ratio", "footing_speed_m_s"):
+        check(col in header, f"load_settlement.csv has no column {col}")
+    if failures:
+        return report(failures, a.expect_failure)
+    held = [r for r in rows if r["converged"] == 1]
+    check(len(held) >= a.min_held, f"only {len(held)} increment(s) held, the test needs {a.min_held}")
+
+    print(f"{'q kPa':>7} {'s mm':>8} {'steps':>6} {'unbalanced':>10} {'FE res':>9} {'speed m/s':>10} "
+          f"{'q meas':>8}  converged")
+    tol, fe_tol = opt("-footing_tolerance"), opt("-footing_fe_tolerance")
+    rest, p_tol = opt("-footing_rest_speed"), opt("-footing_pressure_tolerance")
+    inc, min_inc = opt("-footing_increment"), opt("-footing_min_increment")
+    check_every, max_steps = opt("-footing_check_every"), opt("-footing_max_steps")
+    refine, fail_s = opt("-footing_refine_settlement"), opt("-footing_failure_settlement")
+    max_p, field_p = opt("-footing_max_pressure"), opt("-footing_field_pressure")
+    q_expected, dq, s_before = min(inc, max_p), inc, 0.0
+    for k, r in enumerate(rows):
+        q, s = 1e3 * r["pressure_kPa"], 1e-3 * r["settlement_mm"]
+        print(f"{r['pressure_kPa']:7.4g} {r['settlement_mm']:8.4f} {int(r['steps']):6d} "
+              f"{r['unbalanced_force_ratio']:10.3e} {r['fe_residual_ratio']:9.3e} {r['footing_speed_m_s']:10.3e} "
+              f"{r['measured_pressure_kPa']:8.4g}  {int(r['converged'])}")
+        where = f"row {k + 1} (q = {r['pressure_kPa']:g} kPa)"
+        check(abs(q - q_expected) <= 1e-6 * q_expected + 1e-3,
+              f"{where}: the schedule's target is {q_expected / 1e3:g} kPa")
+        check(s >= s_before, f"{where}: the settlement {s * 1e3:g} mm is below the previous {s_before * 1e3:g} mm")
+        check(int(r["steps"]) % int(check_every) == 0 and r["steps"] <= max_steps,
+              f"{where}: {int(r['steps'])} steps is not an equilibrium check (every {check_every:g}, at most "
+              f"{max_steps:g})")
+        if r["converged"] == 1:
+            check(below(r["unbalanced_force_ratio"], tol) and r["unbalanced_force_ratio"] >= 0,
+                  f"{where}: held with the unbalanced-force ratio {r['unbalanced_force_ratio']:g}, not < {tol:g}")
+            if sheets > 0 and fe_tol > 0:
+                check(below(r["fe_residual_ratio"], fe_tol) and r["fe_residual_ratio"] >= 0,
+                      f"{where}: held with the FE residual ratio {r['fe_residual_ratio']:g}, not < {fe_tol:g}")
+            check(below(r["footing_speed_m_s"], rest),
+                  f"{where}: held with the footing at {r['footing_speed_m_s']:g} m/s, not < {rest:g}")
+            allowed = p_tol * max(q, inc)
+            check(abs(1e3 * r["measured_pressure_kPa"] - q) <= allowed * (1 + SLACK) + 1e-3 * q * SLACK,
+                  f"{where}: held at a measured {r['measured_pressure_kPa']:g} kPa, more than "
+                  f"{allowed / 1e3:g} kPa from the target")
+            # The study's schedule (footing_study.cpp, stage_finished).
+            if s - s_before > refine * B:
+                dq = max(0.5 * dq, min_inc)
+            q_next = q + dq
+            if q < field_p < q_next:
+                q_next = field_p
+            q_expected = min(q_next, max_p)
+        else:
+            check(k == len(rows) - 1, f"{where}: an increment without equilibrium is not the last row")
+            settled = s - s_before
+            by_failure, by_cap = settled > fail_s * B * (1 - SLACK), r["steps"] >= max_steps
+            check(by_failure or by_cap,
+                  f"{where}: not held, yet it settled only {settled * 1e3:g} mm (failure at "
+                  f"{fail_s * B * 1e3:g} mm) in {int(r['steps'])} of {max_steps:g} steps")
+            stop = "failure" if by_failure else "cap"
+            print(f"{where}: not held: settled {settled * 1e3:.4g} mm in {int(r['steps'])} steps "
+                  f"(failure at {fail_s * B * 1e3:.4g} mm, cap {max_steps:g} steps): the {stop} stop")
+        s_before = s
+    if not rows or rows[-1]["converged"] == 1:
+        stop = "limit"
+    check(a.stop is None or a.stop == stop, f"the loading ended by the {stop} stop, expected the {a.stop} stop")
+
+    results = summary["results"]
+    failed = bool(rows) and rows[-1]["converged"] == 0
+    check(results["failure_reached"] == failed, f"summary: failure_reached {results['failure_reached']}, rows say {failed}")
+    check(results["increments"] == len(rows), f"summary: {results['increments']} increments, {len(rows)} rows")
+    last_held = held[-1]["pressure_kPa"] if held else 0.0
+    check(abs(results["bearing_capacity_kPa"] - last_held) <= 1e-6 * max(last_held, 1),
+          f"summary: bearing capacity {results['bearing_capacity_kPa']:g} kPa, the last pressure held is {last_held:g}")
+    if not failed and held:
+        check(1e3 * held[-1]["pressure_kPa"] >= max_p * (1 - 1e-9) or 1e-3 * held[-1]["settlement_mm"] >= opt(
+            "-footing_max_settlement") * B * (1 - SLACK), "no failure, yet neither limit was reached")
+
+    if sheets > 0:
+        _, profiles = read_csv(os.path.join(a.out_dir, "geogrid_profiles.csv"))
+        want = [(r["pressure_kPa"], n) for r in held for n in range(sheets)]
+        got = [(p["pressure_kPa"], int(p["sheet"])) for p in profiles]
+        check(got == want, f"geogrid_profiles.csv rows {got}, expected one per sheet and increment held {want}")
+    print(f"{len(rows)} rows, {len(held)} held; bearing capacity {results['bearing_capacity_kPa']:g} kPa, "
+          f"failure reached: {results['failure_reached']}")
+    return report(failures, a.expect_failure)
+
+
+def report(failures, expected=None):
+    for f in failures:
+        print("FAIL:" if expected is None else "failure (expected):", f)
+    if expected is not None:
+        found = any(expected in f for f in failures)
+        print(f"OK: the check failed with '{expected}'" if found else
+              f"FAIL: the check did not fail with '{expected}'")
+        return 0 if found else 1
+    if not failures:
+        print("OK: every recorded increment met its tolerances and the schedule")
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
