@@ -226,7 +226,8 @@ StageStatus StudyRun::step(Stage &stage, Study &study, const CheckpointSections 
     MPI_Bcast(&due, 1, MPI_INT, 0, comm_);
     if (due) progress_line(stage, study.name());
   }
-  checkpoints_.after_step(step, dem_.time(), sections);
+  // The step a stage ended on is no stage's: the checkpoint waits for the next step.
+  checkpoints_.after_step(step, dem_.time(), sections, status != StageStatus::running);
   return status;
 }
 
