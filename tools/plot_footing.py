@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The strip footing study's curves (fedem -study footing, experiments.md A) from one or more run
+"""The strip footing study's curves (fedem -study footing) from one or more run
 directories (typically the N = 0, 1 and 2 runs), as PNG files:
   footing_load_settlement.png   pressure against settlement (or s/B with --s-over-b), one curve per
                                 run; an increment that did not reach equilibrium (the failure) is

@@ -226,8 +226,11 @@ StageStatus StudyRun::step(Stage &stage, Study &study, const CheckpointSections 
     MPI_Bcast(&due, 1, MPI_INT, 0, comm_);
     if (due) progress_line(stage, study.name());
   }
-  // The step a stage ended on is no stage's: the checkpoint waits for the next step.
-  checkpoints_.after_step(step, dem_.time(), sections, status != StageStatus::running);
+  // The step a stage with its own stop rule ended on is no stage's: a checkpoint due then waits
+  // for the next step. A stage that ends at a given step of the run needs no wait (resumed there,
+  // it ends without stepping), and the run's last checkpoint is written on its last step.
+  checkpoints_.after_step(step, dem_.time(), sections,
+                          status != StageStatus::running && stage.last_step() < 0);
   return status;
 }
 

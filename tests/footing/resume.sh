@@ -16,8 +16,8 @@ fail() {
   exit 1
 }
 [ -f "$ref.log" ] || fail "no reference log $ref.log"
-# "[checkpoint] step S: FILE, ...; stage K (LABEL)" -> "S FILE K"
-lines=$(sed -nE 's/^\[checkpoint\] step ([0-9]+): ([^,]+), .*; stage ([0-9]+) \(q = [^)]*\)$/\1 \2 \3/p' "$ref.log")
+# "[checkpoint] step S: FILE, ...; stage K (q = ...); module notes" -> "S FILE K"
+lines=$(sed -nE 's/^\[checkpoint\] step ([0-9]+): ([^,]+), [^;]*; stage ([0-9]+) \(q = [^)]*\).*$/\1 \2 \3/p' "$ref.log")
 [ -n "$lines" ] || fail "the reference run wrote no checkpoint during the loading"
 # Inside the second increment or later, not at its start.
 read -r mid_step mid_file _ < <(awk '$3 >= 2' <<<"$lines" | awk 'NR == 2') || true
