@@ -248,54 +248,15 @@ void DemSystem::set_particles(const std::vector<ParticleInit> &mine) {
     hist[std::min(nbins - 1, std::max(0, static_cast<int>((q.x.x - d.lo.x) / bw)))] += 1;
   slabs_->balance(hist);
 
-  // Send every particle to its owner (once, all-to-all of the initial data only), 12 values each.
-  constexpr int per = 12;
-  std::vector<int> dest(mine.size()), counts(nranks_, 0), at(nranks_, 0);
-  for (std::size_t k = 0; k < mine.size(); ++k) counts[dest[k] = slabs_->owner(mine[k].x.x)] += per;
-  for (int r = 1; r < nranks_; ++r) at[r] = at[r - 1] + counts[r - 1];
-  std::vector<double> send(mine.size() * per);
-  for (std::size_t k = 0; k < mine.size(); ++k) {
-    const ParticleInit &q = mine[k];
-    double *o = &send[at[dest[k]]];
-    at[dest[k]] += per;
-    const double row[per] = {bits_as_double(q.gid),
-                             static_cast<double>(q.mat),
-                             q.r,
-                             q.x.x,
-                             q.x.y,
-                             q.x.z,
-                             q.v.x,
-                             q.v.y,
-                             q.v.z,
-                             q.w.x,
-                             q.w.y,
-                             q.w.z};
-    std::copy(row, row + per, o);
-  }
-  const std::vector<double> rbuf = exchange_all(comm_, send, counts);
-  send = std::vector<double>();
-  const int rtotal = static_cast<int>(rbuf.size());
+  // Send every particle to its owner (once, all-to-all of the initial data only).
+  const std::vector<double> rbuf = send_to_owners(mine);
+  const std::size_t received = rbuf.size() / kInitValues;
   ps_.resize(0);
   records_.clear();
   record_row_.clear();
   // Room for the owned particles and a ghost layer of about a tenth: no growth slack later.
-  ps_.reserve(static_cast<std::size_t>(rtotal / per) * 11 / 10 + 64);
-  for (int k = 0; k < rtotal; k += per) {
-    const std::size_t i = ps_.size();
-    ps_.resize(i + 1);
-    const double *in = &rbuf[k];
-    ps_.gid[i] = bits_as_int64(in[0]);
-    ps_.mat[i] = static_cast<int>(in[1]);
-    ps_.r[i] = in[2];
-    in += 3;
-    ps_.x[i] = get3(in);
-    ps_.v[i] = get3(in);
-    ps_.w[i] = get3(in);
-    ps_.x_ref[i] = ps_.x_build[i] = ps_.x[i];
-    set_mass(i);
-    records_.close_particle();
-    record_row_.push_back(i);
-  }
+  ps_.reserve(received * 11 / 10 + 64);
+  for (std::size_t k = 0; k < received; ++k) append_received(&rbuf[k * kInitValues]);
   ps_.n_owned = ps_.size();
 
   dt_ = p_.dt > 0 ? p_.dt : pwave_dt();
@@ -350,50 +311,54 @@ void DemSystem::add_particles(const std::vector<ParticleInit> &mine) {
     slabs_->set_bounds(bounds);
   }
   // Each new particle to the owner of its position, as set_particles sends them.
-  constexpr int per = 12;
-  std::vector<int> dest(mine.size()), counts(nranks_, 0), at(nranks_, 0);
-  for (std::size_t k = 0; k < mine.size(); ++k) counts[dest[k] = slabs_->owner(mine[k].x.x)] += per;
-  for (int r = 1; r < nranks_; ++r) at[r] = at[r - 1] + counts[r - 1];
-  std::vector<double> send(mine.size() * per);
-  for (std::size_t k = 0; k < mine.size(); ++k) {
-    const ParticleInit &q = mine[k];
-    const double row[per] = {bits_as_double(q.gid),
-                             static_cast<double>(q.mat),
-                             q.r,
-                             q.x.x,
-                             q.x.y,
-                             q.x.z,
-                             q.v.x,
-                             q.v.y,
-                             q.v.z,
-                             q.w.x,
-                             q.w.y,
-                             q.w.z};
-    std::copy(row, row + per, &send[at[dest[k]]]);
-    at[dest[k]] += per;
-  }
-  const std::vector<double> rbuf = exchange_all(comm_, send, counts);
-  const std::size_t added = rbuf.size() / per;
+  const std::vector<double> rbuf = send_to_owners(mine);
+  const std::size_t added = rbuf.size() / kInitValues;
   if (ps_.size() + added > ps_.x.capacity()) ps_.reserve((ps_.size() + added) * 11 / 10 + 64);
-  for (std::size_t k = 0; k < added; ++k) {
-    const double *in = &rbuf[k * per];
-    const std::size_t i = ps_.size();
-    ps_.resize(i + 1);
-    ps_.gid[i] = bits_as_int64(in[0]);
-    ps_.mat[i] = static_cast<int>(in[1]);
-    ps_.r[i] = in[2];
-    in += 3;
-    ps_.x[i] = get3(in);
-    ps_.v[i] = get3(in);
-    ps_.w[i] = get3(in);
-    ps_.x_ref[i] = ps_.x_build[i] = ps_.x[i];
-    ps_.f[i] = ps_.t[i] = Vec3{};
-    set_mass(i);
-    records_.close_particle();
-    record_row_.push_back(records_.offset.size() - 2);
-  }
+  for (std::size_t k = 0; k < added; ++k) append_received(&rbuf[k * kInitValues]);
   ps_.n_owned = ps_.size();
   finish_rebuild();
+}
+
+std::vector<double> DemSystem::send_to_owners(const std::vector<ParticleInit> &mine) const {
+  std::vector<int> dest(mine.size()), counts(nranks_, 0), at(nranks_, 0);
+  for (std::size_t k = 0; k < mine.size(); ++k) counts[dest[k] = slabs_->owner(mine[k].x.x)] += kInitValues;
+  for (int r = 1; r < nranks_; ++r) at[r] = at[r - 1] + counts[r - 1];
+  std::vector<double> send(mine.size() * kInitValues);
+  for (std::size_t k = 0; k < mine.size(); ++k) {
+    const ParticleInit &q = mine[k];
+    const double row[kInitValues] = {bits_as_double(q.gid),
+                                     static_cast<double>(q.mat),
+                                     q.r,
+                                     q.x.x,
+                                     q.x.y,
+                                     q.x.z,
+                                     q.v.x,
+                                     q.v.y,
+                                     q.v.z,
+                                     q.w.x,
+                                     q.w.y,
+                                     q.w.z};
+    std::copy(row, row + kInitValues, &send[at[dest[k]]]);
+    at[dest[k]] += kInitValues;
+  }
+  return exchange_all(comm_, send, counts);
+}
+
+void DemSystem::append_received(const double *in) {
+  const std::size_t i = ps_.size();
+  ps_.resize(i + 1);
+  ps_.gid[i] = bits_as_int64(in[0]);
+  ps_.mat[i] = static_cast<int>(in[1]);
+  ps_.r[i] = in[2];
+  in += 3;
+  ps_.x[i] = get3(in);
+  ps_.v[i] = get3(in);
+  ps_.w[i] = get3(in);
+  ps_.x_ref[i] = ps_.x_build[i] = ps_.x[i];
+  ps_.f[i] = ps_.t[i] = Vec3{};
+  set_mass(i);
+  records_.close_particle();
+  record_row_.push_back(records_.offset.size() - 2);
 }
 
 void DemSystem::set_particle_materials(const std::vector<Material> &materials) {

@@ -313,6 +313,11 @@ class DemSystem {
   // dem_system.cpp
   void set_grid();
   void set_mass(std::size_t i);
+  // New particles: each to the owner of its position (kInitValues numbers per particle: id,
+  // material, radius, x, v, w; collective), and one received row appended as an owned particle.
+  static constexpr int kInitValues = 12;
+  std::vector<double> send_to_owners(const std::vector<ParticleInit> &mine) const;
+  void append_received(const double *in);
   void rebuild();
   // The rebuild after the records were collected and the ghosts dropped: domain check, migration,
   // ghosts, lists.
