@@ -46,8 +46,9 @@ def read_run(out_dir):
 
 
 def run_label(out_dir, profiles, summary):
-    if "geogrid_sheets" in summary:
-        return f"N = {summary['geogrid_sheets']}"
+    results = summary.get("results", summary)
+    if "geogrid_sheets" in results:
+        return f"N = {results['geogrid_sheets']}"
     if profiles is not None and profiles["sheet"].size:
         return f"N = {int(profiles['sheet'].max()) + 1}"
     return os.path.basename(os.path.normpath(out_dir))
@@ -72,8 +73,10 @@ def labels_of(runs):
 def plot_curves(runs, s_over_b, path):
     fig, ax = plt.subplots(figsize=(6.4, 4.8))
     for label, (out_dir, (curve, profiles, summary)) in zip(labels_of(runs), runs):
-        if "bearing_capacity_kPa" in summary:
-            label += f" (q_u = {summary['bearing_capacity_kPa']:.4g} kPa)"
+        results = summary.get("results", summary)
+        if "bearing_capacity_kPa" in results:
+            bound = " =" if results.get("failure_reached", True) else " >="
+            label += f" (q_u{bound} {results['bearing_capacity_kPa']:.4g} kPa)"
         s = curve["s_over_B"] if s_over_b else curve["settlement_mm"]
         q = curve["pressure_kPa"]
         held = curve["converged"] == 1
