@@ -37,7 +37,8 @@ PetscErrorCode read_all(MPI_Comm comm, FeOptions &o, Raw &r) {
   GeogridParams &g = o.grid;
   DrParams &d = o.dr;
   PetscOptionsBegin(
-      comm, "", "fedem FE options: geogrid, formation, hex8, dynamic relaxation (docs/model.md section 2)", "");
+      comm, "", "fedem FE options: geogrid, formation, hex8, dynamic relaxation (docs/model.md section 2)",
+      "");
   PetscCall(opt_int(PetscOptionsObject, "-fe_grid_layers", "Number of geogrid sheets (0: none)", &r.layers));
   PetscCall(opt_real(PetscOptionsObject, "-fe_grid_top_z", "Height of the top sheet's mid-plane (m)",
                      &o.grid_top_z));
