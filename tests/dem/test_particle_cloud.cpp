@@ -22,7 +22,7 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// The paper's upscaled sand (experiments.md A) in a box 0.2 x 0.2 x 0.4 m at the packing's
+// The paper's upscaled sand (its study A) in a box 0.2 x 0.2 x 0.4 m at the packing's
 // default cloud fraction of 0.25: about 6,800 spheres.
 CloudParams sand_cloud() {
   CloudParams c;
