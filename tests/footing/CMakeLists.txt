@@ -121,3 +121,18 @@ fedem_add_error_test(NAME footing_tolerance_unreachable NP 2
 foreach(t footing_pack_file_other_sheets footing_tolerance_unreachable)
   set_tests_properties(bad_input_${t} PROPERTIES FIXTURES_REQUIRED footing_pack TIMEOUT 120)
 endforeach()
+
+# The quick-start deck as shipped: it starts from its packing in inputs/data (the file's count of
+# particles and sheets), releases the sheet, seats the footing and holds the first increment, and
+# settles exactly as the README's demo runs did (their first rows of load_settlement.csv: 10 kPa
+# at 0.589861 mm for N = 0, 0.772341 mm for N = 1; the run is deterministic at any rank count, so
+# the tolerance is the 6 printed digits' rounding).
+set(demo_s0 0.589861)
+set(demo_s1 0.772341)
+foreach(n 0 1)
+  set(demo_out ${CMAKE_CURRENT_BINARY_DIR}/work/demo_deck_N${n})
+  fedem_add_cli_test(NAME footing_demo_deck_N${n} NP 2 TIMEOUT 300
+                     ARGS inputs/footing-demo.opts -fe_grid_layers ${n} -out_dir ${demo_out} -footing_max_pressure 10e3
+                     SUMMARY ${demo_out}/summary.json
+                     "bearing_capacity_kPa == 10 and geogrid_sheets == ${n} and abs(final_settlement_mm - ${demo_s${n}}) < 1e-6")
+endforeach()
