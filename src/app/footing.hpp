@@ -25,7 +25,6 @@ struct FootingOptions {
   double rest_speed = 1e-4;                         // m/s
   double pressure_tolerance = 0.02;                 // -
   EquilibriumRule rule{1e-2, 1e-3, 500, 0, 200000};
-  int keep_snapshots = 3;
   double field_pressure = 125e3;  // Pa
 };
 

@@ -50,8 +50,7 @@ namespace fedem {
 
 namespace {
 
-PetscErrorCode read_all(MPI_Comm comm, FootingOptions &f, long long &check_every, long long &max_steps,
-                        long long &keep) {
+PetscErrorCode read_all(MPI_Comm comm, FootingOptions &f, long long &check_every, long long &max_steps) {
   PetscFunctionBeginUser;
   PetscOptionsBegin(comm, "", "Strip footing study (-footing_)", "");
   PetscCall(opt_real(PetscOptionsObject, "-footing_width", "Footing width B along x (m)", &f.width));
@@ -98,8 +97,6 @@ PetscErrorCode read_all(MPI_Comm comm, FootingOptions &f, long long &check_every
   PetscCall(opt_int(PetscOptionsObject, "-footing_max_steps",
                     "DE steps an increment may take; more is failure (the release stage: an error)",
                     &max_steps));
-  PetscCall(opt_int(PetscOptionsObject, "-footing_keep_snapshots",
-                    "Particle snapshots kept: those of the last K increments (0: all)", &keep));
   PetscCall(opt_real(PetscOptionsObject, "-footing_field_pressure",
                      "The geogrid fields at this pressure are kept apart (Pa)", &f.field_pressure));
   PetscOptionsEnd();
@@ -110,8 +107,8 @@ PetscErrorCode read_all(MPI_Comm comm, FootingOptions &f, long long &check_every
 
 FootingOptions read_footing_options(MPI_Comm comm) {
   FootingOptions f;
-  long long check_every = f.rule.check_every, max_steps = f.rule.max_steps, keep = f.keep_snapshots;
-  FEDEM_PETSC_ALL(read_all(comm, f, check_every, max_steps, keep));
+  long long check_every = f.rule.check_every, max_steps = f.rule.max_steps;
+  FEDEM_PETSC_ALL(read_all(comm, f, check_every, max_steps));
   OptionErrors e;
   e.require(f.width > 0, "-footing_width must be > 0 (m)");
   e.require(f.length >= 0, "-footing_length must be >= 0 (m)");
@@ -135,11 +132,9 @@ FootingOptions read_footing_options(MPI_Comm comm) {
             "-footing_pressure_tolerance must be in (0, 1)");
   e.require(check_every >= 1, "-footing_check_every must be >= 1");
   e.require(max_steps >= 1, "-footing_max_steps must be >= 1");
-  e.require(keep >= 0, "-footing_keep_snapshots must be >= 0");
   e.throw_if_any();
   f.rule.check_every = check_every;
   f.rule.max_steps = max_steps;
-  f.keep_snapshots = static_cast<int>(keep);
   return f;
 }
 
