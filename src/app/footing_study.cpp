@@ -326,7 +326,22 @@ FootingStudy::FootingStudy(const StudyContext &ctx, const DemOptions &o, const F
   center_x_ = f.center_x >= 0 ? f.center_x : 0.5 * (box.lo.x + box.hi.x);
   center_y_ = 0.5 * (box.lo.y + box.hi.y);
   // The sheets sit u and u + h below the surface, which the packing trims flat at -pack_top_z.
-  fe_.grid_top_z = po.top_z - f.u;
+  // The grid's own placement options would be overridden: given and different, they are an error.
+  const double top = po.top_z - f.u;
+  const auto conflicts = [](const char *name, double given, double placed) {
+    PetscBool set = PETSC_FALSE;
+    FEDEM_PETSC(PetscOptionsHasName(nullptr, nullptr, name, &set));
+    return set && std::fabs(given - placed) > 1e-9;
+  };
+  if (fe.grid_layers > 0 && (conflicts("-fe_grid_top_z", fe.grid_top_z, top) ||
+                             conflicts("-fe_grid_spacing", fe.grid_spacing, f.h)))
+    throw Error("-fe_grid_top_z " + std::to_string(fe.grid_top_z) + " / -fe_grid_spacing " +
+                    std::to_string(fe.grid_spacing) +
+                    " m: the footing study places the sheets by -footing_u and -footing_h (top sheet at " +
+                    std::to_string(top) + " m, spacing " + std::to_string(f.h) +
+                    " m); drop the -fe_grid options or make them agree",
+                true);
+  fe_.grid_top_z = top;
   fe_.grid_spacing = f.h;
   check_sheets_inside(fe_, {box.lo.x, box.lo.y, box.lo.z}, {box.hi.x, box.hi.y, box.hi.z}, "-dem_box");
   pack_path_ = pack_file_path(po, ctx.out_dir, fe.grid_layers);

@@ -67,8 +67,13 @@ PetscErrorCode read_all(MPI_Comm comm, PackOptions &o, long long &seed, long lon
   PetscCall(opt_choice(PetscOptionsObject, "-pack_shake_axis", "Direction of the shaking", {"x", "y", "xy"},
                        &o.shake_axis));
   PetscCall(opt_real(PetscOptionsObject, "-pack_tolerance",
-                     "A layer has settled when the unbalanced-force ratio is below this (-)",
+                     "The sample has settled (after a trim, at the end) when the unbalanced-force "
+                     "ratio is below this (-)",
                      &o.settle.unbalanced));
+  PetscCall(opt_real(PetscOptionsObject, "-pack_layer_tolerance",
+                     "A layer has settled enough for the next cloud when the unbalanced-force ratio is "
+                     "below this (-); default: -pack_tolerance",
+                     &o.layer_tolerance));
   PetscCall(
       opt_int(PetscOptionsObject, "-pack_check_every", "DE steps between equilibrium checks", &check_every));
   PetscCall(opt_int(PetscOptionsObject, "-pack_max_steps",
@@ -142,6 +147,8 @@ PackOptions read_pack_options(MPI_Comm comm) {
   e.require(o.shake_frequency > 0, "-pack_shake_frequency must be > 0 (Hz)");
   e.require(o.shake_time >= 0, "-pack_shake_time must be >= 0 (s)");
   e.require(o.settle.unbalanced > 0, "-pack_tolerance must be > 0");
+  e.require(o.layer_tolerance < 0 || o.layer_tolerance >= o.settle.unbalanced,
+            "-pack_layer_tolerance must be >= -pack_tolerance (the final settling is the strict one)");
   e.require(check_every >= 1, "-pack_check_every must be >= 1");
   e.require(max_steps >= 1, "-pack_max_steps must be >= 1");
   e.require(
@@ -176,12 +183,12 @@ double surface_height(const DemSystem &dem, double empty) {
 // started) and the layer settles again with the box still.
 class PackLayerStage : public Stage {
  public:
-  PackLayerStage(Packing &p, int index, int layer_number, const PackStep &s)
+  PackLayerStage(Packing &p, int index, int layer_number, const PackStep &s, const EquilibriumRule &rule)
       : Stage("layer " + std::to_string(layer_number) + " (" + fmt(s.bottom) + "-" + fmt(s.top) + " m)"),
         p_(p),
         index_(index),
         step_(s),
-        watch_(p.options().settle) {}
+        watch_(rule) {}
 
   void begin(StudyRun &run) override {
     DemSystem &dem = run.dem();
@@ -265,7 +272,7 @@ class PackLayerStage : public Stage {
   std::string failure() const override {
     return label() + " did not settle in " + std::to_string(watch_.rule().max_steps) +
            " steps (unbalanced-force ratio " + std::to_string(watch_.unbalanced()) + ", tolerance " +
-           std::to_string(watch_.rule().unbalanced) + "): raise -pack_max_steps or -pack_tolerance";
+           std::to_string(watch_.rule().unbalanced) + "): raise -pack_max_steps or -pack_layer_tolerance";
   }
   std::string progress(StudyRun &run) override {
     static const char *names[] = {"shaking", "stopping", "still"};
@@ -445,7 +452,12 @@ std::unique_ptr<Stage> Packing::stage(int index) {
   if (s.kind == PackStep::layer) {
     int number = 1;
     for (int k = 0; k < index; ++k) number += plan_[static_cast<std::size_t>(k)].kind == PackStep::layer;
-    return std::make_unique<PackLayerStage>(*this, index, number, s);
+    // A layer that the next cloud falls on need only settle to the layer tolerance (the next
+    // layers compact it again); the one a trim cuts settles to the strict tolerance, so that the
+    // sample does not sink below the trim level (and away from a sheet laid on it) afterwards.
+    const bool trimmed_next = plan_[static_cast<std::size_t>(index) + 1].kind != PackStep::layer;
+    return std::make_unique<PackLayerStage>(*this, index, number, s,
+                                            trimmed_next ? o_.settle : o_.layer_rule());
   }
   return std::make_unique<PackTrimStage>(*this, s, s.kind == PackStep::settle);
 }

@@ -44,7 +44,16 @@ struct PackOptions {
   double shake_frequency = 20;       // Hz
   double shake_time = 0.3;           // s of shaking from a cloud's release (then still, to settle)
   std::string shake_axis = "x";      // x, y or xy
-  EquilibriumRule settle{5e-2, 0, 500, 0, 400000};  // per layer; the cap is an error
+  EquilibriumRule settle{5e-2, 0, 500, 0, 400000};  // trims and the final settling; the cap is an error
+  // The unbalanced-force ratio at which a layer has settled enough for the next cloud (-); < 0: the
+  // settle tolerance. The next layers compact it again; the layer a trim cuts, the trims and the
+  // final settling use settle.unbalanced.
+  double layer_tolerance = -1;
+  EquilibriumRule layer_rule() const {
+    EquilibriumRule r = settle;
+    if (layer_tolerance > 0) r.unbalanced = layer_tolerance;
+    return r;
+  }
   std::vector<double> region;  // xlo,xhi,ylo,yhi of the clouds (m); empty: the box inside
   // A two-part shear box (the direct-shear study) to pack into: lx,ly,lower height,upper height (m),
   // centred on the box's floor; empty: none. Its halves are bodies 1 and 2.

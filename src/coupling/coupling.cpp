@@ -239,6 +239,10 @@ void Coupling::normal_forces(std::vector<double> &fn) const {
   for (const FacetContactRecord &r : contacts_.contacts()) fn.push_back(std::fabs(r.fn));
 }
 
+void Coupling::contacts(std::vector<Contact> &out) const {
+  for (const FacetContactRecord &r : contacts_.contacts()) out.push_back({r.particle, r.point, r.force});
+}
+
 void Coupling::after_dem_step() {
   if (++j_ < p_.substeps) return;
   j_ = 0;

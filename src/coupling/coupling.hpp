@@ -148,6 +148,7 @@ class Coupling : public ExternalInteraction {
   void rebuilt(const DemSystem &dem, const std::vector<ExternalHistory> &carried) override;
   void add_forces(const DemSystem &dem, Vec3 *f, Vec3 *t) override;
   void normal_forces(std::vector<double> &fn) const override;
+  void contacts(std::vector<Contact> &out) const override;
 
  private:
   void fe_step();

@@ -16,9 +16,8 @@
 //
 // Boundary contacts: the walls' contacts enter as bars from the contact point to the particle
 // centre, so a box that touches a wall measures the wall's load too (without them the rows of
-// boxes along a wall would lose about r/box height of their stress). Rigid bodies and interface
-// facets enter the same way once they report their contacts (BoundaryContact); until then a box
-// within one particle radius of one lacks that part.
+// boxes along a wall would lose about r/box height of their stress). Rigid bodies (their faces are
+// walls) and interface facets (ExternalInteraction::contacts) enter the same way.
 //
 // The full tensor is kept (l_i f_j is not symmetric contact by contact; its sum is, to the degree
 // that the particles are in moment equilibrium). Rank-count independence: the per-box sums are

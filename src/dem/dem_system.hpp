@@ -220,6 +220,7 @@ class DemSystem {
   }
   // Collective: plugs in forces from outside the DEM (the coupling's interface facets; see
   // external_interaction.hpp), or removes them (nullptr). The next step rebuilds.
+  const ExternalInteraction *external() const { return external_; }
   void set_external(ExternalInteraction *e) {
     external_ = e;
     need_rebuild_ = true;

@@ -39,6 +39,15 @@ class ExternalInteraction {
   // Not collective. Appends the normal-force magnitudes of the last step's contacts (N), for the
   // unbalanced-force ratio.
   virtual void normal_forces(std::vector<double> &fn) const = 0;
+  // Not collective. Appends the last step's contacts of the owned particles for the measurements
+  // (Love-Weber stress, docs/model.md section 4): the particle, the contact point, the force on the
+  // particle.
+  struct Contact {
+    std::int64_t particle;  // global id
+    Vec3 point;             // m
+    Vec3 force;             // on the particle, N
+  };
+  virtual void contacts(std::vector<Contact> &out) const {}
 };
 
 }  // namespace fedem

@@ -50,6 +50,13 @@ ContactSet measured_contacts(DemSystem &dem) {
     const std::uint32_t i = index_of(w.id);
     out.boundary.push_back({w.id, ps.x[i], w.point, w.force});
   }
+  // The interface facets' contacts (the last step's forces, at the positions after it).
+  if (dem.external() != nullptr) {
+    std::vector<ExternalInteraction::Contact> facets;
+    dem.external()->contacts(facets);
+    for (const auto &c : facets)
+      out.boundary.push_back({c.particle, ps.x[index_of(c.particle)], c.point, c.force});
+  }
   return out;
 }
 

@@ -31,8 +31,8 @@ struct PairContact {
   }
 };
 
-// A particle against something that is not a particle (a wall today; rigid bodies and interface
-// facets once they report their contacts): the force acts at `point`.
+// A particle against something that is not a particle (a wall, a rigid body's face, an interface
+// facet): the force acts at `point`.
 struct BoundaryContact {
   std::int64_t id = 0;  // the particle
   Vec3 centre;          // particle centre, m

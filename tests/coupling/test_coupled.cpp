@@ -11,6 +11,8 @@
 #include "coupling/coupling.hpp"
 #include "coupling/fe_supports.hpp"
 #include "coupling_test_util.hpp"
+#include "dem/box_stress.hpp"
+#include "dem/measured_contacts.hpp"
 #include "dem/particle_io.hpp"
 #include "fem/fe_mesh.hpp"
 #include "fem/geogrid_mesh.hpp"
@@ -265,6 +267,22 @@ TEST(Coupled, GrainsRestingOnAPlateLoadItWithTheirWeightAtAnyNp) {
     for (int k = 0; k < 7; ++k) c.step();
     weight = c.dem->weight();
     EXPECT_EQ(c.coupling->contact_count(), 24);
+    // The Love-Weber stress sees the facet contacts: a box around the grains measures
+    // sigma_zz V = sum of (centre - contact point)_z times the force = sum (r - dn) W.
+    BoxGrid box;
+    box.lo = {0, 0, kGridTop - 0.001};
+    box.size = {0.083, 0.035, 0.02};
+    box.n[0] = box.n[1] = box.n[2] = 1;
+    const std::vector<BoxStress> sigma =
+        reduce_box_stress(comm, box, stress_sums(box, measured_contacts(*c.dem)));
+    double expected = 0;
+    for (const ParticleInit &q : grains) {
+      const double w = 9.81 * sphere_mass(q.r, Material{}.density);
+      expected += (q.x.z - kGridTop) * w;
+    }
+    expected /= box.size.x * box.size.y * box.size.z;
+    EXPECT_EQ(sigma[0].contacts, 24);
+    EXPECT_NEAR(sigma[0].sigma[2][2], expected, 1e-6 * expected);
     return gather(c);
   };
   double weight = 0;

@@ -109,6 +109,10 @@ fedem_add_error_test(NAME footing_check_every NP 1 REGEX "^fedem: -footing_check
                      ARGS ${ft_footing} -footing_check_every 0)
 fedem_add_error_test(NAME footing_misspelled NP 2 REGEX "unknown option -footing_incremnt 5e3 \\(did you mean -footing_increment\\?\\)"
                      ARGS ${ft_footing} -footing_incremnt 5e3)
+# The footing study places the sheets by -footing_u/-footing_h: a different -fe_grid_top_z is refused.
+fedem_add_error_test(NAME footing_grid_top_z_conflict NP 2
+                     REGEX "^fedem: -fe_grid_top_z 0.040000 / -fe_grid_spacing .* the footing study places the sheets by -footing_u and -footing_h"
+                     ARGS ${ft_footing} -fe_grid_top_z 0.04)
 # The fixture's packing has one sheet; a run with none must not load it.
 fedem_add_error_test(NAME footing_pack_file_other_sheets NP 2
                      REGEX "^fedem: packing file '.*pack-N1.h5' has 1 geogrid sheet\\(s\\) .* this run asks for 0 \\(-fe_grid_layers\\)"

@@ -21,6 +21,25 @@ fedem_add_cli_test(NAME pack_porosity_fabric NP 2 TIMEOUT 180
                            ${small}/summary.json "pack_particles > 800 and pack_trims['0']['removed'] == pack_trims['0']['above_cut']")
 set_tests_properties(pack_porosity_fabric PROPERTIES FIXTURES_SETUP pack_small)
 
+# The layer tolerance: with -pack_layer_tolerance 0.3 the first of the two layers (another cloud
+# falls on it) ends at 0.3, the second (the trim cuts it) at the strict 0.15, and the sample is
+# still at the target porosity. A layer tolerance below the strict one is refused.
+set(layer_tol ${CMAKE_CURRENT_BINARY_DIR}/layer_tolerance)
+fedem_add_cli_test(NAME pack_layer_tolerance NP 2 TIMEOUT 180
+                   ARGS ${deck} -out_dir ${layer_tol} -dem_box 0,0.1,0,0.1,0,0.3 -pack_top_z 0.1
+                        -pack_layer_thickness 0.06 ${fast} -pack_layer_tolerance 0.3
+                   REGEX "^\\[pack\\] step [0-9]+  layer 1 .* unbalanced [0-9.e+-]+ \\(tol 3.0e-01\\)"
+                         "^\\[pack\\] step [0-9]+  layer 2 .* unbalanced [0-9.e+-]+ \\(tol 1.5e-01\\)"
+                         "^\\[pack\\] step [0-9]+  final settling .* unbalanced [0-9.e+-]+ \\(tol 1.5e-01\\)"
+                   SUMMARY ${layer_tol}/summary.json "abs(porosity_interior - 0.36) <= 0.02")
+add_test(NAME bad_input_pack_layer_tolerance
+         COMMAND ${CMAKE_SOURCE_DIR}/tests/cli/expect_error.sh
+                 "^fedem: -pack_layer_tolerance must be >= -pack_tolerance"
+                 ${CMAKE_CURRENT_BINARY_DIR}/layer_tolerance_bad ${FEDEM_MPIEXEC} --oversubscribe -np 2
+                 $<TARGET_FILE:fedem> ${deck} -out_dir ${CMAKE_CURRENT_BINARY_DIR}/layer_tolerance_bad
+                 -pack_layer_tolerance 0.01)
+set_tests_properties(bad_input_pack_layer_tolerance PROPERTIES TIMEOUT 30 PROCESSORS 2 ENVIRONMENT "${env}")
+
 # The saved packing reloads bitwise (a DEM run from -pack_file with zero steps), at np 1 and 3.
 add_test(NAME pack_reload_bitwise
          COMMAND ${CMAKE_SOURCE_DIR}/tests/cli/rank_invariance.sh $<TARGET_FILE:fedem> ${FEDEM_MPIEXEC}
