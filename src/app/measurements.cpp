@@ -353,7 +353,7 @@ void Measurements::at_stage_end(const std::string &label, DemSystem &dem) {
     const std::string about =
         " at the end of stage '" + label +
         "': s_ij = (1/V) sum w l_i f_j, compression positive; w the fraction of each contact's branch "
-        "segment inside the box; particle pairs and wall contacts\n";
+        "segment inside the box; particle pairs, walls, bodies and interface facets\n";
     std::string t = "# Love-Weber stress (Eq. 14)" + about + "# " + grid_text(stress_grid_) + "\n" +
                     kBoxHeader + "," + kStressHeader + "\n";
     for (std::size_t b = 0; b < s.size(); ++b)
