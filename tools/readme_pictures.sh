@@ -28,7 +28,8 @@ cp "$foot/stress_profile_$l.png" "$images/stress_profile_footing.png"
 echo "$images/stress_map_footing.png"
 echo "$images/stress_profile_footing.png"
 if command -v pvpython >/dev/null && command -v xvfb-run >/dev/null; then
-  xvfb-run -a pvpython "$here/tools/network_screenshot.py" "$foot/network_$l.xdmf" "$images/force_network_footing.png" \
+  # An explicit screen with GLX: with xvfb-run's defaults pvpython aborted opening its window.
+  xvfb-run -a -s "-screen 0 1920x1080x24 +extension GLX +render" pvpython "$here/tools/network_screenshot.py" "$foot/network_$l.xdmf" "$images/force_network_footing.png" \
     --width 1600
 else
   echo "readme_pictures.sh: no pvpython/xvfb-run: the force network picture is left out" >&2
