@@ -183,12 +183,14 @@ double surface_height(const DemSystem &dem, double empty) {
 // started) and the layer settles again with the box still.
 class PackLayerStage : public Stage {
  public:
-  PackLayerStage(Packing &p, int index, int layer_number, const PackStep &s, const EquilibriumRule &rule)
+  // `strict`: the layer settles to -pack_tolerance (a trim cuts it), else to -pack_layer_tolerance.
+  PackLayerStage(Packing &p, int index, int layer_number, const PackStep &s, bool strict)
       : Stage("layer " + std::to_string(layer_number) + " (" + fmt(s.bottom) + "-" + fmt(s.top) + " m)"),
         p_(p),
         index_(index),
         step_(s),
-        watch_(rule) {}
+        strict_(strict),
+        watch_(strict ? p.options().settle : p.options().layer_rule()) {}
 
   void begin(StudyRun &run) override {
     DemSystem &dem = run.dem();
@@ -272,7 +274,8 @@ class PackLayerStage : public Stage {
   std::string failure() const override {
     return label() + " did not settle in " + std::to_string(watch_.rule().max_steps) +
            " steps (unbalanced-force ratio " + std::to_string(watch_.unbalanced()) + ", tolerance " +
-           std::to_string(watch_.rule().unbalanced) + "): raise -pack_max_steps or -pack_layer_tolerance";
+           std::to_string(watch_.rule().unbalanced) + "): raise -pack_max_steps or " +
+           (strict_ ? "-pack_tolerance" : "-pack_layer_tolerance");
   }
   std::string progress(StudyRun &run) override {
     static const char *names[] = {"shaking", "stopping", "still"};
@@ -318,6 +321,7 @@ class PackLayerStage : public Stage {
   Packing &p_;
   int index_;
   PackStep step_;
+  bool strict_;
   EquilibriumWatch watch_;
   int phase_ = kShaking;
   double stop_time_ = 0, fall_time_ = 0;
@@ -456,8 +460,7 @@ std::unique_ptr<Stage> Packing::stage(int index) {
     // layers compact it again); the one a trim cuts settles to the strict tolerance, so that the
     // sample does not sink below the trim level (and away from a sheet laid on it) afterwards.
     const bool trimmed_next = plan_[static_cast<std::size_t>(index) + 1].kind != PackStep::layer;
-    return std::make_unique<PackLayerStage>(*this, index, number, s,
-                                            trimmed_next ? o_.settle : o_.layer_rule());
+    return std::make_unique<PackLayerStage>(*this, index, number, s, trimmed_next);
   }
   return std::make_unique<PackTrimStage>(*this, s, s.kind == PackStep::settle);
 }

@@ -105,11 +105,13 @@ set_tests_properties(pack_shear_box PROPERTIES FIXTURES_SETUP pack_shear_run)
 set_tests_properties(pack_shear_box_inside PROPERTIES TIMEOUT 30 FIXTURES_REQUIRED pack_shear_run)
 
 # The full-scale footing deck parses and sets up (the box, the sheets, the 18,000-particle first
-# cloud), then stops at its first equilibrium check with the step cap of one step.
+# cloud), then stops at its first equilibrium check with the step cap of one step, naming the
+# layer tolerance (0.1) that a layer under the next cloud settles to.
 foreach(n 0 2)
   add_test(NAME pack_footing_deck_sets_up_N${n}
            COMMAND ${CMAKE_SOURCE_DIR}/tests/cli/expect_error.sh
-                   "^fedem: layer 1 \\(0-0.047[0-9]* m\\) did not settle in 1 steps" ${CMAKE_CURRENT_BINARY_DIR}/footing_N${n}
+                   "^fedem: layer 1 \\(0-0.047[0-9]* m\\) did not settle in 1 steps .*tolerance 0.100000\\): raise -pack_max_steps or -pack_layer_tolerance$"
+                   ${CMAKE_CURRENT_BINARY_DIR}/footing_N${n}
                    ${FEDEM_MPIEXEC} --oversubscribe -np 2 $<TARGET_FILE:fedem> ${CMAKE_SOURCE_DIR}/inputs/pack-footing.opts
                    -out_dir ${CMAKE_CURRENT_BINARY_DIR}/footing_N${n} -fe_grid_layers ${n}
                    -pack_file ${CMAKE_CURRENT_BINARY_DIR}/footing_N${n}/packing.h5 -checkpoint_minutes 0
