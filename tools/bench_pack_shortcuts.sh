@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Do the packing's two shortcuts change the sample? Packs one small sample four times from the
 # same seed: the reference (no freezing, every layer settled to -pack_tolerance), with the lower
-# layers frozen (-pack_freeze_depth 0.1), with the layers settled only to -pack_layer_tolerance
+# layers frozen (-pack_freeze_depth $FREEZE, default 0.1 as the full-scale deck), with the layers settled only to -pack_layer_tolerance
 # 0.1 before the next cloud (the layer a trim cuts, the trims and the final settling stay at
 # -pack_tolerance 0.05), and with
 # both (the full-scale deck's setting); and the reference once more from another seed, for the
@@ -18,9 +18,10 @@ fedem=${FEDEM:-$here/build/src/fedem}
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 out=$here/out/bench-pack-shortcuts
 mkdir -p "$out"
-declare -A opts=([reference]="-pack_freeze_depth 0" [frozen]="-pack_freeze_depth 0.1"
+freeze=${FREEZE:-0.1}
+declare -A opts=([reference]="-pack_freeze_depth 0" [frozen]="-pack_freeze_depth $freeze"
                  [layer_tol]="-pack_freeze_depth 0 -pack_layer_tolerance 0.1"
-                 [both]="-pack_freeze_depth 0.1 -pack_layer_tolerance 0.1"
+                 [both]="-pack_freeze_depth $freeze -pack_layer_tolerance 0.1"
                  [seed_2]="-pack_freeze_depth 0 -pack_seed 2")
 for run in reference frozen layer_tol both seed_2; do
   # shellcheck disable=SC2086

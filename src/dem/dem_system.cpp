@@ -639,20 +639,14 @@ void DemSystem::integrate() {
       const double p = a * v;
       return a * (1.0 - lambda * static_cast<double>((p > 0) - (p < 0)));
     };
-    const std::size_t n_owned = ps_.n_owned;
     Vec3 *xs = ps_.x.data(), *vs = ps_.v.data(), *ws = ps_.w.data(), *fs = ps_.f.data(), *ts = ps_.t.data();
     const Vec3 *xb = ps_.x_build.data();
     const double *im = ps_.inv_mass.data(), *ii = ps_.inv_inertia.data();
-    acc2_.resize(n_owned);
+    if (acc2_reset_ || acc2_.size() != ps_.n_owned) acc2_.assign(ps_.n_owned, 0.0);
+    acc2_reset_ = false;
     double *acc2 = acc2_.data();
-    const std::uint8_t *frozen = frozen_.data();
-    for (std::size_t i = 0; i < n_owned; ++i) {
+    auto advance = [&](std::size_t i) {
       Vec3 &v = vs[i], &w = ws[i], &x = xs[i];
-      if (frozen[i]) {  // set_freeze_level: still; its force is not read
-        fs[i] = ts[i] = Vec3{};
-        acc2[i] = 0;
-        continue;
-      }
       const Vec3 a = im[i] * fs[i] + g;
       acc2[i] = norm2(a);  // for the unbalanced force (a measurement)
       const Vec3 al = ii[i] * ts[i];
@@ -668,7 +662,13 @@ void DemSystem::integrate() {
       // A NaN (a non-finite force or velocity) counts as infinitely far: the rebuild it asks for
       // reports the particle (check_domain).
       max_d2 = d2 <= max_d2 ? max_d2 : (d2 == d2 ? d2 : std::numeric_limits<double>::infinity());
-    }
+    };
+    // Frozen particles (set_freeze_level) are not visited: still, their acceleration 0 (set at the
+    // rebuild), the forces the force loop adds to them never read (a rebuild zeroes them).
+    if (moving_.size() == ps_.n_owned)
+      for (std::size_t i = 0; i < ps_.n_owned; ++i) advance(i);
+    else
+      for (const std::uint32_t i : moving_) advance(i);
     if (!deep_overlap_.empty()) max_d2 = std::numeric_limits<double>::infinity();  // rebuild: report it
   }
   ghosts_current_ = false;

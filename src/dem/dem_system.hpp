@@ -377,6 +377,7 @@ class DemSystem {
   double cell_ = 0;
   int nx_ = 1, ny_ = 1, nz_ = 1, ix0_ = 0, nxl_ = 1;
   std::vector<std::uint32_t> cell_start_, cell_of_, order_;
+  std::vector<std::uint8_t> cell_live_;  // per local cell: holds a particle that is not frozen
 
   // Half neighbour list in canonical order, each pair oriented A = lower global id.
   PairList pairs_;
@@ -407,12 +408,14 @@ class DemSystem {
   ExternalInteraction *external_ = nullptr;
   std::vector<ExternalHistory> ext_hist_;  // scratch of a rebuild
   std::vector<double> acc2_;               // |net acceleration|^2 of the owned particles in the last step
+  bool acc2_reset_ = false;                // a rebuild reordered the particles: acc2_ is zeroed
 
   // Test hook FEDEM_TEST_NAN_VELOCITY=<id>:<step>: particle <id>'s velocity becomes NaN in step
   // <step> (counted from 1), so that a test sees the run stop on it.
   std::int64_t nan_hook_id_ = -1, nan_hook_step_ = -1;
   double freeze_level_ = -std::numeric_limits<double>::infinity();
-  std::vector<std::uint8_t> frozen_;  // per particle held (owned and ghosts), from the last rebuild
+  std::vector<std::uint8_t> frozen_;   // per particle held (owned and ghosts), from the last rebuild
+  std::vector<std::uint32_t> moving_;  // the owned particles not frozen, ascending (the integrator's)
   // The first overlap beyond a radius this rank saw (a message; the next rebuild reports it).
   std::string deep_overlap_;
 

@@ -157,17 +157,18 @@ void DemSystem::check_domain() const {
   };
   for (std::size_t i = 0; i < ps_.n_owned && bad.empty(); ++i) {
     const Vec3 x = ps_.x[i];
-    const std::string who = "step " + std::to_string(step_) + ": particle " + std::to_string(ps_.gid[i]);
+    // The message's head is built only for a particle that fails (not one string per particle).
+    auto who = [&] { return "step " + std::to_string(step_) + ": particle " + std::to_string(ps_.gid[i]); };
     if (!finite(ps_.v[i]) || !finite(ps_.w[i]))
-      bad = who + " has a velocity that is not finite" + hint();
+      bad = who() + " has a velocity that is not finite" + hint();
     else if (!finite(x))
-      bad = who + " has a position that is not finite" + hint();
+      bad = who() + " has a position that is not finite" + hint();
     else if (x.x < d.lo.x - m || x.x > d.hi.x + m || x.y < d.lo.y - m || x.y > d.hi.y + m ||
              x.z < d.lo.z - m || x.z > d.hi.z + m)
-      bad = who + " left the domain: it is at " + vec_str(x) + ", the box is " + vec_str(d.lo) + " - " +
+      bad = who() + " left the domain: it is at " + vec_str(x) + ", the box is " + vec_str(d.lo) + " - " +
             vec_str(d.hi) + " (add walls, enlarge -dem_box or -dem_box_margin, or reduce -dem_dt)";
     else if (norm(x - ps_.x_build[i]) > slabs_->min_width())
-      bad = who + " moved " + std::to_string(norm(x - ps_.x_build[i])) +
+      bad = who() + " moved " + std::to_string(norm(x - ps_.x_build[i])) +
             " m since the last neighbour rebuild, more than a slab (" + std::to_string(slabs_->min_width()) +
             " m): the time step is too large (-dem_dt)";
   }

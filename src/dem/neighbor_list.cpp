@@ -86,11 +86,29 @@ void DemSystem::sort_and_build_lists(bool at_build) {
 
   // Frozen particles (set_freeze_level): wholly below the level at this rebuild. They keep still
   // and only serve as a boundary, so pairs of two frozen particles are left out of the list.
+  // The integrator visits only the owned particles in moving_; the others' forces (summed by the
+  // force loop from their pairs with moving particles) are zeroed here, their acceleration is 0.
   frozen_.assign(n, 0);
   if (freeze_level_ > -std::numeric_limits<double>::infinity())
     for (std::size_t i = 0; i < n; ++i) frozen_[i] = pos[i].z + ps_.r[i] < freeze_level_;
-  for (std::size_t i = 0; i < n_owned; ++i)
-    if (frozen_[i]) ps_.v[i] = ps_.w[i] = Vec3{};
+  moving_.clear();
+  acc2_reset_ = true;  // the integrator zeroes them (a restore keeps none until the first step)
+  for (std::size_t i = 0; i < n_owned; ++i) {
+    if (!frozen_[i]) {
+      moving_.push_back(static_cast<std::uint32_t>(i));
+      continue;
+    }
+    ps_.v[i] = ps_.w[i] = ps_.f[i] = ps_.t[i] = Vec3{};
+  }
+  // Cells holding a particle that is not frozen: a frozen particle's stencil visits only these
+  // (deep in a frozen bed, none), so the frozen bulk costs a pass, not a neighbour search.
+  const bool any_frozen = std::find(frozen_.begin(), frozen_.end(), 1) != frozen_.end();
+  cell_live_.assign(ncell, 1);
+  if (any_frozen) {
+    std::fill(cell_live_.begin(), cell_live_.end(), 0);
+    for (std::size_t i = 0; i < n; ++i)
+      if (!frozen_[i]) cell_live_[cell_of_[i]] = 1;
+  }
 
   // 4. Half list over the forward stencil, histories looked up by partner id.
   const double skin = skin_;
@@ -116,6 +134,7 @@ void DemSystem::sort_and_build_lists(bool at_build) {
     const double ri = ps_.r[i];
     const bool i_ghost = i >= n_owned;
     const std::int64_t gi = ps_.gid[i];
+    const bool i_frozen = frozen_[i] != 0;
     auto consider = [&](std::uint32_t q_begin, std::uint32_t q_end) {
       for (std::uint32_t q = q_begin; q < q_end; ++q) {
         const std::uint32_t j = order_[q];
@@ -134,13 +153,14 @@ void DemSystem::sort_and_build_lists(bool at_build) {
                     static_cast<std::uint16_t>(ma * nm + mb), h ? *h : ContactHistory{});
       }
     };
-    consider(static_cast<std::uint32_t>(p + 1), cell_start_[c + 1]);
+    if (!i_frozen || cell_live_[c]) consider(static_cast<std::uint32_t>(p + 1), cell_start_[c + 1]);
     for (int dx = 0; dx <= 1; ++dx)
       for (int dy = (dx ? -1 : 0); dy <= 1; ++dy)
         for (int dz = (dx || dy ? -1 : 1); dz <= 1; ++dz) {
           const int x2 = cx + dx, y2 = cy + dy, z2 = cz + dz;
           if (x2 >= nxl_ || y2 < 0 || y2 >= ny_ || z2 < 0 || z2 >= nz_) continue;
           const std::size_t c2 = (static_cast<std::size_t>(x2) * ny_ + y2) * nz_ + z2;
+          if (i_frozen && !cell_live_[c2]) continue;
           consider(cell_start_[c2], cell_start_[c2 + 1]);
         }
   }

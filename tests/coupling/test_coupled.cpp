@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <memory>
+#include <tuple>
 #include <vector>
 
 #include "coupling/coupling.hpp"
@@ -99,10 +100,16 @@ struct Coupled {
     Material soil;  // Table 1 sand: E = 38 MPa, friction 0.68, rolling resistance
     Material wall;
     wall.friction = 0;  // frictionless walls carry no vertical load
-    std::vector<Wall> walls = {{"x0", {0, 0, 0}, {1, 0, 0}, {}, 0},
-                               {"x1", {0.083, 0, 0}, {-1, 0, 0}, {}, 0},
-                               {"y0", {0, 0, 0}, {0, 1, 0}, {}, 0},
-                               {"y1", {0, 0.035, 0}, {0, -1, 0}, {}, 0}};
+    std::vector<Wall> walls;
+    for (const auto &[name, point, normal] :
+         {std::tuple<const char *, Vec3, Vec3>{"x0", {0, 0, 0}, {1, 0, 0}},
+          {"x1", {0.083, 0, 0}, {-1, 0, 0}},
+          {"y0", {0, 0, 0}, {0, 1, 0}},
+          {"y1", {0, 0.035, 0}, {0, -1, 0}}}) {
+      Wall w;
+      w.name = name, w.point = point, w.normal = normal;
+      walls.push_back(w);
+    }
     dem = std::make_unique<DemSystem>(comm, p, MaterialTable({soil}), std::vector<Material>{wall}, walls);
     int rank = 0;
     MPI_Comm_rank(comm, &rank);
@@ -419,8 +426,9 @@ TEST(Coupled, SubcycledFacetsFollowTheFePathAtAnyNp) {
     }
     int size = 1;
     MPI_Comm_size(comm, &size);
-    if (size == 1)
+    if (size == 1) {
       EXPECT_GE(node, 0);  // the path is checked on the serial runs (every rank holds every facet)
+    }
     EXPECT_EQ(c.coupling->fe_steps(), (3000 - 500) / 10 * subcycles);
     return gather(c);
   };

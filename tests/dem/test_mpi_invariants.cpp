@@ -169,6 +169,58 @@ TEST(DemMpi, SettledPackingIsBitwiseIdenticalAtAnyRankCount) {
   MPI_Barrier(PETSC_COMM_WORLD);
 }
 
+// set_freeze_level: the particles wholly below the level keep their place and are still, the
+// others fall onto them, and the run is still bitwise that of the serial run (the integrator then
+// visits only the particles that move, the neighbour search skips the frozen cells).
+TEST(DemMpi, FrozenParticlesStayPutAndTheRestIsBitwiseAtAnyRankCount) {
+  const Box box{{0, 0, 0}, {0.3, 0.05, 0.12}};
+  DemParams p = params(box);
+  auto walls = test::box_walls(box);
+  const double level = 0.04;
+  const auto init_all = [&](MPI_Comm c) {
+    return test::random_packing(c, {{0, 0, 0}, {0.3, 0.05, 0.1}}, 1500, 0.0035, 0.001, 0.0015, 0.0055);
+  };
+  auto run = [&](MPI_Comm c) {
+    DemSystem dem(c, p, MaterialTable({Material{}}), {Material{}}, walls);
+    dem.set_particles(init_all(c));
+    const std::vector<ParticleRow> before = gather_particles(dem);
+    dem.set_freeze_level(level);
+    dem.run(3000);
+    return std::make_tuple(before, gather_particles(dem), dem.unbalanced_force_ratio());
+  };
+  const auto par_run = run(PETSC_COMM_WORLD);
+  if (world_rank() == 0) {
+    const auto ser_run = run(MPI_COMM_SELF);
+    const auto &before = std::get<0>(ser_run), &par = std::get<1>(par_run), &ser = std::get<1>(ser_run);
+    ASSERT_EQ(before.size(), ser.size());
+    ASSERT_EQ(par.size(), ser.size());
+    EXPECT_EQ(std::get<2>(par_run), std::get<2>(ser_run)) << "unbalanced force ratio";
+    int frozen = 0;
+    double fell = 0;
+    for (std::size_t k = 0; k < ser.size(); ++k) {
+      ASSERT_EQ(par[k].id, ser[k].id);
+      EXPECT_EQ(par[k].x, ser[k].x);
+      EXPECT_EQ(par[k].y, ser[k].y);
+      EXPECT_EQ(par[k].z, ser[k].z);
+      EXPECT_EQ(par[k].vz, ser[k].vz);
+      if (before[k].z + before[k].r < level) {  // frozen from the first step
+        ++frozen;
+        EXPECT_EQ(ser[k].x, before[k].x);
+        EXPECT_EQ(ser[k].y, before[k].y);
+        EXPECT_EQ(ser[k].z, before[k].z);
+        EXPECT_EQ(ser[k].vx, 0.0);
+        EXPECT_EQ(ser[k].vz, 0.0);
+      } else {
+        fell = std::max(fell, before[k].z - ser[k].z);
+      }
+    }
+    EXPECT_GT(frozen, 300);                // about a third of the cloud
+    EXPECT_GT(fell, 0.01);                 // the others fell onto them
+    EXPECT_GT(std::get<2>(ser_run), 0.0);  // still settling: the free particles carry net forces
+  }
+  MPI_Barrier(PETSC_COMM_WORLD);
+}
+
 // -dem_balance_weight time: a rank whose core is three times slower (a work clock running three
 // times faster per unit of work) is given about a third of the others' particles, and the results
 // are still bitwise those of the serial run.
