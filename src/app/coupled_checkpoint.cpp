@@ -10,7 +10,9 @@ namespace fedem {
 
 namespace {
 
-constexpr int kWidth = 25;
+// Per FE node: id, u (3), v (3), the coupling's start, velocity, distributed force (9), its exact
+// sums (6), the relaxation's previous internal force (3), its averaged load and internal force (6).
+constexpr int kWidth = 31;
 
 void put3(std::vector<double> &row, Vec3 a) {
   row.push_back(a.x);
@@ -38,10 +40,12 @@ std::string write_coupled_checkpoint(CheckpointWriter &w, FeModel &model, const 
   for (std::size_t k = 0; same && k < s.node.size(); ++k) same = dof_of[k].first == s.node[k];
   if (!same)
     throw Error("coupled checkpoint: the coupling's nodes are not the FE owned nodes (internal error)");
-  const PetscScalar *u, *vel, *fp;
+  const PetscScalar *u, *vel, *fp, *pa, *fa;
   FEDEM_PETSC(VecGetArrayRead(model.displacement(), &u));
   FEDEM_PETSC(VecGetArrayRead(model.velocity(), &vel));
   FEDEM_PETSC(VecGetArrayRead(dr.previous_force(), &fp));
+  FEDEM_PETSC(VecGetArrayRead(dr.average_load(), &pa));
+  FEDEM_PETSC(VecGetArrayRead(dr.average_internal_force(), &fa));
   std::vector<double> rows;
   rows.reserve(s.node.size() * kWidth);
   for (std::size_t k = 0; k < s.node.size(); ++k) {
@@ -57,10 +61,14 @@ std::string write_coupled_checkpoint(CheckpointWriter &w, FeModel &model, const 
       rows.push_back(bits_as_double(s.sums[3 * k + c].lo));
     }
     for (int c = 0; c < 3; ++c) rows.push_back(PetscRealPart(fp[d + c]));
+    for (int c = 0; c < 3; ++c) rows.push_back(PetscRealPart(pa[d + c]));
+    for (int c = 0; c < 3; ++c) rows.push_back(PetscRealPart(fa[d + c]));
   }
   FEDEM_PETSC(VecRestoreArrayRead(model.displacement(), &u));
   FEDEM_PETSC(VecRestoreArrayRead(model.velocity(), &vel));
   FEDEM_PETSC(VecRestoreArrayRead(dr.previous_force(), &fp));
+  FEDEM_PETSC(VecRestoreArrayRead(dr.average_load(), &pa));
+  FEDEM_PETSC(VecRestoreArrayRead(dr.average_internal_force(), &fa));
   // Everything to rank 0, in node id order.
   int rank = 0, size = 1;
   MPI_Comm_rank(w.comm(), &rank);
@@ -96,6 +104,7 @@ std::string write_coupled_checkpoint(CheckpointWriter &w, FeModel &model, const 
   w.attribute("coupled", "dr_damping", ds.damping);
   w.attribute("coupled", "dr_last_ratio", ds.last_ratio);
   w.attribute("coupled", "dr_have_previous", static_cast<std::int64_t>(ds.have_previous));
+  w.attribute("coupled", "dr_averaged", ds.averaged);
   w.write("coupled/last_interval_force",
           rank == 0
               ? std::vector<double>{s.last_interval_force.x, s.last_interval_force.y, s.last_interval_force.z}
@@ -147,10 +156,12 @@ void read_coupled_checkpoint(const CheckpointReader &r, FeModel &model, DynamicR
   // The FE state of this rank's owned nodes.
   const FeMesh &mesh = model.mesh();
   std::string bad;
-  PetscScalar *u, *vel, *fp;
+  PetscScalar *u, *vel, *fp, *pa, *fa;
   FEDEM_PETSC(VecGetArray(model.displacement(), &u));
   FEDEM_PETSC(VecGetArray(model.velocity(), &vel));
   FEDEM_PETSC(VecGetArray(dr.previous_force(), &fp));
+  FEDEM_PETSC(VecGetArray(dr.average_load(), &pa));
+  FEDEM_PETSC(VecGetArray(dr.average_internal_force(), &fa));
   for (PetscInt v = 0; v < mesh.num_nodes() && bad.empty(); ++v) {
     if (!mesh.owned(v)) continue;
     const auto it =
@@ -161,17 +172,23 @@ void read_coupled_checkpoint(const CheckpointReader &r, FeModel &model, DynamicR
     }
     const double *p = &rows[it->second * kWidth];
     const PetscInt d = mesh.owned_dof(v);
-    for (int c = 0; c < 3; ++c) u[d + c] = p[1 + c], vel[d + c] = p[4 + c], fp[d + c] = p[22 + c];
+    for (int c = 0; c < 3; ++c) {
+      u[d + c] = p[1 + c], vel[d + c] = p[4 + c], fp[d + c] = p[22 + c];
+      pa[d + c] = p[25 + c], fa[d + c] = p[28 + c];
+    }
   }
   FEDEM_PETSC(VecRestoreArray(model.displacement(), &u));
   FEDEM_PETSC(VecRestoreArray(model.velocity(), &vel));
   FEDEM_PETSC(VecRestoreArray(dr.previous_force(), &fp));
+  FEDEM_PETSC(VecRestoreArray(dr.average_load(), &pa));
+  FEDEM_PETSC(VecRestoreArray(dr.average_internal_force(), &fa));
   r.check(bad);
   DynamicRelaxation::State ds;
   ds.steps = r.int_attribute("coupled", "dr_steps");
   ds.damping = r.real_attribute("coupled", "dr_damping");
   ds.last_ratio = r.real_attribute("coupled", "dr_last_ratio");
   ds.have_previous = r.int_attribute("coupled", "dr_have_previous") != 0;
+  ds.averaged = r.int_attribute("coupled", "dr_averaged");
   dr.restore(ds);
   model.refresh_local();
   coupling.restore(s);

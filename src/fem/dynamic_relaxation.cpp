@@ -25,12 +25,14 @@ DampingMode parse_damping_mode(const std::string &s) {
 }
 
 DynamicRelaxation::DynamicRelaxation(FeModel &model, const DrParams &params) : model_(model), p_(params) {
-  for (Vec *w : {&f_prev_, &residual_, &reaction_, &df_, &mv_, &v_old_}) *w = model_.create_global_vec();
+  for (Vec *w : {&f_prev_, &residual_, &reaction_, &df_, &mv_, &v_old_, &p_avg_, &f_avg_})
+    *w = model_.create_global_vec();
   p_.check_every = std::max(1, p_.check_every);
+  p_.residual_window = std::max(0, p_.residual_window);
 }
 
 DynamicRelaxation::~DynamicRelaxation() {
-  for (Vec *w : {&f_prev_, &residual_, &reaction_, &df_, &mv_, &v_old_}) VecDestroy(w);
+  for (Vec *w : {&f_prev_, &residual_, &reaction_, &df_, &mv_, &v_old_, &p_avg_, &f_avg_}) VecDestroy(w);
 }
 
 void DynamicRelaxation::setup(double dt_target) {
@@ -90,9 +92,32 @@ void DynamicRelaxation::setup(double dt_target) {
            ? p_.damping
            : (eig_.lanczos_min > 0 ? 2 * std::sqrt(eig_.lanczos_min / s) : 0.0);
   have_previous_ = false;
+  averaged_ = 0;
 }
 
-void DynamicRelaxation::update(bool check, bool advance) {
+void DynamicRelaxation::accumulate_averages() {
+  // A plain mean over the first W steps, then weight 1/W: per dof on its owner (any rank count).
+  ++averaged_;
+  const double w = 1.0 / static_cast<double>(std::min<std::int64_t>(averaged_, p_.residual_window));
+  averaged_ = std::min<std::int64_t>(averaged_, p_.residual_window);
+  const PetscInt nd = model_.owned_dofs();
+  PetscScalar *pa, *fa;
+  const PetscScalar *P, *F;
+  FEDEM_PETSC(VecGetArray(p_avg_, &pa));
+  FEDEM_PETSC(VecGetArray(f_avg_, &fa));
+  FEDEM_PETSC(VecGetArrayRead(model_.external_force(), &P));
+  FEDEM_PETSC(VecGetArrayRead(model_.internal_force(), &F));
+  for (PetscInt d = 0; d < nd; ++d) {
+    pa[d] += w * (P[d] - pa[d]);
+    fa[d] += w * (F[d] - fa[d]);
+  }
+  FEDEM_PETSC(VecRestoreArrayRead(model_.internal_force(), &F));
+  FEDEM_PETSC(VecRestoreArrayRead(model_.external_force(), &P));
+  FEDEM_PETSC(VecRestoreArray(f_avg_, &fa));
+  FEDEM_PETSC(VecRestoreArray(p_avg_, &pa));
+}
+
+void DynamicRelaxation::update(bool check, bool advance, bool averaged) {
   PhaseScope scope(update_timer_);
   const PetscInt nd = model_.owned_dofs();
   const auto &con = model_.constrained();
@@ -113,13 +138,23 @@ void DynamicRelaxation::update(bool check, bool advance) {
     FEDEM_PETSC(VecGetArray(mv_, &mv));
     FEDEM_PETSC(VecGetArray(v_old_, &vo));
     FEDEM_PETSC(VecGetArrayRead(f_prev_, &fp));
+    // The residual and reactions of the averaged forces, or of this step's.
+    const PetscScalar *Pr = P, *Fr = F;
+    if (averaged) {
+      FEDEM_PETSC(VecGetArrayRead(p_avg_, &Pr));
+      FEDEM_PETSC(VecGetArrayRead(f_avg_, &Fr));
+    }
     for (PetscInt d = 0; d < nd; ++d) {
       const bool fixed = con[d];
-      res[d] = fixed ? 0.0 : P[d] - F[d];
-      reac[d] = fixed ? F[d] - P[d] : 0.0;
+      res[d] = fixed ? 0.0 : Pr[d] - Fr[d];
+      reac[d] = fixed ? Fr[d] - Pr[d] : 0.0;
       df[d] = fixed || !have_previous_ ? 0.0 : F[d] - fp[d];
       vo[d] = v[d];
       mv[d] = m[d] * v[d];
+    }
+    if (averaged) {
+      FEDEM_PETSC(VecRestoreArrayRead(f_avg_, &Fr));
+      FEDEM_PETSC(VecRestoreArrayRead(p_avg_, &Pr));
     }
     FEDEM_PETSC(VecRestoreArrayRead(f_prev_, &fp));
     FEDEM_PETSC(VecRestoreArray(v_old_, &vo));
@@ -161,7 +196,7 @@ double inverse_scale(double top) {
 
 }  // namespace
 
-double DynamicRelaxation::finish_check(bool adapt) {
+double DynamicRelaxation::finish_check(bool adapt, bool averaged) {
   // The norms and the Rayleigh quotient decide when the run stops and how it is damped, so they are
   // exact sums (of squares and products of the owners' values, scaled by powers of two from the
   // global maxima): the same bits at any rank count. Two reductions: the maxima (and whether any
@@ -170,7 +205,7 @@ double DynamicRelaxation::finish_check(bool adapt) {
   enum { kRes, kReac, kLoad, kV, kDf, kMv, kBad, kTops };
   const PetscInt nd = model_.owned_dofs();
   const PetscScalar *arr[6];
-  Vec vecs[6] = {residual_, reaction_, model_.external_force(), v_old_, df_, mv_};
+  Vec vecs[6] = {residual_, reaction_, averaged ? p_avg_ : model_.external_force(), v_old_, df_, mv_};
   for (int k = 0; k < 6; ++k) FEDEM_PETSC(VecGetArrayRead(vecs[k], &arr[k]));
   double top[kTops] = {0, 0, 0, 0, 0, 0, model_.summed_out_of_range() ? 1.0 : 0.0};
   const int scanned = adapt ? 6 : 3;  // the damping terms only when they are used
@@ -274,9 +309,11 @@ void DynamicRelaxation::throw_unsummable() const {
 
 void DynamicRelaxation::step() {
   model_.compute_internal_force();
+  const bool averaged = p_.residual_window > 0;
+  if (averaged) accumulate_averages();
   const bool check = steps_ % p_.check_every == 0;
-  update(check, true);
-  if (check) last_ratio_ = finish_check(true);
+  update(check, true, averaged);
+  if (check) last_ratio_ = finish_check(true, averaged);
   ++steps_;
   // The next check estimates the damping from the force change over one step, so the force of
   // the step before it is kept.
@@ -289,8 +326,8 @@ void DynamicRelaxation::step() {
 
 double DynamicRelaxation::residual_ratio() {
   model_.compute_internal_force();
-  update(true, false);
-  last_ratio_ = finish_check(false);
+  update(true, false, false);
+  last_ratio_ = finish_check(false, false);
   return last_ratio_;
 }
 

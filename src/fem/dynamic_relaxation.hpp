@@ -12,7 +12,11 @@
 // i.e. critical damping of the mode the structure is moving in, updated every check.
 // Mass scaling (fictitious masses; docs/model.md section 2): `none`; `factor` (M times a given number);
 // `auto`: the smallest factor >= 1 that makes a requested dt (n DE steps, dt_FE = n dt_DE) stable.
-// Convergence: |P - f_int| on the free dofs over the applied load, max(|P|, |reactions|).
+// Convergence: |P - f_int| on the free dofs over the applied load, max(|P|, |reactions|). With a
+// residual window W > 0, of the loads and internal forces averaged over about the last W steps
+// (exponentially, weight 1/W; the first W steps a plain mean): under loads that fluctuate from
+// step to step (grains rattling on a coupled sheet) the instantaneous ratio has a floor set by the
+// fluctuation, the averaged one says whether the mean state is in equilibrium.
 //
 // Rank-count independence (a run gives the same bits at any np, so a checkpoint can be resumed on
 // another rank count): the forces are FeModel's exact sums, the update is per dof on its owner,
@@ -44,6 +48,7 @@ struct DrParams {
   double tolerance = 1e-6;  // residual / applied load (-)
   std::int64_t max_steps = 1000000;
   int check_every = 10;             // steps between residual checks and damping updates
+  int residual_window = 0;          // steps the residual's forces are averaged over; 0: none
   int lanczos_iterations = 200;     // most Lanczos iterations of the lambda_max estimate
   double lanczos_tolerance = 1e-3;  // its residual bound over the estimate, to accept it (-)
 };
@@ -71,7 +76,7 @@ class DynamicRelaxation {
   // Collective: steps until the residual ratio is below the tolerance or max_steps; `on_check`
   // (if given) sees the step count and residual ratio at every check, on every rank.
   DrResult solve(const std::function<void(std::int64_t, double)> &on_check = {});
-  // Collective: residual ratio of the current state (computes the internal force).
+  // Collective: residual ratio of the current state (computes the internal force; never averaged).
   double residual_ratio();
 
   double dt() const { return dt_; }
@@ -85,36 +90,43 @@ class DynamicRelaxation {
   // What a checkpoint holds to resume the relaxation bitwise: the step count (it fixes the check
   // schedule), the damping estimate, the last residual ratio, and whether previous_force() holds
   // the internal force of the step before the next check (its Rayleigh quotient needs it).
+  // With a residual window, also the steps averaged so far (capped at the window) and the two
+  // averages, average_load() and average_internal_force().
   struct State {
     std::int64_t steps = 0;
     double damping = 0, last_ratio = 1;
     bool have_previous = false;
+    std::int64_t averaged = 0;
   };
-  State state() const { return {steps_, c_, last_ratio_, have_previous_}; }
+  State state() const { return {steps_, c_, last_ratio_, have_previous_, averaged_}; }
   // After setup(): the setup's dt and mass scale stay, the rest is the checkpoint's.
   void restore(const State &s) {
     steps_ = s.steps;
     c_ = s.damping;
     last_ratio_ = s.last_ratio;
     have_previous_ = s.have_previous;
+    averaged_ = s.averaged;
   }
   Vec previous_force() const { return f_prev_; }  // the owned dofs, laid out as the displacement
+  Vec average_load() const { return p_avg_; }     // the same layout
+  Vec average_internal_force() const { return f_avg_; }
 
  private:
   // The fused loop over the owned dofs: residual and damping terms (check), central-difference
   // update (advance).
-  void update(bool check, bool advance);
-  double finish_check(bool adapt);
+  void update(bool check, bool advance, bool averaged);
+  double finish_check(bool adapt, bool averaged);
+  void accumulate_averages();
   [[noreturn]] void throw_unsummable() const;
 
   FeModel &model_;
   DrParams p_;
   EigenEstimate eig_;
   double dt_ = 0, dt_stable_ = 0, c_ = 0, last_ratio_ = 1;
-  std::int64_t steps_ = 0;
+  std::int64_t steps_ = 0, averaged_ = 0;
   bool have_previous_ = false;
   Vec f_prev_ = nullptr, residual_ = nullptr, reaction_ = nullptr, df_ = nullptr, mv_ = nullptr,
-      v_old_ = nullptr;
+      v_old_ = nullptr, p_avg_ = nullptr, f_avg_ = nullptr;
   PhaseTimer update_timer_{"FE update"};
 };
 

@@ -14,7 +14,7 @@ namespace {
 
 struct Raw {
   long long layers, long_ribs, trans_ribs, seg_el, width_el, thick_el, substeps, subcycles, max_steps,
-      check_every, lanczos;
+      check_every, lanczos, residual_window;
   std::vector<double> center, fbox, fcavity;
   std::string kinematics = "small_strain", element = "hex8", mass_scaling = "none", damping = "adaptive";
 };
@@ -107,6 +107,10 @@ PetscErrorCode read_all(MPI_Comm comm, FeOptions &o, Raw &r) {
       opt_int(PetscOptionsObject, "-fe_max_steps", "Most FE steps of one equilibrium solve", &r.max_steps));
   PetscCall(opt_int(PetscOptionsObject, "-fe_check_every",
                     "FE steps between residual checks and damping updates", &r.check_every));
+  PetscCall(opt_int(PetscOptionsObject, "-fe_residual_window",
+                    "FE steps the residual's loads and internal forces are averaged over (0: the residual "
+                    "of each step; a coupled sheet under rattling grains needs an average)",
+                    &r.residual_window));
   PetscCall(opt_int(PetscOptionsObject, "-fe_lanczos_its",
                     "Most Lanczos iterations of the lambda_max estimate (the Gershgorin bound is used if it "
                     "has not converged by then)",
@@ -142,6 +146,7 @@ FeOptions read_fe_options(MPI_Comm comm) {
   r.subcycles = o.subcycles;
   r.max_steps = o.dr.max_steps;
   r.check_every = o.dr.check_every;
+  r.residual_window = o.dr.residual_window;
   r.lanczos = o.dr.lanczos_iterations;
   r.center = {o.grid.center_x, o.grid.center_y};
   r.fbox.assign(o.formation_params.box.begin(), o.formation_params.box.end());
@@ -186,6 +191,8 @@ FeOptions read_fe_options(MPI_Comm comm) {
   e.require(o.dr.tolerance > 0, "-fe_tolerance must be > 0");
   e.require(r.max_steps >= 1, "-fe_max_steps must be >= 1");
   e.require(r.check_every >= 1, "-fe_check_every must be >= 1");
+  e.require(r.residual_window >= 0 && r.residual_window <= 1000000,
+            "-fe_residual_window must be in [0, 1000000]");
   e.require(r.lanczos >= 2 && r.lanczos <= 10000, "-fe_lanczos_its must be in [2, 10000]");
   e.require(o.dr.lanczos_tolerance > 0 && o.dr.lanczos_tolerance < 1, "-fe_lanczos_tol must be in (0, 1)");
   e.require(
@@ -213,6 +220,7 @@ FeOptions read_fe_options(MPI_Comm comm) {
   o.dr.damping_mode = parse_damping_mode(r.damping);
   o.dr.max_steps = r.max_steps;
   o.dr.check_every = static_cast<int>(r.check_every);
+  o.dr.residual_window = static_cast<int>(r.residual_window);
   o.dr.lanczos_iterations = static_cast<int>(r.lanczos);
   o.substeps = static_cast<int>(r.substeps);
   o.subcycles = static_cast<int>(r.subcycles);

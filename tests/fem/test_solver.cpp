@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <array>
 #include <cmath>
 #include <string>
 #include <utility>
@@ -190,6 +191,56 @@ TEST(DynamicRelaxation, ConvergesToTheDirectStaticSolution) {
   EXPECT_TRUE(r.converged);
   EXPECT_LT(err, 1e-6);
   VecDestroy(&ref);
+}
+
+// A load that fluctuates by +20 / -10 / -10 % from step to step about its mean (as grains
+// rattling on a sheet make it), on a cantilever relaxed under the mean load: the residual of each
+// step keeps a floor of about the fluctuation, the residual of forces averaged over
+// -fe_residual_window steps falls far below it, and the structure stays at the static solution of
+// the mean load either way.
+TEST(DynamicRelaxation, AveragedResidualSeesThroughAFluctuatingLoad) {
+  MPI_Comm comm = PETSC_COMM_WORLD;
+  auto run = [&](int window, double &floor, double &err) {
+    FeMesh mesh(comm, box_mesh(12, 2, 2, {0, 0, 0}, {0.06, 0.01, 0.005}, 0.2));
+    FeModel model(mesh, {kGrid}, hex8::Kinematics::small_strain);
+    fix_box(model, NodeBox{{-1, -1, -1}, {0, 1, 1}});
+    const NodeBox tip{{0.06, -1, -1}, {0.06, 1, 1}};
+    const std::array<double, 3> mean{1.0, 0.5, -2.0};
+    add_load_box(model, tip, mean);
+    Vec ref = model.create_global_vec();
+    solve_static_direct(model, ref);
+    DrParams p;
+    p.tolerance = 1e-8;
+    p.max_steps = 400000;
+    p.residual_window = window;
+    DynamicRelaxation dr(model, p);
+    dr.setup();
+    EXPECT_TRUE(dr.solve().converged);  // under the mean load
+    floor = HUGE_VAL;
+    const double factor[3] = {1.2, 0.9, 0.9};
+    for (int n = 0; n < 20000; ++n) {
+      const double f = factor[n % 3];
+      FEDEM_PETSC(VecZeroEntries(model.external_force()));
+      add_load_box(model, tip, {f * mean[0], f * mean[1], f * mean[2]});
+      dr.step();
+      if (n >= 10000 && (dr.steps() - 1) % p.check_every == 0)
+        floor = std::min(floor, dr.last_residual_ratio());
+    }
+    err = rel_diff(gather_by_id(model, model.displacement()), gather_by_id(model, ref));
+    VecDestroy(&ref);
+  };
+  double floor0 = 0, err0 = 0, floor1 = 0, err1 = 0;
+  run(0, floor0, err0);
+  run(1000, floor1, err1);
+  if (rank_of(comm) == 0)
+    std::printf(
+        "[dr, fluctuating load] lowest residual ratio of the last 10,000 steps: %.2e per step, %.2e "
+        "averaged over 1,000 steps; |u - u_static| / |u_static|: %.2e, %.2e\n",
+        floor0, floor1, err0, err1);
+  EXPECT_GT(floor0, 1e-3);
+  EXPECT_LT(floor1, 1e-2 * floor0);
+  EXPECT_LT(err0, 1e-3);
+  EXPECT_LT(err1, 1e-3);
 }
 
 TEST(DynamicRelaxation, MassScalingMakesARequestedStepStable) {

@@ -11,6 +11,8 @@
 #   footing_curve_rank_invariance     np 1 and np 2: the same curve to the last digit
 #   footing_resume_np1, _np2          the np 2 run resumed from its checkpoints at np 1 and 2: the
 #                                     same curve
+#   footing_curve_window_np2,         with the averaged FE residual (-fe_residual_window), and
+#   footing_resume_window_np1         resumed at np 1 from its checkpoints: the same curve
 #   footing_plot                      tools/plot_footing.py writes its PNG files
 #   bad_input_footing_*               one-line errors, non-zero exit
 set(ft_env "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
@@ -81,6 +83,18 @@ foreach(np 1 2)
           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/resume.sh $<TARGET_FILE:fedem> ${FEDEM_MPIEXEC} ${ft_work}/np2 ${np}
                   ${ft_work}/resume_np${np} ${FEDEM_H5PY_PYTHON} -- ${ft_footing})
 endforeach()
+
+# The averaged FE residual (-fe_residual_window, 100 FE steps): the run is checkpointed and
+# resumed at np 1 from its checkpoints, which must hold the averages: the same curve. (In this
+# fixture the sheet's residual is not a rattling floor: the footing still creeps when an increment
+# is held, and the averaged ratio sits near 0.2 as the instantaneous one does.)
+set(ft_window ${ft_footing} -fe_residual_window 100)
+ft_test(footing_curve_window_np2 PROCESSORS 2 SETUP footing_window REQUIRES footing_pack
+        ENV "CHECK_ARGS=--stop=failure"
+        COMMAND ${ft_run} 2 ${ft_work}/window ${FEDEM_H5PY_PYTHON} -- ${ft_window} -checkpoint_every 400)
+ft_test(footing_resume_window_np1 PROCESSORS 1 REQUIRES footing_window
+        COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/resume.sh $<TARGET_FILE:fedem> ${FEDEM_MPIEXEC} ${ft_work}/window 1
+                ${ft_work}/resume_window ${FEDEM_H5PY_PYTHON} -- ${ft_window})
 
 add_test(NAME footing_plot COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_plot.sh ${FEDEM_H5PY_PYTHON}
                                    ${CMAKE_SOURCE_DIR}/tools ${ft_work}/plots ${ft_work}/np1 ${ft_work}/step_cap)
