@@ -5,6 +5,8 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <limits>
+#include <string>
 
 #include "mpi/error.hpp"
 
@@ -99,8 +101,12 @@ void Checkpointing::after_step(std::int64_t step, double time, const CheckpointS
   const char *name = StopSignals::name(any[0]);
   const std::string file = dir_ + "/" + checkpoint_file_name(step);
   if (rank_ == 0) {
-    std::printf("[checkpoint] %s: stopped after step %lld of %lld (t = %.6e s); checkpoint %s\n", name,
-                static_cast<long long>(step), static_cast<long long>(last_step_), time, file.c_str());
+    // A study that runs until its own criteria stop it has no last step to name.
+    const std::string of = last_step_ == std::numeric_limits<std::int64_t>::max()
+                               ? std::string()
+                               : " of " + std::to_string(last_step_);
+    std::printf("[checkpoint] %s: stopped after step %lld%s (t = %.6e s); checkpoint %s\n", name,
+                static_cast<long long>(step), of.c_str(), time, file.c_str());
     std::printf("[checkpoint] resume with: %s\n", resume_command(size_, file).c_str());
     std::fflush(stdout);
   }
