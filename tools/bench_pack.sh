@@ -26,9 +26,9 @@ r = json.load(open(f"{run}/summary.json"))["results"]
 # Particles present during each stage: the layers' clouds added, the trims' removals taken off.
 new, removed = {}, {}
 for line in open(log):
-    m = re.match(r"\[pack\] (.*?)  step .*? (\d+) new particles", line)
+    m = re.match(r"\[pack\] step \d+  (.*?) \(\+\d+\)  .*? (\d+) new particles", line)
     if m: new[m.group(1)] = int(m.group(2))
-    m = re.match(r"\[pack\] (.*?)  step .*? (\d+) particles removed", line)
+    m = re.match(r"\[pack\] step \d+  (.*?) \(\+\d+\)  .*? (\d+) particles removed", line)
     if m: removed[m.group(1)] = int(m.group(2))
 n, psteps, secs, layers = 0, 0.0, 0.0, 0
 for k in sorted(r["stages"], key=int):
