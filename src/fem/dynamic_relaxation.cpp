@@ -97,9 +97,8 @@ void DynamicRelaxation::setup(double dt_target) {
 
 void DynamicRelaxation::accumulate_averages() {
   // A plain mean over the first W steps, then weight 1/W: per dof on its owner (any rank count).
-  ++averaged_;
-  const double w = 1.0 / static_cast<double>(std::min<std::int64_t>(averaged_, p_.residual_window));
-  averaged_ = std::min<std::int64_t>(averaged_, p_.residual_window);
+  averaged_ = std::min<std::int64_t>(averaged_ + 1, p_.residual_window);
+  const double w = 1.0 / static_cast<double>(averaged_);
   const PetscInt nd = model_.owned_dofs();
   PetscScalar *pa, *fa;
   const PetscScalar *P, *F;

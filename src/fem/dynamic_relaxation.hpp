@@ -16,7 +16,8 @@
 // residual window W > 0, of the loads and internal forces averaged over about the last W steps
 // (exponentially, weight 1/W; the first W steps a plain mean): under loads that fluctuate from
 // step to step (grains rattling on a coupled sheet) the instantaneous ratio has a floor set by the
-// fluctuation, the averaged one says whether the mean state is in equilibrium.
+// fluctuation, the averaged one says whether the mean state is in equilibrium. The reactions of
+// the checks are then those of the averaged forces too.
 //
 // Rank-count independence (a run gives the same bits at any np, so a checkpoint can be resumed on
 // another rank count): the forces are FeModel's exact sums, the update is per dof on its owner,
