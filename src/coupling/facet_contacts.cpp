@@ -22,6 +22,7 @@ void FacetContacts::rebuild(const FacetGrid &grid, const InterfaceFacets &facets
   n_particles_ = particles.n;
   cand_start_.assign(particles.n + 1, 0);
   cand_facet_.clear();
+  cand_particles_.clear();
   const bool filter = std::isfinite(reach);
   for (std::size_t i = 0; i < particles.n; ++i) {
     const Vec3 x = particles.x[i];
@@ -39,6 +40,7 @@ void FacetContacts::rebuild(const FacetGrid &grid, const InterfaceFacets &facets
       cand_facet_.push_back(f);
     }
     cand_start_[i + 1] = cand_facet_.size();
+    if (cand_start_[i + 1] > cand_start_[i]) cand_particles_.push_back(static_cast<std::uint32_t>(i));
   }
 }
 
@@ -71,7 +73,8 @@ void FacetContacts::compute(const InterfaceFacets &facets, const ParticleSpan &p
   const auto by_pair = [](const FacetContactRecord &a, const FacetContactRecord &b) {
     return a.particle != b.particle ? a.particle < b.particle : a.facet < b.facet;
   };
-  for (std::size_t i = 0; i < particles.n; ++i) {
+  // Only the particles with candidates (a few percent of them next to a sheet), in index order.
+  for (const std::uint32_t i : cand_particles_) {
     const Vec3 x = particles.x[i];
     const double r = particles.radius[i];
     touch_.clear();

@@ -95,6 +95,7 @@ class FacetContacts {
   std::size_t n_particles_ = 0;
   std::vector<std::uint64_t> cand_start_;
   std::vector<std::uint32_t> cand_facet_;
+  std::vector<std::uint32_t> cand_particles_;  // the particles with candidates, in index order
   std::vector<FacetContactRecord> kept_, previous_;
   std::int64_t touching_ = 0;
   // Scratch of one particle (the few facets it touches), reused across particles.

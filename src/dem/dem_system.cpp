@@ -151,11 +151,13 @@ void DemSystem::move_prescribed_bodies() {
 
 void DemSystem::move_servo_bodies() {
   // One reduction for every servo body: force (3), moment (3), stiffness of its faces' contacts.
-  std::vector<int> servo;
+  std::vector<int> &servo = servo_bodies_;
+  servo.clear();
   for (std::size_t k = 0; k < bodies_.size(); ++k)
     if (bodies_[k].motion.kind == MotionKind::servo) servo.push_back(static_cast<int>(k));
   if (servo.empty()) return;
-  std::vector<ExactSum> sums(servo.size() * kWallSums);
+  std::vector<ExactSum> &sums = servo_sums_;
+  sums.assign(servo.size() * kWallSums, ExactSum{});
   for (std::size_t s = 0; s < servo.size(); ++s)
     for (int w : bodies_[servo[s]].faces)
       for (int c = 0; c < kWallSums; ++c) sums[s * kWallSums + c].add(wall_sums_[w * kWallSums + c]);

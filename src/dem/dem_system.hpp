@@ -405,6 +405,8 @@ class DemSystem {
   static constexpr int kWallSums = 7;
   std::vector<ExactSum> wall_sums_;
   std::vector<std::int64_t> wall_contacts_count_;
+  std::vector<int> servo_bodies_;  // scratch of move_servo_bodies (no per-step allocation)
+  std::vector<ExactSum> servo_sums_;
   ExternalInteraction *external_ = nullptr;
   std::vector<ExternalHistory> ext_hist_;  // scratch of a rebuild
   std::vector<double> acc2_;               // |net acceleration|^2 of the owned particles in the last step
