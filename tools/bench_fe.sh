@@ -6,8 +6,9 @@
 # update" (per rank, max over ranks) divided by elements x steps, and the whole relaxation loop
 # (with residual checks every 10 steps) the same way. The deck's own mesh (32 per segment, 2 across
 # a rib) is overridden: 1 brick across a rib and through the thickness, as the paper.
-# Both bricks: hex8 (the paper's) and hex8_im (incompatible modes, condensed per element: 720 B of
-# mode data per element on top of the 1.7 KB geometry); ELEMENTS="hex8" to time one.
+# Both bricks: hex8 (the paper's) and hex8_im (incompatible modes, condensed per element and
+# applied as K_c u: 4.6 KB of K_c and 720 B of mode data per element on top of the 1.6 KB
+# geometry); ELEMENTS="hex8" to time one.
 # Usage: tools/bench_fe.sh [steps]     (FEDEM=/path/to/fedem to choose the binary)
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)

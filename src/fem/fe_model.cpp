@@ -1,5 +1,6 @@
 #include "fem/fe_model.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -40,6 +41,14 @@ FeModel::FeModel(FeMesh &mesh, const std::vector<hex8::Material> &group_material
     }
   }
   check_collective(comm(), bad);
+  if (!modes_.empty()) {
+    kc_.resize(geometry_.size() * 576);
+    for (std::size_t c = 0; c < geometry_.size(); ++c) {
+      double K[24][24];
+      hex8::stiffness_im(geometry_[c], modes_[c], lame_[mesh_.cell_group(static_cast<PetscInt>(c))], K);
+      std::copy(&K[0][0], &K[0][0] + 576, &kc_[576 * c]);
+    }
+  }
 
   DM dm = mesh_.dm();
   FEDEM_PETSC(DMCreateGlobalVector(dm, &u_));
@@ -98,10 +107,20 @@ void FeModel::compute_internal_force() {
     double ue[8][3], fe[8][3];
     for (int a = 0; a < 8; ++a)
       for (int i = 0; i < 3; ++i) ue[a][i] = PetscRealPart(u[3 * n[a] + i]);
-    if (modes_.empty())
+    if (modes_.empty()) {
       hex8::internal_force(geometry_[c], lame_[mesh_.cell_group(c)], kinematics_, ue, fe);
-    else
-      hex8::internal_force_im(geometry_[c], modes_[c], lame_[mesh_.cell_group(c)], ue, fe);
+    } else {
+      // K_c u by columns (K_c is symmetric): 24 vector updates of 24 entries. Against the
+      // Gauss-point evaluation with the modes' solve (hex8::internal_force_im, the same forces to
+      // rounding): 2.6 times faster per FE step at the paper's mesh, 1.9 at a 10x finer one
+      // (tools/bench_fe.sh).
+      const double *__restrict K = &kc_[576 * static_cast<std::size_t>(c)];
+      const double *uv = &ue[0][0];
+      double *__restrict fv = &fe[0][0];
+      for (int r = 0; r < 24; ++r) fv[r] = 0;
+      for (int q = 0; q < 24; ++q)
+        for (int r = 0; r < 24; ++r) fv[r] += K[24 * q + r] * uv[q];
+    }
     double size = 0;
     for (int a = 0; a < 8; ++a) {
       ExactSum *s = &acc[assembly_.slot(n[a])];

@@ -165,6 +165,9 @@ class FeModel {
   std::vector<hex8::Lame> lame_;
   std::vector<hex8::Geometry> geometry_;
   std::vector<hex8::IncompatibleModes> modes_;  // per cell for hex8_im, empty for hex8
+  // hex8_im (small strain, linear): each cell's condensed stiffness K_c, 24 x 24 (N/m, 4.6 kB a
+  // cell), formed once; the internal force is K_c u.
+  std::vector<double> kc_;
   std::vector<char> group_active_;
   Vec u_ = nullptr, v_ = nullptr, m_ = nullptr, m_phys_ = nullptr, f_ext_ = nullptr, f_int_ = nullptr;
   Vec u_local_ = nullptr;

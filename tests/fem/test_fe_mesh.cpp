@@ -217,6 +217,49 @@ TEST(FeModel, DeactivatedElementsContributeNothing) {
   EXPECT_DOUBLE_EQ(sum_over_ranks(comm, double(frozen_local)), 3.0 * (3 * 2 * 3));
 }
 
+// hex8_im's internal force is applied as K_c u with each brick's condensed stiffness formed once:
+// on a distorted mesh it equals the element-by-element evaluation with the modes' solve
+// (hex8::internal_force_im), assembled here by hand, to rounding.
+TEST(FeModel, CondensedStiffnessGivesTheIncompatibleModesForce) {
+  MPI_Comm comm = PETSC_COMM_WORLD;
+  const HexMesh serial = test::box_mesh(5, 3, 2, {0, 0, 0}, {0.5, 0.3, 0.1}, 0.3);
+  FeMesh mesh(comm, serial);
+  const hex8::Material mat{1.4e9, 0.3, 910};
+  FeModel model(mesh, {mat}, hex8::Kinematics::small_strain, hex8::ElementType::hex8_im);
+  auto field = [](const double *x) {
+    return std::array<double, 3>{1e-4 * std::sin(9 * x[0]) * x[2], 2e-4 * x[2] * x[1], 3e-4 * x[0] * x[0]};
+  };
+  set_nodal(model, model.displacement(), field);
+  model.refresh_local();
+  model.compute_internal_force();
+  const std::vector<double> f = gather_by_id(model, model.internal_force());
+  std::vector<double> ref(serial.coords.size(), 0.0);
+  const hex8::Lame lame = hex8::Lame::of(mat);
+  for (std::int64_t c = 0; c < serial.num_cells(); ++c) {
+    double X[8][3], u[8][3], fe[8][3];
+    for (int a = 0; a < 8; ++a) {
+      const double *x = &serial.coords[3 * serial.cells[8 * c + a]];
+      const std::array<double, 3> ua = field(x);
+      for (int i = 0; i < 3; ++i) X[a][i] = x[i], u[a][i] = ua[i];
+    }
+    hex8::Geometry g;
+    hex8::IncompatibleModes im;
+    ASSERT_TRUE(hex8::compute_geometry(X, g));
+    ASSERT_TRUE(hex8::compute_incompatible_modes(X, g, lame, im));
+    hex8::internal_force_im(g, im, lame, u, fe);
+    for (int a = 0; a < 8; ++a)
+      for (int i = 0; i < 3; ++i) ref[3 * serial.cells[8 * c + a] + i] += fe[a][i];
+  }
+  ASSERT_EQ(f.size(), ref.size());
+  double scale = 0, diff = 0;
+  for (std::size_t k = 0; k < f.size(); ++k) {
+    scale = std::fmax(scale, std::fabs(ref[k]));
+    diff = std::fmax(diff, std::fabs(f[k] - ref[k]));
+  }
+  EXPECT_GT(scale, 1.0);  // N: a field that loads the bricks
+  EXPECT_LT(diff, 1e-11 * scale);
+}
+
 TEST(FeBoundary, RigidGroupAndNodeSetFixEveryNamedNodeOnce) {
   MPI_Comm comm = PETSC_COMM_WORLD;
   const HexMesh serial = small_formation();

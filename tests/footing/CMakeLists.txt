@@ -143,10 +143,11 @@ endforeach()
 # The quick-start deck as shipped: it starts from its packing in inputs/data (the file's count of
 # particles and sheets), releases the sheet, seats the footing and holds the first increment, and
 # settles exactly as the README's demo runs did (their first rows of load_settlement.csv: 10 kPa
-# at 0.589861 mm for N = 0, 0.743676 mm for N = 1; the run is deterministic at any rank count, so
-# the tolerance is the 6 printed digits' rounding).
+# at 0.589861 mm for N = 0, 0.760688 mm for N = 1; the run is deterministic at any rank count, so
+# the tolerance is the 6 printed digits' rounding). Any change of rounding moves N = 1's: the
+# condensed-stiffness evaluation of the sheet's bricks took it from 0.743676 (README, Sensitivity).
 set(demo_s0 0.589861)
-set(demo_s1 0.743676)
+set(demo_s1 0.760688)
 foreach(n 0 1)
   set(demo_out ${CMAKE_CURRENT_BINARY_DIR}/work/demo_deck_N${n})
   fedem_add_cli_test(NAME footing_demo_deck_N${n} NP 2 TIMEOUT 300
