@@ -698,6 +698,9 @@ void run_footing_study(const StudyContext &ctx) {
   const MeasureOptions mo = Measurements::read(ctx.comm);
   const RunLoopOptions lo = read_run_loop_options(ctx.comm, o, fe);
   if (ctx.help) return;
+  reject_option("-dem_steps",
+                "does not apply to -study footing: the loading runs to failure, -footing_max_settlement or "
+                "-footing_max_pressure (-footing_max_steps caps one increment)");
   check_leftover_options(ctx.comm);
 
   RunSummary summary(ctx.comm, ctx.out_dir);

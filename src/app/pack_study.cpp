@@ -66,6 +66,10 @@ void run_pack_study(const StudyContext &ctx) {
   const MeasureOptions mo = Measurements::read(ctx.comm);
   const RunLoopOptions lo = read_run_loop_options(ctx.comm, o, fe);
   if (ctx.help) return;
+  reject_option(
+      "-dem_steps",
+      "does not apply to -study pack: each layer settles to -pack_tolerance (-pack_max_steps caps one "
+      "settling)");
   check_leftover_options(ctx.comm);
   const Box &box = o.params.domain;
   check_sheets_inside(fe, {box.lo.x, box.lo.y, box.lo.z}, {box.hi.x, box.hi.y, box.hi.z}, "-dem_box");

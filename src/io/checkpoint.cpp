@@ -231,8 +231,9 @@ std::int64_t CheckpointReader::rows(const std::string &name, int width) const {
   int w = 0;
   const bool ok = h5_->shape(name, &n, &w);
   check(!ok ? missing("dataset '" + name + "'")
-            : (w != width ? "is corrupt: dataset '" + name + "' has " + std::to_string(w) +
-                                " values per row, not " + std::to_string(width)
+            : (w != width ? "does not fit this fedem: dataset '" + name + "' has " + std::to_string(w) +
+                                " values per row, not " + std::to_string(width) +
+                                " (written by another version of fedem, or corrupt)"
                           : ""));
   return n;
 }

@@ -177,6 +177,12 @@ PetscErrorCode opt_choice(PetscOptionItems *PetscOptionsObject, const char *name
   PetscFunctionReturn(0);
 }
 
+void reject_option(const char *name, const std::string &why) {
+  PetscBool set = PETSC_FALSE;
+  FEDEM_PETSC(PetscOptionsHasName(nullptr, nullptr, name, &set));
+  if (set) throw Error(std::string("option ") + name + " " + why, true);
+}
+
 void check_leftover_options(MPI_Comm) {
   PetscInt n = 0;
   char **names = nullptr, **values = nullptr;

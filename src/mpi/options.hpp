@@ -44,6 +44,10 @@ PetscErrorCode opt_choice(PetscOptionItems *PetscOptionsObject, const char *name
                           const std::vector<std::string> &choices, std::string *value,
                           PetscBool *set = nullptr);
 
+// An option that a module reads but the running study does not use (-dem_steps in a study whose
+// stages decide its length): given, it is a collective error "option NAME WHY".
+void reject_option(const char *name, const std::string &why);
+
 // After every module has read its options: an option nobody read is a collective error
 // naming it (and the closest known option).
 // Every rank of `comm` holds the same database, so every rank throws the same error.

@@ -136,6 +136,10 @@ fedem_add_error_test(NAME footing_pack_file_other_sheets NP 2
 fedem_add_error_test(NAME footing_tolerance_unreachable NP 2
                      REGEX "^fedem: the footing could not be seated: release: no equilibrium within 2000 steps \\(unbalanced [0-9.e+-]+ \\(tol 1\\.0e-09\\), FE residual .*: raise -footing_max_steps or the tolerances$"
                      ARGS ${ft_footing} -footing_tolerance 1e-9 -footing_max_steps 2000)
+# -dem_steps is read with the DEM options, but the footing's stages decide the run's length.
+fedem_add_error_test(NAME footing_dem_steps NP 2
+                     REGEX "^fedem: option -dem_steps does not apply to -study footing: the loading runs to failure, .*\\(-footing_max_steps caps one increment\\)$"
+                     ARGS ${CMAKE_SOURCE_DIR}/inputs/footing-demo.opts -dem_steps 100)
 foreach(t footing_pack_file_other_sheets footing_tolerance_unreachable)
   set_tests_properties(bad_input_${t} PROPERTIES FIXTURES_REQUIRED footing_pack TIMEOUT 120)
 endforeach()

@@ -119,3 +119,8 @@ foreach(n 0 2)
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   set_tests_properties(pack_footing_deck_sets_up_N${n} PROPERTIES TIMEOUT 60 PROCESSORS 2 ENVIRONMENT "${env}")
 endforeach()
+
+# -dem_steps is read with the DEM options, but the packing's layers decide the run's length.
+fedem_add_error_test(NAME pack_dem_steps NP 2
+                     REGEX "^fedem: option -dem_steps does not apply to -study pack: each layer settles to -pack_tolerance \\(-pack_max_steps caps one settling\\)$"
+                     ARGS ${CMAKE_SOURCE_DIR}/inputs/pack-demo.opts -dem_steps 100)
