@@ -20,8 +20,8 @@
 // Everything else is computed by the owner of a dof from its own values.
 //
 // Elements (hex8.hpp): hex8 (the paper's) or hex8_im (incompatible modes, condensed per element:
-// 720 bytes of mode data per cell on top of the 1.7 KB geometry). Both have the same lumped mass
-// (the internal modes carry none).
+// 720 bytes of mode data and the 4.6 kB condensed stiffness per cell on top of the 1.6 kB
+// geometry). Both have the same lumped mass (the internal modes carry none).
 #pragma once
 #include <petscvec.h>
 

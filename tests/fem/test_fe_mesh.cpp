@@ -222,10 +222,13 @@ TEST(FeModel, DeactivatedElementsContributeNothing) {
 // (hex8::internal_force_im), assembled here by hand, to rounding.
 TEST(FeModel, CondensedStiffnessGivesTheIncompatibleModesForce) {
   MPI_Comm comm = PETSC_COMM_WORLD;
-  const HexMesh serial = test::box_mesh(5, 3, 2, {0, 0, 0}, {0.5, 0.3, 0.1}, 0.3);
+  // Two groups of different stiffness: each brick's K_c takes its own group's material.
+  HexMesh serial = test::box_mesh(5, 3, 2, {0, 0, 0}, {0.5, 0.3, 0.1}, 0.3);
+  const int stiff = serial.add_group("stiff");
+  for (std::int64_t c = 0; c < serial.num_cells(); c += 2) serial.cell_group[c] = stiff;
   FeMesh mesh(comm, serial);
-  const hex8::Material mat{1.4e9, 0.3, 910};
-  FeModel model(mesh, {mat}, hex8::Kinematics::small_strain, hex8::ElementType::hex8_im);
+  const std::vector<hex8::Material> mats = {{1.4e9, 0.3, 910}, {30e9, 0.2, 2400}};
+  FeModel model(mesh, mats, hex8::Kinematics::small_strain, hex8::ElementType::hex8_im);
   auto field = [](const double *x) {
     return std::array<double, 3>{1e-4 * std::sin(9 * x[0]) * x[2], 2e-4 * x[2] * x[1], 3e-4 * x[0] * x[0]};
   };
@@ -234,8 +237,8 @@ TEST(FeModel, CondensedStiffnessGivesTheIncompatibleModesForce) {
   model.compute_internal_force();
   const std::vector<double> f = gather_by_id(model, model.internal_force());
   std::vector<double> ref(serial.coords.size(), 0.0);
-  const hex8::Lame lame = hex8::Lame::of(mat);
   for (std::int64_t c = 0; c < serial.num_cells(); ++c) {
+    const hex8::Lame lame = hex8::Lame::of(mats[serial.cell_group[c]]);
     double X[8][3], u[8][3], fe[8][3];
     for (int a = 0; a < 8; ++a) {
       const double *x = &serial.coords[3 * serial.cells[8 * c + a]];

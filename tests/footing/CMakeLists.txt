@@ -71,7 +71,7 @@ foreach(c "fe_tolerance:0.15:held with the FE residual ratio"
 endforeach()
 
 # A step cap the first increment cannot settle within (the release needs about 4,400 steps, the
-# first increment about 7,400): the failure stop, a row not held, bearing capacity 0.
+# first increment about 8,200): the failure stop, a row not held, bearing capacity 0.
 ft_test(footing_step_cap_stops_loading PROCESSORS 2 REQUIRES footing_pack ENV "CHECK_ARGS=--min-held=0 --stop=cap"
         COMMAND ${ft_run} 2 ${ft_work}/step_cap ${FEDEM_H5PY_PYTHON} -- ${ft_footing} -footing_max_steps 6000)
 
