@@ -93,6 +93,7 @@ double DemSystem::unbalanced_force_ratio() {
 }
 
 Vec3 DemSystem::wall_force(int k) const {
+  finish_wall_sums();
   ExactSum s[3] = {wall_sums_[k * kWallSums], wall_sums_[k * kWallSums + 1], wall_sums_[k * kWallSums + 2]};
   sum_over_ranks(comm_, s, 3);
   return {s[0].value(), s[1].value(), s[2].value()};

@@ -179,6 +179,7 @@ void DemSystem::move_servo_bodies() {
 }
 
 BodyLoad DemSystem::body_load(int k) const {
+  finish_wall_sums();
   const Body &b = bodies_.at(static_cast<std::size_t>(k));
   ExactSum s[kWallSums];
   std::int64_t n = 0;

@@ -54,6 +54,14 @@ void DemSystem::note_deep_overlap(const ContactBatch &c, int m) {
   }
 }
 
+void DemSystem::finish_wall_sums() const {
+  for (const WallTerms &w : wall_terms_) {
+    ExactSum *sums = &wall_sums_[w.wall * kWallSums];
+    for (int c = 0; c < kWallSums; ++c) sums[c].add(w.t[c]);
+  }
+  wall_terms_.clear();
+}
+
 void DemSystem::compute_forces() {
   PhaseScope s(t_force_);
   const std::size_t n_owned = ps_.n_owned;
@@ -164,6 +172,10 @@ void DemSystem::compute_forces() {
   // body's reference, contact stiffness) as exact sums, so that a servo moves the same at any np.
   std::fill(wall_sums_.begin(), wall_sums_.end(), ExactSum{});
   std::fill(wall_contacts_count_.begin(), wall_contacts_count_.end(), 0);
+  wall_terms_.clear();
+  wall_eager_.resize(walls_.size());
+  for (std::size_t k = 0; k < walls_.size(); ++k)
+    wall_eager_[k] = bodies_[walls_[k].body].motion.kind == MotionKind::servo;
   std::int64_t nwall = 0;
   const int nm = mats_.count();
   WallForce wf;
@@ -176,9 +188,13 @@ void DemSystem::compute_forces() {
     const Body &body = bodies_[walls_[wi].body];
     const Vec3 on_wall = -wf.force, arm = wf.contact - (body.reference + body.displacement);
     const Vec3 moment = cross(arm, on_wall);
-    ExactSum *sums = &wall_sums_[wi * kWallSums];
     const double terms[kWallSums] = {on_wall.x, on_wall.y, on_wall.z, moment.x, moment.y, moment.z, wf.kn};
-    for (int c = 0; c < kWallSums; ++c) sums[c].add(terms[c]);
+    if (wall_eager_[wi]) {
+      ExactSum *sums = &wall_sums_[wi * kWallSums];
+      for (int c = 0; c < kWallSums; ++c) sums[c].add(terms[c]);
+    } else {
+      wall_terms_.push_back({wi, {terms[0], terms[1], terms[2], terms[3], terms[4], terms[5], terms[6]}});
+    }
     ++wall_contacts_count_[wi];
     ++nwall;
   }
