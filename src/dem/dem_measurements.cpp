@@ -118,8 +118,8 @@ std::size_t DemSystem::memory_bytes() const {
   std::size_t b = ps_.bytes() + cap(permute_buffer_);
   b += cap(records_.offset) + cap(records_.partner) + cap(records_.hist) + cap(record_row_);
   b += cap(cell_start_) + cap(cell_of_) + cap(order_) + pairs_.bytes() + sizeof(ContactBatch);
-  b += cap(wl_i_) + cap(wl_w_) + cap(wl_ft_) + cap(buf_.send[0]) + cap(buf_.send[1]) + cap(buf_.recv[0]) +
-       cap(buf_.recv[1]);
+  b += cap(wl_i_) + cap(wl_w_) + cap(wl_ft_) + cap(wall_terms_) + cap(buf_.send[0]) + cap(buf_.send[1]) +
+       cap(buf_.recv[0]) + cap(buf_.recv[1]);
   return b;
 }
 
