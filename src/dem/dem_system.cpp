@@ -81,6 +81,7 @@ void DemSystem::set_wall_pairs() {
   for (std::size_t w = 0; w < walls_.size(); ++w)
     for (int m = 0; m < nm; ++m) wall_pair_[w * nm + m] = as_given(wall_mats_[walls_[w].material]);
   wall_sums_.assign(walls_.size() * kWallSums, ExactSum{});
+  wall_terms_.clear();  // the last step's terms go with its sums
   wall_contacts_count_.assign(walls_.size(), 0);
 }
 
