@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <string>
 
@@ -157,6 +158,14 @@ void FacetExchange::build_sfs() {
   FEDEM_PETSC(PetscSFSetGraph(sf6_, 6 * nroot, static_cast<PetscInt>(6 * nleaf), nullptr, PETSC_COPY_VALUES,
                               r6.data(), PETSC_COPY_VALUES));
   FEDEM_PETSC(PetscSFSetUp(sf6_));
+  // The multi-SF PetscSFGather uses is made here, once per distribution, not in the first step.
+  FEDEM_PETSC(PetscSFComputeDegreeBegin(sf6_, &degree_));
+  FEDEM_PETSC(PetscSFComputeDegreeEnd(sf6_, &degree_));
+  PetscSF multi = nullptr;
+  FEDEM_PETSC(PetscSFGetMultiSF(sf6_, &multi));
+  PetscInt slots = 0;
+  for (PetscInt k = 0; k < 6 * nroot; ++k) slots += degree_[k];
+  gathered_.assign(static_cast<std::size_t>(slots), 0);
 }
 
 void FacetExchange::broadcast(const std::vector<Vec3> &root, std::vector<Vec3> &leaf) const {
@@ -174,10 +183,19 @@ void FacetExchange::broadcast(const std::vector<Vec3> &root, std::vector<Vec3> &
 void FacetExchange::reduce(const std::vector<ExactSum> &leaf, std::vector<ExactSum> &root) const {
   if (leaf.size() != 3 * facets_.num_nodes() || root.size() != 3 * root_vertex_.size())
     throw Error("FacetExchange::reduce: wrong array sizes (internal error)");
+  static_assert(sizeof(ExactSum) == 2 * sizeof(std::int64_t), "an ExactSum is sent as 2 words");
   const auto *l = reinterpret_cast<const std::int64_t *>(leaf.data());
   auto *r = reinterpret_cast<std::int64_t *>(root.data());
-  FEDEM_PETSC(PetscSFReduceBegin(sf6_, MPIU_INT64, l, r, MPI_SUM));
-  FEDEM_PETSC(PetscSFReduceEnd(sf6_, MPIU_INT64, l, r, MPI_SUM));
+  std::int64_t *g = gathered_.data();
+  FEDEM_PETSC(PetscSFGatherBegin(sf6_, MPIU_INT64, l, g));
+  FEDEM_PETSC(PetscSFGatherEnd(sf6_, MPIU_INT64, l, g));
+  // Word by word as an integer MPI_SUM would (two's-complement wrap-around: ExactSum::hi wraps).
+  const std::size_t nwords = 6 * root_vertex_.size();
+  for (std::size_t k = 0; k < nwords; ++k) {
+    auto s = static_cast<std::uint64_t>(r[k]);
+    for (PetscInt j = 0; j < degree_[k]; ++j) s += static_cast<std::uint64_t>(*g++);
+    r[k] = static_cast<std::int64_t>(s);
+  }
 }
 
 }  // namespace fedem
