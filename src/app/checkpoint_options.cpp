@@ -100,6 +100,7 @@ bool run_control_option(const std::string &name) {
                                       "help",
                                       "dem_balance_every",
                                       "dem_balance_tol",
+                                      "dem_balance_weight",
                                       "fe_output",
                                       "memory_view",
                                       "version"};
