@@ -222,16 +222,12 @@ void Coupling::add_forces(const DemSystem &dem, Vec3 *f, Vec3 *t) {
   set_facet_velocities(m);
   nodal_.clear();
   contacts_.compute(facets, span(dem), dem.dt(), f, t, nodal_);
-  for (int d = 0; d < 3; ++d) step_particles_[d] = step_nodes_[d] = ExactSum{};
-  for (const FacetContactRecord &r : contacts_.contacts()) add_exact(step_particles_, r.force);
   for (const NodalForce &n : nodal_) {
     if (!(exact_sum_accepts(n.force.x) && exact_sum_accepts(n.force.y) && exact_sum_accepts(n.force.z)))
       throw Error("interface force " + std::to_string(norm(n.force)) + " N at FE node " +
                   std::to_string(n.node) +
                   ": not finite or beyond 4e12 N (the DE step is too large for the contact stiffness)");
-    ExactSum *a = &leaf_sum_[3 * static_cast<std::size_t>(n.slot)];
-    add_exact(a, n.force);
-    add_exact(step_nodes_, n.force);
+    add_exact(&leaf_sum_[3 * static_cast<std::size_t>(n.slot)], n.force);
   }
 }
 
@@ -401,12 +397,18 @@ void Coupling::restore(const State &s) {
   dem_.attach_external(this);
 }
 
+// Summed when asked for, from the last step's contact records and nodal forces (both kept until
+// the next step's forces), not in every step.
 Vec3 Coupling::step_force_on_particles() const {
-  return global_exact(model_.comm(), step_particles_);
+  ExactSum s[3];
+  for (const FacetContactRecord &r : contacts_.contacts()) add_exact(s, r.force);
+  return global_exact(model_.comm(), s);
 }
 
 Vec3 Coupling::step_force_on_nodes() const {
-  return global_exact(model_.comm(), step_nodes_);
+  ExactSum s[3];
+  for (const NodalForce &n : nodal_) add_exact(s, n.force);
+  return global_exact(model_.comm(), s);
 }
 
 Vec3 Coupling::last_interval_force() const {

@@ -187,8 +187,7 @@ class Coupling : public ExternalInteraction {
   std::vector<Vec3> leaf_x_;
   int facet_segment_ = -1;
   std::vector<ExactSum> leaf_sum_;
-  std::vector<NodalForce> nodal_;
-  ExactSum step_particles_[3], step_nodes_[3];
+  std::vector<NodalForce> nodal_;  // the last step's (read by step_force_on_nodes)
   Vec3 last_interval_force_;
 
   PhaseTimer t_contact_{"IFACE contacts"}, t_exchange_{"IFACE exchange"}, t_fe_{"FE step"};

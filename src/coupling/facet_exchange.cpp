@@ -134,9 +134,20 @@ void FacetExchange::distribute(const FeModel &model, const std::vector<double> &
 }
 
 void FacetExchange::build_sfs() {
+  const std::size_t nleaf = facets_.num_nodes();
+  // The graph is a function of the held nodes' global numbers alone. Most redistributions leave
+  // every rank holding the nodes it held: then the SFs (and the gather's multi-SF) are kept. The
+  // SFs are made collectively, so all ranks decide together.
+  int same = sf3_ != nullptr && sf_leaves_.size() == nleaf;
+  for (std::size_t s = 0; same && s < nleaf; ++s)
+    same = sf_leaves_[s] == facets_.node_petsc_index(static_cast<std::uint32_t>(s));
+  MPI_Allreduce(MPI_IN_PLACE, &same, 1, MPI_INT, MPI_LAND, comm_);
+  if (same) return;
+  sf_leaves_.resize(nleaf);
+  for (std::size_t s = 0; s < nleaf; ++s)
+    sf_leaves_[s] = facets_.node_petsc_index(static_cast<std::uint32_t>(s));
   PetscSFDestroy(&sf3_);
   PetscSFDestroy(&sf6_);
-  const std::size_t nleaf = facets_.num_nodes();
   const PetscInt nroot = static_cast<PetscInt>(root_vertex_.size());
   std::vector<PetscSFNode> r3(3 * nleaf), r6(6 * nleaf);
   for (std::size_t s = 0; s < nleaf; ++s) {

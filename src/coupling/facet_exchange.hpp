@@ -67,6 +67,7 @@ class FacetExchange {
   InterfaceFacets facets_;
   PetscSF sf3_ = nullptr;                       // 3 reals per node
   PetscSF sf6_ = nullptr;                       // 6 int64 per node (3 ExactSums)
+  std::vector<PetscInt> sf_leaves_;             // the held nodes' global numbers the SFs were made for
   const PetscInt *degree_ = nullptr;            // sf6_'s leaves per root word (owned by sf6_)
   mutable std::vector<std::int64_t> gathered_;  // one slot per leaf word, grouped by root word
 };
