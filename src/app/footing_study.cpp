@@ -191,6 +191,9 @@ class FootingStudy : public Study {
 
   // Collective: sets everything up (a fresh run or a resumed one); returns where to start.
   StudyPosition start(StudyRun &run);
+  // The DEM state's rebuild count once set up (a packing file's or a checkpoint's state carries
+  // its own): the summary reports the rebuilds of this run.
+  void mark_start() { rebuilds_at_start_ = dem_.rebuild_count(); }
   void finish(StudyRun &run);
 
   // --- what the stages use ---
@@ -233,6 +236,7 @@ class FootingStudy : public Study {
   bool released_ = false, finished_ = false, failed_ = false;
   std::vector<double> curve_, profiles_;
   std::string field_file_;
+  std::int64_t rebuilds_at_start_ = 0;
 };
 
 FootingStage::FootingStage(FootingStudy &study, std::string label, double target, bool release)
@@ -671,6 +675,9 @@ void FootingStudy::finish(StudyRun &run) {
     for (const PhaseTimer *t : fe_bodies_->coupling().timers()) summary_.phase(t->name(), t->seconds(), true);
   }
   summary_.set("dt", dem_.dt());
+  // For tuning -dem_skin: this run's rebuilds (since the start or the restart; the packing
+  // stages' too when the run makes its packing).
+  summary_.set("neighbor_rebuilds", dem_.rebuild_count() - rebuilds_at_start_);
   summary_.set("packing_file", pack_path_);
   if (!field_file_.empty()) summary_.set("geogrid_fields_at_field_pressure", field_file_);
   summary_.set("stages", run.stage_report());
@@ -712,6 +719,7 @@ void run_footing_study(const StudyContext &ctx) {
   FootingStudy study(ctx, o, fe, cp, po, f, dem, checkpoints, summary);
   const double t0 = MPI_Wtime();
   const StudyPosition from = study.start(run);
+  study.mark_start();
   summary.phase("setup", MPI_Wtime() - t0);
   PetscLogStage stage;
   FEDEM_PETSC(PetscLogStageRegister("Footing", &stage));

@@ -157,5 +157,5 @@ foreach(n 0 1)
   fedem_add_cli_test(NAME footing_demo_deck_N${n} NP 2 TIMEOUT 300
                      ARGS inputs/footing-demo.opts -fe_grid_layers ${n} -out_dir ${demo_out} -footing_max_pressure 10e3
                      SUMMARY ${demo_out}/summary.json
-                     "bearing_capacity_kPa == 10 and geogrid_sheets == ${n} and abs(final_settlement_mm - ${demo_s${n}}) < 1e-6")
+                     "bearing_capacity_kPa == 10 and geogrid_sheets == ${n} and abs(final_settlement_mm - ${demo_s${n}}) < 1e-6 and 0 < neighbor_rebuilds < 1000")
 endforeach()
