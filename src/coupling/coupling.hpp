@@ -98,7 +98,9 @@ class Coupling : public ExternalInteraction {
 
   // --- measurements (collective) ---
   // Totals over all ranks of the last DE step: force of the facets on the particles, and force of
-  // the particles on the FE nodes (Eq. 12 contributions); action = -reaction.
+  // the particles on the FE nodes (Eq. 12 contributions); action = -reaction. Summed from the
+  // step's records when called: valid after a step, not after a rebuild outside one (adding or
+  // removing particles, a restore), whose carried records hold no force.
   Vec3 step_force_on_particles() const;
   Vec3 step_force_on_nodes() const;
   // Total of the averaged interface force applied at the last FE step (N), or gathered at the last

@@ -138,14 +138,12 @@ void FacetExchange::build_sfs() {
   // The graph is a function of the held nodes' global numbers alone. Most redistributions leave
   // every rank holding the nodes it held: then the SFs (and the gather's multi-SF) are kept. The
   // SFs are made collectively, so all ranks decide together.
-  int same = sf3_ != nullptr && sf_leaves_.size() == nleaf;
+  int same = sf3_ != nullptr && sf6_ != nullptr && sf_leaves_.size() == nleaf;
   for (std::size_t s = 0; same && s < nleaf; ++s)
     same = sf_leaves_[s] == facets_.node_petsc_index(static_cast<std::uint32_t>(s));
   MPI_Allreduce(MPI_IN_PLACE, &same, 1, MPI_INT, MPI_LAND, comm_);
   if (same) return;
-  sf_leaves_.resize(nleaf);
-  for (std::size_t s = 0; s < nleaf; ++s)
-    sf_leaves_[s] = facets_.node_petsc_index(static_cast<std::uint32_t>(s));
+  sf_leaves_.clear();
   PetscSFDestroy(&sf3_);
   PetscSFDestroy(&sf6_);
   const PetscInt nroot = static_cast<PetscInt>(root_vertex_.size());
@@ -169,14 +167,10 @@ void FacetExchange::build_sfs() {
   FEDEM_PETSC(PetscSFSetGraph(sf6_, 6 * nroot, static_cast<PetscInt>(6 * nleaf), nullptr, PETSC_COPY_VALUES,
                               r6.data(), PETSC_COPY_VALUES));
   FEDEM_PETSC(PetscSFSetUp(sf6_));
-  // The multi-SF PetscSFGather uses is made here, once per distribution, not in the first step.
-  FEDEM_PETSC(PetscSFComputeDegreeBegin(sf6_, &degree_));
-  FEDEM_PETSC(PetscSFComputeDegreeEnd(sf6_, &degree_));
-  PetscSF multi = nullptr;
-  FEDEM_PETSC(PetscSFGetMultiSF(sf6_, &multi));
-  PetscInt slots = 0;
-  for (PetscInt k = 0; k < 6 * nroot; ++k) slots += degree_[k];
-  gathered_.assign(static_cast<std::size_t>(slots), 0);
+  sum6_.set(sf6_);
+  sf_leaves_.resize(nleaf);
+  for (std::size_t s = 0; s < nleaf; ++s)
+    sf_leaves_[s] = facets_.node_petsc_index(static_cast<std::uint32_t>(s));
 }
 
 void FacetExchange::broadcast(const std::vector<Vec3> &root, std::vector<Vec3> &leaf) const {
@@ -191,22 +185,12 @@ void FacetExchange::broadcast(const std::vector<Vec3> &root, std::vector<Vec3> &
   FEDEM_PETSC(PetscSFBcastEnd(sf3_, MPIU_REAL, r, l, MPI_REPLACE));
 }
 
-void FacetExchange::reduce(const std::vector<ExactSum> &leaf, std::vector<ExactSum> &root) const {
+void FacetExchange::reduce(const std::vector<ExactSum> &leaf, std::vector<ExactSum> &root) {
   if (leaf.size() != 3 * facets_.num_nodes() || root.size() != 3 * root_vertex_.size())
     throw Error("FacetExchange::reduce: wrong array sizes (internal error)");
   static_assert(sizeof(ExactSum) == 2 * sizeof(std::int64_t), "an ExactSum is sent as 2 words");
-  const auto *l = reinterpret_cast<const std::int64_t *>(leaf.data());
-  auto *r = reinterpret_cast<std::int64_t *>(root.data());
-  std::int64_t *g = gathered_.data();
-  FEDEM_PETSC(PetscSFGatherBegin(sf6_, MPIU_INT64, l, g));
-  FEDEM_PETSC(PetscSFGatherEnd(sf6_, MPIU_INT64, l, g));
-  // Word by word as an integer MPI_SUM would (two's-complement wrap-around: ExactSum::hi wraps).
-  const std::size_t nwords = 6 * root_vertex_.size();
-  for (std::size_t k = 0; k < nwords; ++k) {
-    auto s = static_cast<std::uint64_t>(r[k]);
-    for (PetscInt j = 0; j < degree_[k]; ++j) s += static_cast<std::uint64_t>(*g++);
-    r[k] = static_cast<std::int64_t>(s);
-  }
+  sum6_.reduce(reinterpret_cast<const std::int64_t *>(leaf.data()),
+               reinterpret_cast<std::int64_t *>(root.data()));
 }
 
 }  // namespace fedem

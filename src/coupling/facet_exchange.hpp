@@ -12,11 +12,9 @@
 // Roots and leaves. The roots are the FE nodes this rank owns, root k being the owned node with
 // PETSc global vertex number (first owned + k); the leaves are the node slots of the held facets.
 // Two PetscSFs over the same graph move node data: broadcast() copies Vec3s root -> leaf (every
-// holder gets the owner's bits), reduce() adds ExactSum words leaf -> root as integers, so a node's
-// force does not depend on how its contributions were spread over ranks. The words travel by
-// PetscSFGather (a copy into one slot per leaf at the root) and the root adds its slots: PETSc 3.18
-// has no packing kernels for a 64-bit integer sum, and its generic MPI_Reduce_local path made an
-// SF reduce of ~4,000 words six times slower than a broadcast of the same node count.
+// holder gets the owner's bits), reduce() adds ExactSum words leaf -> root as integers
+// (mpi/sf_word_sum.hpp), so a node's force does not depend on how its contributions were spread
+// over ranks.
 #pragma once
 #include <petscsf.h>
 
@@ -24,6 +22,7 @@
 
 #include "coupling/interface_facets.hpp"
 #include "mpi/exact_sum.hpp"
+#include "mpi/sf_word_sum.hpp"
 
 namespace fedem {
 
@@ -54,8 +53,8 @@ class FacetExchange {
   // Collective: leaf[s] = root value of slot s's node (leaf resized to the held nodes).
   void broadcast(const std::vector<Vec3> &root, std::vector<Vec3> &leaf) const;
   // Collective: root[k] += sum of the leaf values of root k's node over every holder (3 per slot /
-  // per root: x, y, z). Not thread-safe: the gather lands in a member buffer.
-  void reduce(const std::vector<ExactSum> &leaf, std::vector<ExactSum> &root) const;
+  // per root: x, y, z).
+  void reduce(const std::vector<ExactSum> &leaf, std::vector<ExactSum> &root);
 
  private:
   void build_sfs();
@@ -65,11 +64,10 @@ class FacetExchange {
   std::vector<PetscInt> owned_start_;  // first owned global vertex of each rank, plus the total
   std::vector<PetscInt> root_vertex_;
   InterfaceFacets facets_;
-  PetscSF sf3_ = nullptr;                       // 3 reals per node
-  PetscSF sf6_ = nullptr;                       // 6 int64 per node (3 ExactSums)
-  std::vector<PetscInt> sf_leaves_;             // the held nodes' global numbers the SFs were made for
-  const PetscInt *degree_ = nullptr;            // sf6_'s leaves per root word (owned by sf6_)
-  mutable std::vector<std::int64_t> gathered_;  // one slot per leaf word, grouped by root word
+  PetscSF sf3_ = nullptr;            // 3 reals per node
+  PetscSF sf6_ = nullptr;            // 6 int64 per node (3 ExactSums)
+  std::vector<PetscInt> sf_leaves_;  // the held nodes' global numbers the SFs were made for
+  SfWordSum sum6_;                   // the words' sum over sf6_
 };
 
 }  // namespace fedem

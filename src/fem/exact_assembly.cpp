@@ -55,6 +55,7 @@ ExactAssembly::ExactAssembly(const FeMesh &mesh) : comm_(mesh.comm()) {
   FEDEM_PETSC(PetscSFSetGraph(sf_, 2 * owned_slots_, static_cast<PetscInt>(remote.size()), nullptr,
                               PETSC_COPY_VALUES, remote.data(), PETSC_COPY_VALUES));
   FEDEM_PETSC(PetscSFSetUp(sf_));
+  sum_.set(sf_);
 }
 
 ExactAssembly::~ExactAssembly() {
@@ -70,8 +71,7 @@ std::vector<ExactSum> &ExactAssembly::begin() {
 void ExactAssembly::finish(PetscScalar *out, bool add, double inv_unit) {
   // Roots and leaves are the two parts of one array (owned slots, then shared ones).
   std::int64_t *words = reinterpret_cast<std::int64_t *>(acc_.data());
-  FEDEM_PETSC(PetscSFReduceBegin(sf_, MPI_INT64_T, words + 2 * owned_slots_, words, MPI_SUM));
-  FEDEM_PETSC(PetscSFReduceEnd(sf_, MPI_INT64_T, words + 2 * owned_slots_, words, MPI_SUM));
+  sum_.reduce(words + 2 * owned_slots_, words);
   if (add)
     for (PetscInt d = 0; d < owned_slots_; ++d) {
       out[d] += to_double(acc_[d]) * inv_unit;

@@ -6,11 +6,11 @@
 // order of the rank's part of a global Vec (slot d is owned dof d), then the dofs of the shared
 // vertices (owned by a neighbour) in local vertex order; a vertex's 3 dofs are consecutive. An
 // assembly adds every element's (or face's) nodal terms into the slots of its nodes, then finish()
-// adds the shared slots' words into their owners' slots through a PetscSF with integer MPI_SUM,
-// and each owner converts its totals to doubles. PETSc 3.18's PetscSF reduces MPI_INT64_T with
-// MPI_SUM but not a contiguous type of several (it treats the unit as opaque and fails with
-// MPI_ERR_OP), so the SF moves single words: 6 leaves per shared vertex (3 dofs x hi, lo), built
-// once from the mesh's global dof offsets. The scratch is kept and cleared while it is converted,
+// adds the shared slots' words into their owners' slots over a PetscSF as integers
+// (mpi/sf_word_sum.hpp: a gather and the owners' own sums, PETSc 3.18's SF reduce having no fast
+// path for 64-bit integer sums), and each owner converts its totals to doubles. The SF moves
+// single words: 6 leaves per shared vertex (3 dofs x hi, lo), built once from the mesh's global
+// dof offsets. The scratch is kept and cleared while it is converted,
 // so an assembly allocates nothing and makes one pass over it after the element loop.
 //
 // Units: forces are summed in N (resolution 8.7e-19 N, range 4.4e12 N per dof); masses and other
@@ -30,6 +30,7 @@
 #include "fem/fe_mesh.hpp"
 #include "mpi/exact_sum.hpp"
 #include "mpi/reduce.hpp"  // sum_over_ranks, max_over_ranks
+#include "mpi/sf_word_sum.hpp"
 
 namespace fedem {
 
@@ -63,6 +64,7 @@ class ExactAssembly {
   std::vector<ExactSum> acc_;
   bool clear_ = true;     // every accumulator is zero
   PetscSF sf_ = nullptr;  // leaves: the shared slots' words; roots: the owned slots' words
+  SfWordSum sum_;         // the words' integer sum over sf_
 };
 
 // ExactSum::value() (correctly rounded) without its 128-bit integer conversion, a libgcc call that

@@ -4,7 +4,7 @@
 //   value = hi * 2^-20 + lo * 2^-60,   lo in [0, 2^40) after normalize(),
 // each term adding floor(x 2^20) to hi and its 40-bit remainder to lo, whose carry goes into hi
 // at once (add() normalises: any number of terms). The words of several partial sums add with
-// plain integer MPI_SUM (MPI_Allreduce or a PetscSF reduction on 64-bit integers) and the result is
+// plain integer sums (MPI_Allreduce with MPI_SUM, or SfWordSum over a PetscSF) and the result is
 // the same bits however the terms were grouped: P normalised lo words sum below P 2^40 (no
 // overflow below 2^23 ranks or leaves), and sum_over_ranks (mpi/reduce.hpp) normalises after.
 //
