@@ -96,16 +96,9 @@ add_test(NAME checkpoint_restart_allow_changes
                  -restart_allow_changes -dem_steps 1020)
 set_tests_properties(checkpoint_restart_allow_changes PROPERTIES TIMEOUT 60 PROCESSORS 2 ENVIRONMENT "${ck_env}"
                      FIXTURES_REQUIRED ck_np2)
-# The slab balancing steers the decomposition, not the results: it may change at a restart without
-# -restart_allow_changes (and without a warning).
-add_test(NAME checkpoint_restart_balance_may_change
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/../cli/expect_success.sh
-                 -s ${CMAKE_CURRENT_BINARY_DIR}/balance_change/summary.json "steps_run == 20 and restart_step == 1000"
-                 -- ${FEDEM_MPIEXEC} --oversubscribe -np 2 $<TARGET_FILE:fedem> ${ck_deck}
-                 -out_dir ${CMAKE_CURRENT_BINARY_DIR}/balance_change -restart ${ck_1000}
-                 -dem_balance_weight time -dem_balance_every 1 -dem_balance_tol 1.0 -dem_steps 1020)
-set_tests_properties(checkpoint_restart_balance_may_change PROPERTIES TIMEOUT 60 PROCESSORS 2 ENVIRONMENT "${ck_env}"
-                     FIXTURES_REQUIRED ck_np2)
+# The slab balancing may change at a restart, without -restart_allow_changes: the same bits.
+ck_test(NAME checkpoint_restart_balance_may_change SCRIPT balance_change.sh PROCESSORS 2 REQUIRES ck_np2
+        ARGS ${ck_run} ${FEDEM_H5PY_PYTHON} -- ${ck_deck})
 
 # A coupled run (issue 5 with issue 4): the heap deck's grains landing on the strip, checkpointed
 # half-way through an FE interval and resumed at the same or another rank count: bitwise the same
