@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <limits>
 #include <string>
+#include <utility>
 
 #include "fem/fe_model.hpp"
 #include "mpi/error.hpp"
@@ -138,9 +139,9 @@ void FacetExchange::build_sfs() {
   // The graph is a function of the held nodes' global numbers alone. Most redistributions leave
   // every rank holding the nodes it held: then the SFs (and the gather's multi-SF) are kept. The
   // SFs are made collectively, so all ranks decide together.
-  int same = sf3_ != nullptr && sf6_ != nullptr && sf_leaves_.size() == nleaf;
-  for (std::size_t s = 0; same && s < nleaf; ++s)
-    same = sf_leaves_[s] == facets_.node_petsc_index(static_cast<std::uint32_t>(s));
+  std::vector<PetscInt> leaves(nleaf);
+  for (std::size_t s = 0; s < nleaf; ++s) leaves[s] = facets_.node_petsc_index(static_cast<std::uint32_t>(s));
+  int same = sf3_ != nullptr && sf6_ != nullptr && leaves == sf_leaves_;
   MPI_Allreduce(MPI_IN_PLACE, &same, 1, MPI_INT, MPI_LAND, comm_);
   if (same) return;
   sf_leaves_.clear();
@@ -149,7 +150,7 @@ void FacetExchange::build_sfs() {
   const PetscInt nroot = static_cast<PetscInt>(root_vertex_.size());
   std::vector<PetscSFNode> r3(3 * nleaf), r6(6 * nleaf);
   for (std::size_t s = 0; s < nleaf; ++s) {
-    const PetscInt g = facets_.node_petsc_index(static_cast<std::uint32_t>(s));
+    const PetscInt g = leaves[s];
     const int owner = static_cast<int>(std::upper_bound(owned_start_.begin(), owned_start_.end(), g) -
                                        owned_start_.begin()) -
                       1;
@@ -168,9 +169,7 @@ void FacetExchange::build_sfs() {
                               r6.data(), PETSC_COPY_VALUES));
   FEDEM_PETSC(PetscSFSetUp(sf6_));
   sum6_.set(sf6_);
-  sf_leaves_.resize(nleaf);
-  for (std::size_t s = 0; s < nleaf; ++s)
-    sf_leaves_[s] = facets_.node_petsc_index(static_cast<std::uint32_t>(s));
+  sf_leaves_ = std::move(leaves);
 }
 
 void FacetExchange::broadcast(const std::vector<Vec3> &root, std::vector<Vec3> &leaf) const {
