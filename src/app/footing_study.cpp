@@ -13,8 +13,9 @@
 // The loading ends at failure (an increment under which the footing settles on by more than
 // -footing_failure_settlement x B without reaching equilibrium, or does not settle within its
 // step cap), or at the settlement or pressure limit. The increment halves (down to
-// -footing_min_increment) after an increment that settled more than -footing_refine_settlement x
-// B, so the curve is finer near failure. The bearing capacity is the largest pressure held in
+// -footing_min_increment) after an increment other than the first that settled more than
+// -footing_refine_settlement x B, so the curve is finer near failure (the first increment also
+// beds the footing in). The bearing capacity is the largest pressure held in
 // equilibrium.
 //
 // The footing is a DEM body (a solid cuboid, dem/body.hpp), not FE: it is rigid, so a body is exact
@@ -71,7 +72,7 @@ PetscErrorCode read_all(MPI_Comm comm, FootingOptions &f, long long &check_every
   PetscCall(opt_real(PetscOptionsObject, "-footing_min_increment", "Smallest load increment (Pa)",
                      &f.min_increment));
   PetscCall(opt_real(PetscOptionsObject, "-footing_refine_settlement",
-                     "An increment settling more than this x B halves the next increments (-)",
+                     "An increment settling more than this x B halves the next increments (-; not the first)",
                      &f.refine_settlement));
   PetscCall(opt_real(PetscOptionsObject, "-footing_failure_settlement",
                      "Failure: one increment settles on by more than this x B without equilibrium (-)",
@@ -559,7 +560,10 @@ bool FootingStudy::stage_finished(StudyRun &run, int index, Stage &stage, StageS
       std::snprintf(name, sizeof name, "geogrid_%09lld.h5", static_cast<long long>(dem_.step_count()));
       field_file_ = name;
     }
-    if (s - fs.start_settlement() > f_.refine_settlement * f_.width)
+    // The first increment also beds the footing into the loose grains of the surface: its
+    // settlement is no sign of failure, and halving on it would halve every increment after.
+    const bool first = index == pack_stages_ + 1;
+    if (!first && s - fs.start_settlement() > f_.refine_settlement * f_.width)
       dq_ = std::max(0.5 * dq_, f_.min_increment);
     q_next_ = q + dq_;
     if (q < f_.field_pressure && q_next_ > f_.field_pressure) q_next_ = f_.field_pressure;

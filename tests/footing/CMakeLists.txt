@@ -19,13 +19,13 @@ set(ft_env "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_r
 set(ft_work ${CMAKE_CURRENT_BINARY_DIR}/work)
 set(ft_deck ${CMAKE_CURRENT_SOURCE_DIR}/fixture.opts)
 set(ft_pack ${ft_work}/pack-N1.h5)
-# The loading: increments of 20 kPa, halved (down to 10 kPa) after one that settled more than
-# 1 mm; failure when an increment settles 1.6 mm (0.04 B) without equilibrium. The tolerances are
+# The loading: increments of 20 kPa, halved (down to 10 kPa) after one other than the first that
+# settled more than 0.8 mm; failure when an increment settles 1.6 mm (0.04 B) without equilibrium. The tolerances are
 # loose (the FE residual of this sheet under a 40 mm footing settles near 0.15-0.2), but they are
 # what the check holds the recorded rows to.
 set(ft_footing ${ft_deck} -study footing -pack_file ${ft_work}/pack-N{N}.h5
     -footing_width 0.04 -footing_friction 1.0 -footing_u 0.025 -footing_h 0.025 -footing_seat_pressure 1e3
-    -footing_increment 20e3 -footing_min_increment 10e3 -footing_refine_settlement 0.025
+    -footing_increment 20e3 -footing_min_increment 10e3 -footing_refine_settlement 0.02
     -footing_failure_settlement 0.04 -footing_max_settlement 0.3 -footing_max_steps 25000
     -footing_tolerance 2e-2 -footing_fe_tolerance 0.2 -footing_rest_speed 1e-3 -footing_pressure_tolerance 0.02
     -footing_check_every 200 -footing_gain 0.5 -footing_max_speed 0.01)
@@ -87,8 +87,9 @@ endforeach()
 # The averaged FE residual (-fe_residual_window, 100 FE steps): the run is checkpointed and
 # resumed at np 1 from its checkpoints, which must hold the averages: the same curve. (In this
 # fixture the sheet's residual is not a rattling floor: the footing still creeps when an increment
-# is held, and the averaged ratio sits near 0.2 as the instantaneous one does.)
-set(ft_window ${ft_footing} -fe_residual_window 100)
+# is held, and the averaged ratio sits near 0.2 as the instantaneous one does.) Increments of
+# 10 kPa: with 20 kPa the averaged run fails at the second, and the resume would check one row.
+set(ft_window ${ft_footing} -fe_residual_window 100 -footing_increment 10e3)
 ft_test(footing_curve_window_np2 PROCESSORS 2 SETUP footing_window REQUIRES footing_pack
         ENV "CHECK_ARGS=--stop=failure"
         COMMAND ${ft_run} 2 ${ft_work}/window ${FEDEM_H5PY_PYTHON} -- ${ft_window} -checkpoint_every 400)

@@ -8,7 +8,7 @@ line and deck):
     within -footing_pressure_tolerance x max(q, -footing_increment) of the target, on an
     equilibrium check (steps a multiple of -footing_check_every, at most -footing_max_steps);
   - the pressures are the targets the schedule gives (the first increment, halved after an
-    increment that settled more than -footing_refine_settlement x B, never below
+    increment other than the first that settled more than -footing_refine_settlement x B, never below
     -footing_min_increment, stopping at -footing_field_pressure and -footing_max_pressure), so
     they increase; the settlement never decreases;
   - a row without equilibrium (converged = 0) is the last one, and it is explained: it settled
@@ -141,7 +141,7 @@ def main():
                   f"{where}: held at a measured {r['measured_pressure_kPa']:g} kPa, more than "
                   f"{allowed / 1e3:g} kPa from the target")
             # The study's schedule (footing_study.cpp, stage_finished).
-            if s - s_before > refine * B:
+            if k > 0 and s - s_before > refine * B:
                 dq = max(0.5 * dq, min_inc)
             q_next = q + dq
             if q < field_p < q_next:
