@@ -103,6 +103,7 @@ void run_dem_study(const StudyContext &ctx) {
   malloc_trim(0);  // give the reading's transient buffers back to the system
   summary.phase("setup", MPI_Wtime() - t0);
   const std::int64_t first_step = dem.step_count();
+  const std::int64_t rebuilds_before = dem.rebuild_count();  // a restored state carries its count
   const DemCounts c0 = dem.counts();
   if (!summary.rank())
     std::printf("[dem] %lld particles, %lld neighbour pairs, dt = %.6e s (%s), skin = %.3e m, %d rank(s)\n",
@@ -146,7 +147,7 @@ void run_dem_study(const StudyContext &ctx) {
   summary.set("particle_steps_per_second", psps);
   summary.set("unbalanced_force_ratio", unbalanced);
   summary.set("kinetic_energy", dem.kinetic_energy());
-  summary.set("neighbor_rebuilds", dem.rebuild_count());
+  summary.set("neighbor_rebuilds", dem.rebuild_count() - rebuilds_before);  // this run's
   summary.set("slab_imbalance_max", dem.max_imbalance_seen());
   summary.set("skin", dem.skin());
   summary.set_memory(dem.memory_bytes(), study.rss_stepping - rss_before, c.particles);

@@ -187,6 +187,7 @@ void run_heap_study(const StudyContext &ctx) {
     checkpoints.close_restart_file();
   }
   summary.phase("setup", MPI_Wtime() - t0);
+  const std::int64_t rebuilds_before = dem.rebuild_count();  // a restored state carries its count
   const DemCounts c0 = dem.counts();
   if (!summary.rank())
     std::printf(
@@ -248,7 +249,7 @@ void run_heap_study(const StudyContext &ctx) {
   summary.set("grid_weight_N", grid_weight);
   summary.set("interface_force_N", -iface.z);
   summary.set("clamp_reaction_over_weight", reaction / (weight + grid_weight));
-  summary.set("neighbor_rebuilds", dem.rebuild_count());
+  summary.set("neighbor_rebuilds", dem.rebuild_count() - rebuilds_before);  // this run's
   summary.set("stages", run.stage_report());
   checkpoints.summarize(summary);
   summary.write();
