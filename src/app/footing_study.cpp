@@ -144,8 +144,9 @@ FootingOptions read_footing_options(MPI_Comm comm) {
 namespace {
 
 // One row of the load-settlement curve, kept flat in the study's state (series "curve"): q, sigma,
-// s, converged, steps, unbalanced, fe residual, wall s, increment, footing speed.
-constexpr int kCurveWidth = 10;
+// s, converged, steps, unbalanced, fe residual, wall s, increment, footing speed, the DE step of
+// the record (the snapshot files of the increment carry it in their names).
+constexpr int kCurveWidth = 11;
 // One row of geogrid_profiles.csv (series "profiles").
 constexpr int kProfileWidth = 5;  // q, sheet, max downward displacement, max Sxx, min Sxx
 
@@ -549,7 +550,8 @@ bool FootingStudy::stage_finished(StudyRun &run, int index, Stage &stage, StageS
                                    fs.watch().fe_residual(),
                                    run.stage_wall_seconds(),
                                    static_cast<double>(index - pack_stages_),
-                                   fs.speed()};
+                                   fs.speed(),
+                                   static_cast<double>(dem_.step_count())};
   curve_.insert(curve_.end(), row, row + kCurveWidth);
   run.snapshot();
   if (done) {
@@ -612,13 +614,14 @@ void FootingStudy::write_curves(StudyRun &run) {
       "# strip footing load-settlement curve (fedem -study footing); B = " + std::to_string(f_.width) +
       " m; settlement from the seated footing; converged = 1 for an increment held in equilibrium\n"
       "pressure_kPa,settlement_mm,s_over_B,measured_pressure_kPa,converged,steps,unbalanced_force_ratio,"
-      "fe_residual_ratio,wall_seconds,increment,footing_speed_m_s\n";
+      "fe_residual_ratio,wall_seconds,increment,footing_speed_m_s,step\n";
   char b[320];
   for (std::size_t k = 0; k + kCurveWidth <= curve_.size(); k += kCurveWidth) {
     const double *r = &curve_[k];
-    std::snprintf(b, sizeof b, "%.6g,%.6g,%.6g,%.6g,%d,%lld,%.4e,%.4e,%.2f,%d,%.4e\n", 1e-3 * r[0],
+    std::snprintf(b, sizeof b, "%.6g,%.6g,%.6g,%.6g,%d,%lld,%.4e,%.4e,%.2f,%d,%.4e,%lld\n", 1e-3 * r[0],
                   1e3 * r[2], r[2] / f_.width, 1e-3 * r[1], static_cast<int>(r[3]),
-                  static_cast<long long>(r[4]), r[5], r[6], r[7], static_cast<int>(r[8]), r[9]);
+                  static_cast<long long>(r[4]), r[5], r[6], r[7], static_cast<int>(r[8]), r[9],
+                  static_cast<long long>(r[10]));
     t += b;
   }
   write_file_atomic(run.out_dir() + "/load_settlement.csv", t);
@@ -665,6 +668,7 @@ void FootingStudy::finish(StudyRun &run) {
   summary_.set("bearing_capacity_kPa", 1e-3 * q_held_);
   summary_.set("failure_reached", failed_);
   summary_.set("footing_width_m", f_.width);
+  summary_.set("footing_center_x_m", center_x_);
   summary_.set("footing_area_m2", area());
   summary_.set("final_settlement_mm", footing_ >= 0 ? 1e3 * settlement() : 0.0);
   summary_.set("increments", static_cast<std::int64_t>(curve_.size() / kCurveWidth));

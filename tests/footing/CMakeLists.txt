@@ -13,7 +13,8 @@
 #                                     same curve
 #   footing_curve_window_np2,         with the averaged FE residual (-fe_residual_window), and
 #   footing_resume_window_np1         resumed at np 1 from its checkpoints: the same curve
-#   footing_plot                      tools/plot_footing.py writes its PNG files
+#   footing_plot                      tools/plot_footing.py writes its PNG files; its field reading
+#                                     gives the sheet's recorded largest displacement
 #   bad_input_footing_*               one-line errors, non-zero exit
 set(ft_env "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
 set(ft_work ${CMAKE_CURRENT_BINARY_DIR}/work)

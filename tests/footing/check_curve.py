@@ -15,6 +15,8 @@ line and deck):
     more than -footing_failure_settlement x B or ran -footing_max_steps; then the summary reports
     the failure and the bearing capacity is the last pressure held; without one the loading
     stopped at a limit;
+  - each row's step follows the previous row's by at least its steps, and names the increment's
+    snapshots (particles_<step>.h5, geogrid_<step>.h5);
   - geogrid_profiles.csv has one row per sheet for each increment held.
 The printed values carry 4 to 6 significant digits, so each bound is compared with a relative
 slack of 1e-4 (a measure printed as 5.0000e-02 may be 4.99996e-02 < 5e-2).
@@ -100,7 +102,7 @@ def main():
     sheets = int(opt("-fe_grid_layers"))
     header, rows = read_csv(os.path.join(a.out_dir, "load_settlement.csv"))
     for col in ("pressure_kPa", "settlement_mm", "measured_pressure_kPa", "converged", "steps",
-                "unbalanced_force_ratio", "fe_residual_ratio", "footing_speed_m_s"):
+                "unbalanced_force_ratio", "fe_residual_ratio", "footing_speed_m_s", "step"):
         check(col in header, f"load_settlement.csv has no column {col}")
     if failures:
         return report(failures, a.expect_failure)
@@ -173,6 +175,17 @@ def main():
         check(1e3 * held[-1]["pressure_kPa"] >= max_p * (1 - 1e-9) or 1e-3 * held[-1]["settlement_mm"] >= opt(
             "-footing_max_settlement") * B * (1 - SLACK), "no failure, yet neither limit was reached")
 
+    # Each row's step: after the previous row's by at least this increment's steps, and naming
+    # the increment's snapshot files.
+    for k, r in enumerate(rows):
+        where = f"row {k + 1} (q = {r['pressure_kPa']:g} kPa)"
+        if k > 0:
+            check(r["step"] >= rows[k - 1]["step"] + r["steps"],
+                  f"{where}: step {int(r['step'])} is not {int(r['steps'])} steps after the previous row's "
+                  f"{int(rows[k - 1]['step'])}")
+        for kind in ("particles",) + (("geogrid",) if sheets > 0 else ()):
+            name = f"{kind}_{int(r['step']):09d}.h5"
+            check(os.path.exists(os.path.join(a.out_dir, name)), f"{where}: no {name} for its step")
     if sheets > 0:
         _, profiles = read_csv(os.path.join(a.out_dir, "geogrid_profiles.csv"))
         want = [(r["pressure_kPa"], n) for r in held for n in range(sheets)]
