@@ -1,4 +1,4 @@
-// The checkpoint schedule of a run (issue 5): when a checkpoint is due (every N steps, every M
+// The checkpoint schedule of a run: when a checkpoint is due (every N steps, every M
 // minutes, after SIGTERM or SIGINT), the files in <out_dir>/checkpoints/, and at a restart the
 // checkpoint to resume from, validated. Beside it: checkpoint_options.hpp (the options and the
 // physics check), stop_signal.hpp (the signals, the resume command), dem_checkpoint.hpp and

@@ -1,4 +1,4 @@
-// The FE and coupling sections of a coupled run's checkpoint (issue 5), beside the DEM's.
+// The FE and coupling sections of a coupled run's checkpoint, beside the DEM's.
 //
 // Group "coupled": attributes fe_steps, steps_in_interval, held, mass_scale, nodes (N), the
 // dynamic relaxation's dr_steps, dr_damping, dr_last_ratio, dr_have_previous, and

@@ -1,5 +1,5 @@
-// A heap of particles on a geogrid strip clamped at its two ends (issue 4's example deck): the DEM
-// particles fall onto the FE geogrid, the coupling carries their weight through the interface
+// A heap of particles on a geogrid strip clamped at its two ends, the coupling's example deck: the
+// DEM particles fall onto the FE geogrid, the coupling carries their weight through the interface
 // facets into the grid, and the clamps carry it to the ground. At equilibrium the vertical clamp
 // reaction equals the particles' weight plus the grid's own.
 //

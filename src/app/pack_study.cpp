@@ -1,4 +1,4 @@
-// The packing on its own, `-study pack` (issue 13): the multilayer gravitational packing of
+// The packing on its own, `-study pack`: the multilayer gravitational packing of
 // packing.hpp with the geogrid sheets and rigid bodies the deck defines, measured (porosity,
 // coordination number, fabric) and saved to -pack_file (default <out_dir>/packing.h5) for the
 // loading studies.

@@ -1,4 +1,4 @@
-# Checkpoint and restart (issue 5).
+# Checkpoint and restart.
 # The file layer and the DEM state, in-process at np = 1, 2, 3:
 fedem_add_mpi_test(NAME checkpoint_file SOURCES test_checkpoint_file.cpp NP 1 2 3 TIMEOUT 60)
 fedem_add_mpi_test(NAME checkpoint_dem_restore SOURCES test_dem_restore.cpp NP 1 2 3 TIMEOUT 120)
@@ -100,7 +100,7 @@ set_tests_properties(checkpoint_restart_allow_changes PROPERTIES TIMEOUT 60 PROC
 ck_test(NAME checkpoint_restart_balance_may_change SCRIPT balance_change.sh PROCESSORS 2 REQUIRES ck_np2
         ARGS ${ck_run} ${FEDEM_H5PY_PYTHON} -- ${ck_deck})
 
-# A coupled run (issue 5 with issue 4): the heap deck's grains landing on the strip, checkpointed
+# A coupled run: the heap deck's grains landing on the strip, checkpointed
 # half-way through an FE interval and resumed at the same or another rank count: bitwise the same
 # run (the DEM, the facet reductions and the FE assembly are all rank-count independent).
 set(coupled_deck ${CMAKE_SOURCE_DIR}/inputs/heap-on-geogrid.opts -dem_particles_file

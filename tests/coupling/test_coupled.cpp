@@ -1,4 +1,4 @@
-// The coupled cycle across ranks (issue 4): particles in DEM slabs on a geogrid strip in METIS
+// The coupled cycle across ranks: particles in DEM slabs on a geogrid strip in METIS
 // parts, facets distributed to the slabs, reactions reduced into the FE owners, multiple time
 // stepping. Run at np = 1, 2 and 3; the parallel results are compared with a serial run of the
 // same problem made on rank 0 (MPI_COMM_SELF) inside the same test.

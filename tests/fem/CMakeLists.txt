@@ -1,4 +1,4 @@
-# FE tests (issue 3), registered at the rank counts where they mean something.
+# FE tests, registered at the rank counts where they mean something.
 fedem_add_mpi_test(NAME fe_element SOURCES test_hex8.cpp NP 1 TIMEOUT 60)
 fedem_add_mpi_test(NAME fe_mesh SOURCES test_fe_mesh.cpp NP 1 2 3 TIMEOUT 60)
 fedem_add_mpi_test(NAME fe_verification SOURCES test_verification.cpp NP 1 2 TIMEOUT 120)
@@ -42,7 +42,7 @@ function(fe_error_test)
                        ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
 endfunction()
 set(heap_deck ${CMAKE_SOURCE_DIR}/inputs/heap-on-geogrid.opts)
-# A sheet 3 mm wider than the heap's 67 mm box (issue 11: the old sheets stuck 1.5 mm through the
+# A sheet 3 mm wider than the heap's 67 mm box (the old sheets stuck 1.5 mm through the
 # y-walls).
 fe_error_test(NAME fe_sheet_outside_box NP 2
               REGEX "the geogrid sheet spans y = .-0.0015, 0.0685. m, outside -dem_box .0, 0.067. m: change -fe_grid_width and -fe_grid_center or -dem_box$"

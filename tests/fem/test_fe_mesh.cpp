@@ -25,7 +25,7 @@ TEST(GeogridMesh, DefaultSS0CountsAndVolume) {
   EXPECT_EQ(p.cell_count(), 1951);
   // Junction nodes are shared: two node layers of (rib-line nodes) with no duplicates.
   const double w = p.rib_width, t = p.rib_thickness;
-  // Ribs run the sheet's full outer size (issue 11: 760 x 300 mm is 760 x 300 mm).
+  // Ribs run the sheet's full outer size (760 x 300 mm is 760 x 300 mm).
   const double v_exact = t * w * (11 * p.length + 21 * p.width - 11 * 21 * w);
   EXPECT_NEAR(mesh_volume(m), v_exact, 1e-12 * v_exact);
   // The outer rib faces lie on the stated sheet size, to the bit (they are the first and last

@@ -1,4 +1,4 @@
-# The strip footing study (-study footing, issue 14) on a tiny fixture (fixture.opts: about 800
+# The strip footing study (-study footing) on a tiny fixture (fixture.opts: about 800
 # particles, one geogrid sheet, a 40 mm footing; a few increments to failure):
 #   footing_fixture_pack              the packing (-study pack), made once for the other tests
 #   footing_curve_np1, _np2           the loading; every recorded increment met the tolerances of
