@@ -15,6 +15,8 @@
 #   footing_resume_window_np1         resumed at np 1 from its checkpoints: the same curve
 #   footing_plot                      tools/plot_footing.py writes its PNG files; its field reading
 #                                     gives the sheet's recorded largest displacement
+#   footing_mechanism                 tools/footing_mechanism.py: in every increment the grains
+#                                     under the footing's base moved down with it
 #   bad_input_footing_*               one-line errors, non-zero exit
 set(ft_env "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
 set(ft_work ${CMAKE_CURRENT_BINARY_DIR}/work)
@@ -101,6 +103,10 @@ ft_test(footing_resume_window_np1 PROCESSORS 1 REQUIRES footing_window
 add_test(NAME footing_plot COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_plot.sh ${FEDEM_H5PY_PYTHON}
                                    ${CMAKE_SOURCE_DIR}/tools ${ft_work}/plots ${ft_work}/np1 ${ft_work}/step_cap)
 set_tests_properties(footing_plot PROPERTIES TIMEOUT 60 SKIP_RETURN_CODE 77
+                     FIXTURES_REQUIRED "footing_np1")
+add_test(NAME footing_mechanism COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_mechanism.sh ${FEDEM_H5PY_PYTHON}
+                                        ${CMAKE_SOURCE_DIR}/tools ${ft_work}/np1 ${ft_work}/mechanism)
+set_tests_properties(footing_mechanism PROPERTIES TIMEOUT 60 SKIP_RETURN_CODE 77
                      FIXTURES_REQUIRED "footing_np1")
 
 # Bad footing input: one line, non-zero exit on every rank, nothing written
