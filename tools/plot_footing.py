@@ -132,8 +132,9 @@ def plot_geogrid(runs, path):
 
 def field_file(out_dir, curve, summary, pressure_kpa):
     """The geogrid field file of the increment held at pressure_kpa, or None: named by the curve's
-    step column; a curve without one (an older fedem) has only the -footing_field_pressure file of
-    summary.json."""
+    step column. A curve without one (an older fedem) has the -footing_field_pressure file of
+    summary.json, or, when the run wrote exactly one geogrid file per row (no other snapshots),
+    the file of the row's rank in step order."""
     held = (curve["converged"] == 1) & (np.abs(curve["pressure_kPa"] - pressure_kpa) < 1e-6 * pressure_kpa)
     if not held.any():
         return None
@@ -141,6 +142,9 @@ def field_file(out_dir, curve, summary, pressure_kpa):
         name = f"geogrid_{int(curve['step'][held][0]):09d}.h5"
     else:
         name = summary.get("results", summary).get("geogrid_fields_at_field_pressure")
+        files = sorted(f for f in os.listdir(out_dir) if f.startswith("geogrid_") and f.endswith(".h5"))
+        if name is None and len(files) == len(curve["pressure_kPa"]):
+            name = files[int(np.flatnonzero(held)[0])]
     path = os.path.join(out_dir, name) if name else None
     return path if path and os.path.exists(path) else None
 
