@@ -96,8 +96,9 @@ def main():
     kb = np.clip(np.digitize(depth[under], edges) - 1, 0, len(edges) - 2)
     n = np.bincount(kb, minlength=len(edges) - 1)
     down = np.bincount(kb, -du[under, 2], len(edges) - 1) / np.maximum(n, 1)
-    moving = np.flatnonzero((down > 0.1 * ds) & (n > 0))
-    zone = edges[moving.max() + 1] if moving.size else 0.0
+    # The band from the base down to the first bin below a tenth of ds.
+    still = np.flatnonzero((down <= 0.1 * ds) | (n == 0))
+    zone = edges[still[0]] if still.size else edges[-1]
 
     # The heave beside it: surface grains (within a mean diameter of the highest grain of their
     # x bin) between B/2 and 3B from the centre line.

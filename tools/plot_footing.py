@@ -132,19 +132,25 @@ def plot_geogrid(runs, path):
 
 def field_file(out_dir, curve, summary, pressure_kpa):
     """The geogrid field file of the increment held at pressure_kpa, or None: named by the curve's
-    step column. A curve without one (an older fedem) has the -footing_field_pressure file of
-    summary.json, or, when the run wrote exactly one geogrid file per row (no other snapshots),
-    the file of the row's rank in step order."""
+    step column. A curve without one (an older fedem) gives the file of the row's rank in step
+    order when the run wrote exactly one geogrid file per row (no other snapshots), else only the
+    -footing_field_pressure file that summary.json names."""
     held = (curve["converged"] == 1) & (np.abs(curve["pressure_kPa"] - pressure_kpa) < 1e-6 * pressure_kpa)
     if not held.any():
         return None
     if "step" in curve:
         name = f"geogrid_{int(curve['step'][held][0]):09d}.h5"
     else:
-        name = summary.get("results", summary).get("geogrid_fields_at_field_pressure")
         files = sorted(f for f in os.listdir(out_dir) if f.startswith("geogrid_") and f.endswith(".h5"))
-        if name is None and len(files) == len(curve["pressure_kPa"]):
+        field_kpa = 125.0  # -footing_field_pressure, from the run's options when given
+        words = summary.get("options", "").split()
+        if "-footing_field_pressure" in words[:-1]:
+            field_kpa = 1e-3 * float(words[words.index("-footing_field_pressure") + 1])
+        name = None
+        if len(files) == len(curve["pressure_kPa"]):
             name = files[int(np.flatnonzero(held)[0])]
+        elif abs(pressure_kpa - field_kpa) < 1e-6 * field_kpa:
+            name = summary.get("results", summary).get("geogrid_fields_at_field_pressure")
     path = os.path.join(out_dir, name) if name else None
     return path if path and os.path.exists(path) else None
 
@@ -159,7 +165,7 @@ def sheet_profiles(path, center_x, width):
         pos, disp = f["node_position"][:], f["displacement"][:]
         conn, group, sxx = f["connectivity"][:], f["group"][:], f["sxx"][:]
         active = f["active"][:] != 0 if "active" in f else np.ones(len(group), bool)
-    ref = pos - disp
+    ref = pos  # node_position is the reference position; displacement is from it
     if center_x is None:  # the sheets are centred under the footing in fedem's decks
         center_x = 0.5 * (ref[:, 0].min() + ref[:, 0].max())
     groups = sorted(set(group[active]), key=lambda g: ref[conn[(group == g) & active]].reshape(-1, 3)[:, 2].mean())

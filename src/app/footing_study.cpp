@@ -211,6 +211,7 @@ class FootingStudy : public Study {
  private:
   void write_curves(StudyRun &run);
   void record_profiles(StudyRun &run, double q);
+  void add_curve_steps(std::int64_t next_stage_start);
   void add_footing_body(double base_z);
   // Table 1 for the loading: the run's particle and wall materials and damping (-dem_*).
   void use_run_materials();
@@ -376,9 +377,12 @@ StudyPosition FootingStudy::start(StudyRun &run) {
     failed_ = s.get("failed") != 0;
     curve_ = s.list("curve");
     profiles_ = s.list("profiles");
-    // The rows are stored flat: a checkpoint from a fedem with other columns cannot be read as ours.
+    // The rows are stored flat: a checkpoint from a fedem with other columns cannot be read as ours,
+    // except the rows before the step column, whose steps follow from the stage in progress.
     const int width = static_cast<int>(s.get("curve_width", 9));
-    if (width != kCurveWidth || curve_.size() % kCurveWidth != 0)
+    const StudyPosition p = read_study_position(r);
+    if (width == kCurveWidth - 1 && curve_.size() % width == 0) add_curve_steps(p.stage_start_step);
+    if (curve_.size() % kCurveWidth != 0 || (width != kCurveWidth && width != kCurveWidth - 1))
       throw Error("checkpoint '" + r.path() + "' holds load-settlement rows of " + std::to_string(width) +
                       " numbers; this fedem keeps " + std::to_string(kCurveWidth) +
                       " (resume it with the fedem that wrote it)",
@@ -404,7 +408,6 @@ StudyPosition FootingStudy::start(StudyRun &run) {
       read_coupled_checkpoint(r, b.model(), b.relaxation(), b.coupling());
       run.attach(&b.coupling(), &b.model(), &b.relaxation());
     }
-    StudyPosition p = read_study_position(r);
     const std::string label = r.string_attribute("study", "stage_label");  // collective
     if (run.rank() == 0)
       std::printf(
@@ -606,6 +609,24 @@ void FootingStudy::record_profiles(StudyRun &run, double q) {
     const double row[kProfileWidth] = {q, static_cast<double>(k), v[3 * k], v[3 * k + 1], -v[3 * k + 2]};
     profiles_.insert(profiles_.end(), row, row + kProfileWidth);
   }
+}
+
+// The rows of a checkpoint written before the curve kept each row's DE step: the stage in
+// progress began on the step the last row was recorded, and each row's step is the next row's
+// less the next row's own steps.
+void FootingStudy::add_curve_steps(std::int64_t next_stage_start) {
+  constexpr int w = kCurveWidth - 1;
+  const std::size_t n = curve_.size() / w;
+  std::vector<double> rows(n * kCurveWidth);
+  double step = static_cast<double>(next_stage_start);
+  for (std::size_t k = n; k-- > 0;) {
+    std::copy(curve_.begin() + static_cast<std::ptrdiff_t>(k * w),
+              curve_.begin() + static_cast<std::ptrdiff_t>((k + 1) * w),
+              rows.begin() + static_cast<std::ptrdiff_t>(k * kCurveWidth));
+    rows[k * kCurveWidth + w] = step;
+    step -= curve_[k * w + 4];  // the row's steps
+  }
+  curve_.swap(rows);
 }
 
 void FootingStudy::write_curves(StudyRun &run) {

@@ -20,10 +20,13 @@ while read -r step file; do
   same_export "$ref/full.txt" "$dir/from_$step.txt" "np=$from_np checkpoint of step $step resumed at np=$np"
   same_state "$ref/full/checkpoints/ckpt_000002000.h5" "$dir/from_$step/checkpoints/ckpt_000002000.h5" \
     "np=$from_np checkpoint of step $step resumed at np=$np" "${same[@]}"
-  # summary.json counts this run's rebuilds, not the restored state's total.
-  "$python" -c 'import json, sys
-n, m = (json.load(open(f))["results"]["neighbor_rebuilds"] for f in sys.argv[1:3])
-sys.exit(0 if 0 < m < n else 1)' "$ref/full/summary.json" "$dir/from_$step/summary.json" \
-    || fail "step $step: the resumed run's neighbor_rebuilds is not between 0 and the whole run's"
+  # summary.json counts this run's rebuilds: the final state's count less the resumed one's.
+  "$python" -c 'import h5py, json, sys
+m = json.load(open(sys.argv[1]))["results"]["neighbor_rebuilds"]
+at = [int(h5py.File(f, "r")["dem"].attrs["rebuilds"]) for f in sys.argv[2:4]]
+print(f"neighbor_rebuilds {m}; the state counted {at[0]} at the resumed step, {at[1]} at the end")
+sys.exit(0 if 0 < m == at[1] - at[0] else 1)' "$dir/from_$step/summary.json" "$file" \
+    "$dir/from_$step/checkpoints/ckpt_000002000.h5" \
+    || fail "step $step: the resumed run's neighbor_rebuilds is not the rebuilds it made"
   echo "ok: the resumed run's summary counts its own rebuilds"
 done < "$ref/cases"

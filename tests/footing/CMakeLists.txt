@@ -10,7 +10,8 @@
 #                                     is the failure stop: recorded as not held, the run ends
 #   footing_curve_rank_invariance     np 1 and np 2: the same curve to the last digit
 #   footing_resume_np1, _np2          the np 2 run resumed from its checkpoints at np 1 and 2: the
-#                                     same curve
+#                                     same curve; also from one rewritten without the curve's step
+#                                     column (an earlier fedem's)
 #   footing_curve_window_np2,         with the averaged FE residual (-fe_residual_window), and
 #   footing_resume_window_np1         resumed at np 1 from its checkpoints: the same curve
 #   footing_plot                      tools/plot_footing.py writes its PNG files; its field reading

@@ -15,7 +15,7 @@ line and deck):
     more than -footing_failure_settlement x B or ran -footing_max_steps; then the summary reports
     the failure and the bearing capacity is the last pressure held; without one the loading
     stopped at a limit;
-  - each row's step follows the previous row's by at least its steps, and names the increment's
+  - each row's step is the previous row's plus its steps, and names the increment's
     snapshots (particles_<step>.h5, geogrid_<step>.h5);
   - geogrid_profiles.csv has one row per sheet for each increment held.
 The printed values carry 4 to 6 significant digits, so each bound is compared with a relative
@@ -175,12 +175,12 @@ def main():
         check(1e3 * held[-1]["pressure_kPa"] >= max_p * (1 - 1e-9) or 1e-3 * held[-1]["settlement_mm"] >= opt(
             "-footing_max_settlement") * B * (1 - SLACK), "no failure, yet neither limit was reached")
 
-    # Each row's step: after the previous row's by at least this increment's steps, and naming
-    # the increment's snapshot files.
+    # Each row's step: the previous row's plus this increment's steps (the next stage begins on
+    # the step a row is recorded), and naming the increment's snapshot files.
     for k, r in enumerate(rows):
         where = f"row {k + 1} (q = {r['pressure_kPa']:g} kPa)"
         if k > 0:
-            check(r["step"] >= rows[k - 1]["step"] + r["steps"],
+            check(r["step"] == rows[k - 1]["step"] + r["steps"],
                   f"{where}: step {int(r['step'])} is not {int(r['steps'])} steps after the previous row's "
                   f"{int(rows[k - 1]['step'])}")
         for kind in ("particles",) + (("geogrid",) if sheets > 0 else ()):

@@ -5,7 +5,8 @@
 #     the checkpoint, the servo, the stage's state and the FE sheet from the file), and
 #   - the checkpoint at the end of a stage (the run loop writes it one step after the stage's
 #     last step: a checkpoint at that step itself would resume the ended stage),
-# each into its own directory; the curves must be REF's (same_curve.py).
+# each into its own directory; the curves must be REF's (same_curve.py). The loading's last
+# checkpoint is also resumed as an earlier fedem wrote it (rows without the step column).
 # Usage: resume.sh FEDEM MPIEXEC REF NP WORK PYTHON -- the fixture's fedem options...
 set -u
 here=$(cd "$(dirname "$0")" && pwd)
@@ -62,4 +63,18 @@ while read -r step file; do
   grep -E '^\[footing\] stage [0-9]+: .*\(resumed\)$' "$out.log"
   "$python" "$here/same_curve.py" "$ref" "$out" "checkpoint of step $step resumed at np $np" || status=1
 done <<<"$cases"
+# The last checkpoint of the loading (two rows or more recorded) rewritten as an earlier fedem
+# wrote it, without the curve's step column (old_curve_checkpoint.py): the restored rows' steps
+# are rebuilt from the stage in progress, and the curve, step column included, is REF's.
+read -r old_step old_file _ < <(awk '$3 >= 3' <<<"$lines" | tail -1) || true
+[ -n "${old_step:-}" ] || fail "no checkpoint inside the third increment or later"
+out=$work/old_curve
+rm -rf "$out"
+"$python" "$here/old_curve_checkpoint.py" "$old_file" "$work/old_curve.h5" || fail "could not rewrite $old_file"
+"$mpiexec" --oversubscribe -np "$np" "$fedem" "$@" -out_dir "$out" -restart "$work/old_curve.h5" > "$out.log" 2>&1 </dev/null || {
+  tail -20 "$out.log"
+  fail "the run resumed from the rewritten checkpoint of step $old_step exited non-zero"
+}
+grep "^\[checkpoint\] resuming $work/old_curve.h5 at step $old_step " "$out.log" || fail "did not resume at step $old_step"
+"$python" "$here/same_curve.py" "$ref" "$out" "step $old_step without the step column, resumed at np $np" || status=1
 exit $status
