@@ -238,7 +238,6 @@ class FootingStudy : public Study {
   double q_next_ = 0, dq_ = 0, q_held_ = 0;
   bool released_ = false, finished_ = false, failed_ = false;
   std::vector<double> curve_, profiles_;
-  std::string field_file_;
   std::int64_t rebuilds_at_start_ = 0;
 };
 
@@ -560,11 +559,6 @@ bool FootingStudy::stage_finished(StudyRun &run, int index, Stage &stage, StageS
   if (done) {
     q_held_ = q;
     record_profiles(run, q);
-    if (std::fabs(q - f_.field_pressure) < 1e-6 * f_.field_pressure) {
-      char name[64];
-      std::snprintf(name, sizeof name, "geogrid_%09lld.h5", static_cast<long long>(dem_.step_count()));
-      field_file_ = name;
-    }
     // The first increment also beds the footing into the loose grains of the surface: its
     // settlement is no sign of failure, and halving on it would halve every increment after.
     const bool first = index == pack_stages_ + 1;
@@ -708,7 +702,15 @@ void FootingStudy::finish(StudyRun &run) {
   // stages' too when the run makes its packing).
   summary_.set("neighbor_rebuilds", dem_.rebuild_count() - rebuilds_at_start_);
   summary_.set("packing_file", pack_path_);
-  if (!field_file_.empty()) summary_.set("geogrid_fields_at_field_pressure", field_file_);
+  // The sheets' fields at -footing_field_pressure: the file of that increment's row (held), named by
+  // its step; found from the curve, so a resumed run names it too.
+  for (std::size_t k = 0; fe_.grid_layers > 0 && k + kCurveWidth <= curve_.size(); k += kCurveWidth) {
+    const double *r = &curve_[k];
+    if (r[3] != 1.0 || std::fabs(r[0] - f_.field_pressure) >= 1e-6 * f_.field_pressure) continue;
+    char name[64];
+    std::snprintf(name, sizeof name, "geogrid_%09lld.h5", static_cast<long long>(r[10]));
+    summary_.set("geogrid_fields_at_field_pressure", std::string(name));
+  }
   summary_.set("stages", run.stage_report());
   if (run.rank() == 0) {
     if (failed_)

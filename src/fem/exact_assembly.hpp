@@ -10,8 +10,8 @@
 // (mpi/sf_word_sum.hpp: a gather and the owners' own sums, PETSc 3.18's SF reduce having no fast
 // path for 64-bit integer sums), and each owner converts its totals to doubles. The SF moves
 // single words: 6 leaves per shared vertex (3 dofs x hi, lo), built once from the mesh's global
-// dof offsets. The scratch is kept and cleared while it is converted,
-// so an assembly allocates nothing and makes one pass over it after the element loop.
+// dof offsets. The scratch is kept and cleared while it is converted, so an assembly allocates
+// nothing and makes one pass over it after the element loop.
 //
 // Units: forces are summed in N (resolution 8.7e-19 N, range 4.4e12 N per dof); masses and other
 // small quantities are scaled by a power of two (exact_unit, from a global max, so the same at any

@@ -26,13 +26,14 @@ set(ft_pack ${ft_work}/pack-N1.h5)
 # The loading: increments of 20 kPa, halved (down to 10 kPa) after one other than the first that
 # settled more than 0.8 mm; failure when an increment settles 1.6 mm (0.04 B) without equilibrium. The tolerances are
 # loose (the FE residual of this sheet under a 40 mm footing settles near 0.15-0.2), but they are
-# what the check holds the recorded rows to.
+# what the check holds the recorded rows to. The sheet's fields are named at the first increment
+# (-footing_field_pressure 20 kPa), which the resumed runs must name too.
 set(ft_footing ${ft_deck} -study footing -pack_file ${ft_work}/pack-N{N}.h5
     -footing_width 0.04 -footing_friction 1.0 -footing_u 0.025 -footing_h 0.025 -footing_seat_pressure 1e3
     -footing_increment 20e3 -footing_min_increment 10e3 -footing_refine_settlement 0.02
     -footing_failure_settlement 0.04 -footing_max_settlement 0.3 -footing_max_steps 25000
     -footing_tolerance 2e-2 -footing_fe_tolerance 0.2 -footing_rest_speed 1e-3 -footing_pressure_tolerance 0.02
-    -footing_check_every 200 -footing_gain 0.5 -footing_max_speed 0.01)
+    -footing_check_every 200 -footing_gain 0.5 -footing_max_speed 0.01 -footing_field_pressure 20e3)
 set(ft_run ${CMAKE_CURRENT_SOURCE_DIR}/run.sh $<TARGET_FILE:fedem> ${FEDEM_MPIEXEC})
 
 function(ft_test name)

@@ -17,7 +17,8 @@ line and deck):
     stopped at a limit;
   - each row's step is the previous row's plus its steps, and names the increment's
     snapshots (particles_<step>.h5, geogrid_<step>.h5);
-  - geogrid_profiles.csv has one row per sheet for each increment held.
+  - geogrid_profiles.csv has one row per sheet for each increment held; summary.json names the
+    geogrid file of the increment held at -footing_field_pressure.
 The printed values carry 4 to 6 significant digits, so each bound is compared with a relative
 slack of 1e-4 (a measure printed as 5.0000e-02 may be 4.99996e-02 < 5e-2).
 
@@ -186,6 +187,12 @@ def main():
         for kind in ("particles",) + (("geogrid",) if sheets > 0 else ()):
             name = f"{kind}_{int(r['step']):09d}.h5"
             check(os.path.exists(os.path.join(a.out_dir, name)), f"{where}: no {name} for its step")
+    # The field file of the increment held at -footing_field_pressure, as summary.json names it.
+    at_field = [r for r in held if abs(1e3 * r["pressure_kPa"] - field_p) <= 1e-6 * field_p]
+    want_field = f"geogrid_{int(at_field[0]['step']):09d}.h5" if at_field and sheets > 0 else None
+    check(results.get("geogrid_fields_at_field_pressure") == want_field,
+          f"summary: geogrid_fields_at_field_pressure {results.get('geogrid_fields_at_field_pressure')!r}, "
+          f"expected {want_field!r}")
     if sheets > 0:
         _, profiles = read_csv(os.path.join(a.out_dir, "geogrid_profiles.csv"))
         want = [(r["pressure_kPa"], n) for r in held for n in range(sheets)]

@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """Two footing runs gave the same curve: load_settlement.csv and geogrid_profiles.csv are the same
 text, every column but wall_seconds (the wall-clock time of an increment, which no two runs
-share), and summary.json agrees on the bearing capacity, the final settlement (full precision)
-and the number of increments. The engine is rank-count independent and its checkpoints restore
+share), and summary.json agrees on the bearing capacity, the final settlement (full precision),
+the number of increments and the field file of -footing_field_pressure. The engine is rank-count independent and its checkpoints restore
 the state bitwise, so the runs compared here (np 1 against np 2, interrupted and resumed against
 uninterrupted) must agree to the last printed digit.
 
@@ -48,7 +48,8 @@ def main():
         sa = json.load(f)["results"]
     with open(os.path.join(other, "summary.json")) as f:
         sb = json.load(f)["results"]
-    for key in ("bearing_capacity_kPa", "final_settlement_mm", "increments", "failure_reached", "particles"):
+    for key in ("bearing_capacity_kPa", "final_settlement_mm", "increments", "failure_reached", "particles",
+                "geogrid_fields_at_field_pressure"):
         if sa.get(key) != sb.get(key):
             status = 1
             print(f"FAIL: {what}: summary {key}: {sa.get(key)!r} against {sb.get(key)!r}")
