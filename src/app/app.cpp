@@ -20,7 +20,7 @@ struct AppOptions {
 };
 
 const std::vector<std::string> &study_names() {
-  static const std::vector<std::string> names{"dem", "geogrid_tension", "heap", "pack", "footing"};
+  static const std::vector<std::string> names{"dem", "geogrid_tension", "heap", "pack", "footing", "shear"};
   return names;
 }
 
@@ -74,6 +74,7 @@ int run_fedem(MPI_Comm comm) {
     run_heap_study(ctx);
     run_pack_study(ctx);
     run_footing_study(ctx);
+    run_shear_study(ctx);
     return 0;
   }
   make_out_dir(comm, app.out_dir);
@@ -82,6 +83,7 @@ int run_fedem(MPI_Comm comm) {
   if (app.study == "heap") run_heap_study(ctx);
   if (app.study == "pack") run_pack_study(ctx);
   if (app.study == "footing") run_footing_study(ctx);
+  if (app.study == "shear") run_shear_study(ctx);
   return 0;
 }
 

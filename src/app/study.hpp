@@ -18,6 +18,7 @@ void run_geogrid_tension_study(const StudyContext &ctx);  // one SS-0 sheet pull
 void run_heap_study(const StudyContext &ctx);             // particles on a clamped geogrid strip (coupled)
 void run_pack_study(const StudyContext &ctx);             // the multilayer gravitational packing
 void run_footing_study(const StudyContext &ctx);          // the strip footing (the paper's study A)
+void run_shear_study(const StudyContext &ctx);            // the direct-shear test (the paper's study C)
 
 // `path` with every "{N}" replaced by `n` (the number of geogrid sheets, -fe_grid_layers): one
 // output directory or packing per reinforcement from one deck.

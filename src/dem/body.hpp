@@ -12,7 +12,9 @@
 //               the particles): with sigma = -(force of the particles on the body) . axis / area
 //               and K the sum of the normal stiffnesses of its contacts, each step the body moves
 //               by dz = gain (target - sigma) area / K along the axis, |dz| <= max_step
-//               (docs/model.md: the footing's servo; with no contact it advances by max_step).
+//               (docs/model.md: the footing's servo; with no contact it advances by max_step);
+//               `velocity`, if not zero, is a drift added to that motion (the direct-shear
+//               platen follows the upper box half across while it holds the normal stress).
 // The motion is the same on every rank (bodies are replicated; the resultants are exact sums), so
 // a servo follows the same path at any rank count.
 #pragma once
@@ -28,7 +30,7 @@ enum class MotionKind : int { fixed = 0, prescribed = 1, servo = 2 };
 
 struct BodyMotion {
   MotionKind kind = MotionKind::fixed;
-  // prescribed
+  // prescribed; servo: a drift added to the servo's motion
   Vec3 velocity;         // m/s
   Vec3 amplitude;        // m
   double frequency = 0;  // Hz

@@ -118,6 +118,14 @@ void DemSystem::set_body_motion(int body, const BodyMotion &motion) {
   }
 }
 
+void DemSystem::shift_body(int body, Vec3 d) {
+  Body &b = bodies_.at(static_cast<std::size_t>(body));
+  b.displacement += d;
+  b.motion_x0 += d;
+  place_faces(body, b.displacement);
+  need_rebuild_ = true;
+}
+
 void DemSystem::set_body_material(int body, const Material &material) {
   const int mat = static_cast<int>(wall_mats_.size());
   wall_mats_.push_back(material);
@@ -175,6 +183,10 @@ void DemSystem::move_servo_bodies() {
     dz = std::max(-m.max_step, std::min(m.max_step, dz));
     b.velocity = (dz / dt_) * m.axis;
     b.displacement += dz * m.axis;
+    if (m.velocity.x != 0 || m.velocity.y != 0 || m.velocity.z != 0) {
+      b.velocity += m.velocity;
+      b.displacement += dt_ * m.velocity;
+    }
     place_faces(servo[s], b.displacement);
   }
 }
@@ -280,7 +292,7 @@ void DemSystem::start_empty(double max_radius, double mean_radius, double min_ra
   set_grid();
   double rho_over_e = 0;
   for (const Material &m : mats_.all()) rho_over_e = std::max(rho_over_e, m.density / m.young);
-  dt_ = p_.dt > 0 ? p_.dt : p_.dt_safety * min_radius * std::sqrt(1.0 / rho_over_e);
+  dt_ = p_.dt > 0 ? p_.dt : p_.dt_safety * min_radius * std::sqrt(rho_over_e);
   ps_.resize(0);
   ps_.n_owned = 0;
   records_.clear();

@@ -172,6 +172,9 @@ class DemSystem {
   // Collective: the body moves by `motion` from now on (its time and displacement now are the
   // law's start).
   void set_body_motion(int body, const BodyMotion &motion);
+  // Collective (every rank the same call): moves the body by `d` at once, its motion law going on
+  // from there (the direct-shear box's upper half lifted to open the gap). The next step rebuilds.
+  void shift_body(int body, Vec3 d);
   // Collective: the contact material of every face of the body.
   void set_body_material(int body, const Material &material);
   int body_count() const { return static_cast<int>(bodies_.size()); }

@@ -48,7 +48,7 @@ ContactSet measured_contacts(DemSystem &dem) {
   }
   for (const auto &w : dem.wall_contacts()) {
     const std::uint32_t i = index_of(w.id);
-    out.boundary.push_back({w.id, ps.x[i], w.point, w.force});
+    out.boundary.push_back({w.id, ps.x[i], w.point, w.force, w.wall});
   }
   // The interface facets' contacts (the last step's forces, at the positions after it).
   if (dem.external() != nullptr) {

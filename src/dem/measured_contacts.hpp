@@ -38,6 +38,7 @@ struct BoundaryContact {
   Vec3 centre;          // particle centre, m
   Vec3 point;           // contact point, m
   Vec3 force;           // on the particle, N
+  int wall = -1;        // the face (DemSystem::walls()) it touches; -1: an interface facet
 };
 
 struct ContactSet {
