@@ -14,8 +14,9 @@ add_subdirectory(dem)
 add_subdirectory(fem)
 add_subdirectory(coupling)
 add_subdirectory(app)
+add_subdirectory(studies)
 
-add_executable(fedem app/main.cpp)
+add_executable(fedem studies/main.cpp)
 target_link_libraries(fedem PRIVATE libfedem)
 # `fedem` with no arguments lists the decks of ./inputs, or else of the source tree's.
 target_compile_definitions(fedem PRIVATE FEDEM_INPUTS_DIR="${PROJECT_SOURCE_DIR}/inputs")

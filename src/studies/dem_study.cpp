@@ -12,14 +12,14 @@
 #include "app/dem_checkpoint.hpp"
 #include "app/fixed_steps.hpp"
 #include "app/measurements.hpp"
-#include "app/pack_file.hpp"
-#include "app/packing.hpp"
 #include "app/study.hpp"
 #include "app/study_run.hpp"
 #include "dem/dem_options.hpp"
 #include "dem/particle_io.hpp"
 #include "mpi/error.hpp"
 #include "mpi/options.hpp"
+#include "studies/common/pack_file.hpp"
+#include "studies/common/packing.hpp"
 
 namespace fedem {
 

@@ -1,4 +1,4 @@
-#include "app/packing.hpp"
+#include "studies/common/packing.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "app/fe_bodies.hpp"
+#include "studies/common/fe_bodies.hpp"
 
 #include <algorithm>
 

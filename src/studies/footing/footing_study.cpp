@@ -32,11 +32,7 @@
 #include "app/coupled_checkpoint.hpp"
 #include "app/dem_checkpoint.hpp"
 #include "app/equilibrium.hpp"
-#include "app/fe_bodies.hpp"
-#include "app/footing.hpp"
 #include "app/measurements.hpp"
-#include "app/pack_file.hpp"
-#include "app/packing.hpp"
 #include "app/study.hpp"
 #include "app/study_run.hpp"
 #include "coupling/coupling_options.hpp"
@@ -46,6 +42,10 @@
 #include "mpi/error.hpp"
 #include "mpi/options.hpp"
 #include "mpi/reduce.hpp"
+#include "studies/common/fe_bodies.hpp"
+#include "studies/common/pack_file.hpp"
+#include "studies/common/packing.hpp"
+#include "studies/footing/footing.hpp"
 
 namespace fedem {
 

@@ -18,9 +18,9 @@
 #include <vector>
 
 #include "app/equilibrium.hpp"
-#include "app/fe_bodies.hpp"
 #include "app/stage.hpp"
 #include "dem/particle_cloud.hpp"
+#include "studies/common/fe_bodies.hpp"
 
 namespace fedem {
 

@@ -10,8 +10,6 @@
 #include "app/coupled_checkpoint.hpp"
 #include "app/dem_checkpoint.hpp"
 #include "app/measurements.hpp"
-#include "app/pack_file.hpp"
-#include "app/packing.hpp"
 #include "app/study.hpp"
 #include "app/study_run.hpp"
 #include "coupling/coupling_options.hpp"
@@ -20,6 +18,8 @@
 #include "fem/fe_options.hpp"
 #include "mpi/error.hpp"
 #include "mpi/options.hpp"
+#include "studies/common/pack_file.hpp"
+#include "studies/common/packing.hpp"
 
 namespace fedem {
 

@@ -1,4 +1,4 @@
-#include "app/pack_file.hpp"
+#include "studies/common/pack_file.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +8,6 @@
 
 #include "app/checkpoint_options.hpp"
 #include "app/dem_checkpoint.hpp"
-#include "app/packing.hpp"
 #include "app/study_run.hpp"
 #include "app/summary.hpp"
 #include "dem/box_porosity.hpp"
@@ -17,6 +16,7 @@
 #include "io/checkpoint.hpp"
 #include "mpi/error.hpp"
 #include "mpi/reduce.hpp"
+#include "studies/common/packing.hpp"
 
 namespace fedem {
 
