@@ -1,5 +1,7 @@
-// The studies fedem runs (selected by -study). Each reads its own options (only printing their
-// help when ctx.help), runs, and writes <out_dir>/summary.json.
+// What a study is given to run in: the communicator, the output directory as -out_dir gave it
+// and whether this is a -help run (a study then only reads its options, so that their help is
+// printed, and returns). The studies themselves and the table that names them are in
+// src/studies/; this layer knows none of them.
 #pragma once
 #include <mpi.h>
 
@@ -9,21 +11,14 @@ namespace fedem {
 
 struct StudyContext {
   MPI_Comm comm;
+  // -out_dir as given; "{N}" in it stands for the number of geogrid sheets, which the study
+  // knows (studies/common/sheet_count.hpp). The study creates it (StudyFrame, make_out_dir).
   std::string out_dir;
   bool help = false;
 };
 
-void run_dem_study(const StudyContext &ctx);
-void run_geogrid_tension_study(const StudyContext &ctx);  // one SS-0 sheet pulled to 2 % strain
-void run_heap_study(const StudyContext &ctx);             // particles on a clamped geogrid strip (coupled)
-void run_pack_study(const StudyContext &ctx);             // the multilayer gravitational packing
-void run_footing_study(const StudyContext &ctx);          // the strip footing (the paper's study A)
-
-// `path` with every "{N}" replaced by `n` (the number of geogrid sheets, -fe_grid_layers): one
-// output directory or packing per reinforcement from one deck.
-std::string with_sheet_count(std::string path, int n);
-
-// Runs the program: app options, then the chosen study. Returns the exit code.
-int run_fedem(MPI_Comm comm);
+// Collective: creates `dir` (and its parents) on rank 0; a failure is a collective error naming
+// -out_dir.
+void make_out_dir(MPI_Comm comm, const std::string &dir);
 
 }  // namespace fedem

@@ -11,8 +11,8 @@
 
 #include "app/dem_checkpoint.hpp"
 #include "app/fixed_steps.hpp"
-#include "app/measurements.hpp"
 #include "app/study.hpp"
+#include "app/study_frame.hpp"
 #include "app/study_run.hpp"
 #include "dem/dem_options.hpp"
 #include "dem/particle_io.hpp"
@@ -20,6 +20,7 @@
 #include "mpi/options.hpp"
 #include "studies/common/pack_file.hpp"
 #include "studies/common/packing.hpp"
+#include "studies/common/sheet_count.hpp"
 
 namespace fedem {
 
@@ -58,25 +59,20 @@ std::unique_ptr<Stage> DemStudy::stage(int index) {
 
 void run_dem_study(const StudyContext &ctx) {
   const DemOptions o = read_dem_options(ctx.comm);
-  const CheckpointOptions co = read_checkpoint_options(ctx.comm);
-  const MeasureOptions mo = Measurements::read(ctx.comm);
   const std::string pack_file = read_pack_options(ctx.comm).file;
-  const RunLoopOptions lo = read_run_loop_options(ctx.comm, o);
+  const FrameOptions fo = read_frame_options(ctx.comm, o, nullptr);
   if (ctx.help) return;
   check_leftover_options(ctx.comm);
-  if (o.particles_file.empty() && pack_file.empty() && co.restart.empty())
+  if (o.particles_file.empty() && pack_file.empty() && fo.checkpoint.restart.empty())
     throw Error("no particles: give -dem_particles_file FILE (text 'x y z r' per line) or -pack_file", true);
   if (!o.particles_file.empty() && !pack_file.empty())
     throw Error("give -dem_particles_file or -pack_file, not both", true);
 
-  RunSummary summary(ctx.comm, ctx.out_dir);
-  const std::size_t rss_before = current_rss_bytes();
-  const double t0 = MPI_Wtime();
-  Checkpointing checkpoints(ctx.comm, co, ctx.out_dir, o.steps);
-  Measurements measurements(ctx.comm, mo, ctx.out_dir, o.params.domain);
-  DemSystem dem(ctx.comm, o.params, MaterialTable(o.materials), o.wall_materials, o.walls);
-  StudyRun run(ctx.comm, ctx.out_dir, dem, checkpoints, lo);
-  run.set_measurements(&measurements);
+  StudyFrame frame(ctx.comm, with_sheet_count(ctx.out_dir, 0), fo, o, o.steps);
+  RunSummary &summary = frame.summary;
+  Checkpointing &checkpoints = frame.checkpoints;
+  DemSystem &dem = frame.dem;
+  StudyRun &run = frame.run_loop;
   StudyPosition from;
   if (checkpoints.restarting()) {
     const double r0 = MPI_Wtime();
@@ -101,7 +97,7 @@ void run_dem_study(const StudyContext &ctx) {
     particles.shrink_to_fit();
   }
   malloc_trim(0);  // give the reading's transient buffers back to the system
-  summary.phase("setup", MPI_Wtime() - t0);
+  frame.setup_done();
   const std::int64_t first_step = dem.step_count();
   const std::int64_t rebuilds_before = dem.rebuild_count();  // a restored state carries its count
   const DemCounts c0 = dem.counts();
@@ -110,18 +106,12 @@ void run_dem_study(const StudyContext &ctx) {
                 static_cast<long long>(c0.particles), static_cast<long long>(c0.list_pairs), dem.dt(),
                 o.params.dt > 0 ? "fixed" : "P-wave", dem.skin(), dem.slabs().size());
   std::fflush(stdout);  // the stepping starts soon: a pipe (mpirun, a batch log) shows it now
-  if (!checkpoints.restarting()) measurements.at_stage_end("initial", dem);
+  if (!checkpoints.restarting()) frame.measurements.at_stage_end("initial", dem);
 
   DemStudy study(dem, o.steps);
-  PetscLogStage stage;
-  FEDEM_PETSC(PetscLogStageRegister("DEM run", &stage));
-  FEDEM_PETSC(PetscLogStagePush(stage));
-  run.run(study, from);
-  FEDEM_PETSC(PetscLogStagePop());
+  frame.run(study, from, "DEM run");
   run.snapshot();
-  const double e0 = MPI_Wtime();
-  if (!o.export_file.empty()) export_particles_text(dem, o.export_file);
-  const double export_seconds = MPI_Wtime() - e0;
+  frame.export_particles(o.export_file);
 
   const double unbalanced = dem.unbalanced_force_ratio();
   const DemCounts c = dem.counts();
@@ -129,10 +119,6 @@ void run_dem_study(const StudyContext &ctx) {
   const double loop_seconds = run.stepping_seconds();
   const double psps = steps_run > 0 ? static_cast<double>(c.particles) * steps_run / loop_seconds : 0.0;
   summary.phase("stepping", loop_seconds);
-  summary.phase("output", run.output_seconds() + export_seconds);
-  checkpoints.summarize(summary);
-  measurements.summarize(summary);
-  for (const PhaseTimer *t : dem.timers()) summary.phase(t->name(), t->seconds(), true);
   summary.set("study", "dem");
   summary.set("dt", dem.dt());
   summary.set("steps", static_cast<std::int64_t>(o.steps));
@@ -150,16 +136,15 @@ void run_dem_study(const StudyContext &ctx) {
   summary.set("neighbor_rebuilds", dem.rebuild_count() - rebuilds_before);  // this run's
   summary.set("slab_imbalance_max", dem.max_imbalance_seen());
   summary.set("skin", dem.skin());
-  summary.set_memory(dem.memory_bytes(), study.rss_stepping - rss_before, c.particles);
+  summary.set_memory(dem.memory_bytes(), study.rss_stepping - frame.rss_at_start(), c.particles);
   std::vector<double> bounds(dem.slabs().bounds().begin() + 1, dem.slabs().bounds().end() - 1);
   summary.set("slab_bounds", bounds);
-  summary.set("stages", run.stage_report());
-  summary.write();
+  frame.write_summary();
   if (!summary.rank())
     std::printf(
         "[dem] done: %.3e particle-steps/s over %lld steps, %.2f contacts per particle; %s/summary.json\n",
         psps, static_cast<long long>(steps_run), c.particles ? 2.0 * c.contacts / c.particles : 0.0,
-        ctx.out_dir.c_str());
+        frame.out_dir().c_str());
 }
 
 }  // namespace fedem

@@ -17,6 +17,7 @@
 #include "app/fixed_steps.hpp"
 #include "app/progress.hpp"
 #include "app/study.hpp"
+#include "app/study_frame.hpp"
 #include "app/study_run.hpp"
 #include "coupling/coupling.hpp"
 #include "coupling/coupling_options.hpp"
@@ -26,6 +27,7 @@
 #include "fem/fe_options.hpp"
 #include "mpi/error.hpp"
 #include "mpi/options.hpp"
+#include "studies/common/sheet_count.hpp"
 
 namespace fedem {
 
@@ -137,8 +139,7 @@ void run_heap_study(const StudyContext &ctx) {
   const CouplingOptions cpl = read_coupling_options(ctx.comm);
   HeapOptions h;
   FEDEM_PETSC_ALL(read_heap_options(ctx.comm, h));
-  const CheckpointOptions co = read_checkpoint_options(ctx.comm);
-  const RunLoopOptions lo = read_run_loop_options(ctx.comm, o, fe);
+  const FrameOptions fo = read_frame_options(ctx.comm, o, &fe);
   if (ctx.help) return;
   check_leftover_options(ctx.comm);
   OptionErrors e;
@@ -148,14 +149,15 @@ void run_heap_study(const StudyContext &ctx) {
   e.throw_if_any();
   const Box &box = o.params.domain;
   check_sheets_inside(fe, {box.lo.x, box.lo.y, box.lo.z}, {box.hi.x, box.hi.y, box.hi.z}, "-dem_box");
-  if (o.particles_file.empty() && co.restart.empty())
+  if (o.particles_file.empty() && fo.checkpoint.restart.empty())
     throw Error("no particles: give -dem_particles_file FILE (text 'x y z r' per line)", true);
 
   // 1. Particles and FE bodies (or a checkpoint of them).
-  RunSummary summary(ctx.comm, ctx.out_dir);
-  const double t0 = MPI_Wtime();
-  Checkpointing checkpoints(ctx.comm, co, ctx.out_dir, o.steps);
-  DemSystem dem(ctx.comm, o.params, MaterialTable(o.materials), o.wall_materials, o.walls);
+  StudyFrame frame(ctx.comm, with_sheet_count(ctx.out_dir, fe.grid_layers), fo, o, o.steps);
+  RunSummary &summary = frame.summary;
+  Checkpointing &checkpoints = frame.checkpoints;
+  DemSystem &dem = frame.dem;
+  StudyRun &run = frame.run_loop;
   if (checkpoints.restarting())
     read_dem_checkpoint(checkpoints.restart_file(), dem);
   else
@@ -171,7 +173,6 @@ void run_heap_study(const StudyContext &ctx) {
   cp.substeps = fe.substeps;
   cp.subcycles = fe.subcycles;
   Coupling coupling(dem, model, dr, cp, !checkpoints.restarting());
-  StudyRun run(ctx.comm, ctx.out_dir, dem, checkpoints, lo);
   run.attach(&coupling, &model, &dr);
   std::vector<std::int64_t> last_steps;
   if (cpl.hold_steps > 0) last_steps.push_back(std::min<std::int64_t>(cpl.hold_steps, o.steps));
@@ -186,7 +187,7 @@ void run_heap_study(const StudyContext &ctx) {
                   dem.time(), coupling.steps_in_interval());
     checkpoints.close_restart_file();
   }
-  summary.phase("setup", MPI_Wtime() - t0);
+  frame.setup_done();
   const std::int64_t rebuilds_before = dem.rebuild_count();  // a restored state carries its count
   const DemCounts c0 = dem.counts();
   if (!summary.rank())
@@ -199,13 +200,9 @@ void run_heap_study(const StudyContext &ctx) {
   std::fflush(stdout);  // the stepping starts: a pipe (mpirun, a batch log) shows it now
 
   // 2. The run.
-  HeapHistory history(ctx.comm, ctx.out_dir, h.history_every, checkpoints.restarting());
+  HeapHistory history(ctx.comm, frame.out_dir(), h.history_every, checkpoints.restarting());
   HeapStudy study(run, coupling, history, last_steps);
-  PetscLogStage stage;
-  FEDEM_PETSC(PetscLogStageRegister("Coupled run", &stage));
-  FEDEM_PETSC(PetscLogStagePush(stage));
-  run.run(study, from);
-  FEDEM_PETSC(PetscLogStagePop());
+  frame.run(study, from, "Coupled run");
   const double unbalanced = dem.unbalanced_force_ratio();
 
   // 3. Measurements and output.
@@ -215,14 +212,10 @@ void run_heap_study(const StudyContext &ctx) {
   const double grid_weight = h.grid_gravity ? -g.z * model.total_physical_mass() : 0.0;
   const Vec3 iface = coupling.last_interval_force();
   run.snapshot();
-  const double e0 = MPI_Wtime();
-  if (!o.export_file.empty()) export_particles_text(dem, o.export_file);
-  const double export_seconds = MPI_Wtime() - e0;
+  frame.export_particles(o.export_file);
 
   const DemCounts c = dem.counts();
   summary.phase("stepping", run.stepping_seconds());
-  summary.phase("output", run.output_seconds() + export_seconds);
-  for (const PhaseTimer *t : dem.timers()) summary.phase(t->name(), t->seconds(), true);
   for (const PhaseTimer *t : coupling.timers()) summary.phase(t->name(), t->seconds(), true);
   summary.set("study", "heap");
   summary.set("dt", dem.dt());
@@ -250,15 +243,13 @@ void run_heap_study(const StudyContext &ctx) {
   summary.set("interface_force_N", -iface.z);
   summary.set("clamp_reaction_over_weight", reaction / (weight + grid_weight));
   summary.set("neighbor_rebuilds", dem.rebuild_count() - rebuilds_before);  // this run's
-  summary.set("stages", run.stage_report());
-  checkpoints.summarize(summary);
-  summary.write();
+  frame.write_summary();
   if (!summary.rank())
     std::printf(
         "[heap] done: clamps carry %.6g N; particles weigh %.6g N, the grid %.6g N (ratio %.6f); interface "
         "%.6g N; unbalanced force %s; %s/summary.json\n",
         reaction, weight, grid_weight, reaction / (weight + grid_weight), -iface.z,
-        unbalanced_text(unbalanced).c_str(), ctx.out_dir.c_str());
+        unbalanced_text(unbalanced).c_str(), frame.out_dir().c_str());
 }
 
 }  // namespace fedem

@@ -16,9 +16,9 @@
 #include <vector>
 
 #include "app/stop_signal.hpp"
-#include "app/study.hpp"
 #include "fedem_version.hpp"
 #include "mpi/error.hpp"
+#include "studies/registry.hpp"
 
 namespace {
 
@@ -60,7 +60,9 @@ int main(int argc, char **argv) {
   int rank = 0;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   if (argc == 1) {  // nothing to run: say how, and what there is to run
-    if (rank == 0) std::printf("%s%s", usage().c_str(), deck_list().c_str());
+    if (rank == 0)
+      std::printf("%s\nStudies (-study NAME):\n%s%s", usage().c_str(), fedem::study_list().c_str(),
+                  deck_list().c_str());
     MPI_Finalize();
     return 0;
   }

@@ -9,8 +9,8 @@
 
 #include "app/coupled_checkpoint.hpp"
 #include "app/dem_checkpoint.hpp"
-#include "app/measurements.hpp"
 #include "app/study.hpp"
+#include "app/study_frame.hpp"
 #include "app/study_run.hpp"
 #include "coupling/coupling_options.hpp"
 #include "dem/dem_options.hpp"
@@ -20,6 +20,7 @@
 #include "mpi/options.hpp"
 #include "studies/common/pack_file.hpp"
 #include "studies/common/packing.hpp"
+#include "studies/common/sheet_count.hpp"
 
 namespace fedem {
 
@@ -62,9 +63,7 @@ void run_pack_study(const StudyContext &ctx) {
   cp.substeps = fe.substeps;
   cp.subcycles = fe.subcycles;
   const PackOptions po = read_pack_options(ctx.comm);
-  const CheckpointOptions co = read_checkpoint_options(ctx.comm);
-  const MeasureOptions mo = Measurements::read(ctx.comm);
-  const RunLoopOptions lo = read_run_loop_options(ctx.comm, o, fe);
+  const FrameOptions fo = read_frame_options(ctx.comm, o, &fe);
   if (ctx.help) return;
   reject_option(
       "-dem_steps",
@@ -74,14 +73,13 @@ void run_pack_study(const StudyContext &ctx) {
   const Box &box = o.params.domain;
   check_sheets_inside(fe, {box.lo.x, box.lo.y, box.lo.z}, {box.hi.x, box.hi.y, box.hi.z}, "-dem_box");
 
-  RunSummary summary(ctx.comm, ctx.out_dir);
-  const double t0 = MPI_Wtime();
-  Checkpointing checkpoints(ctx.comm, co, ctx.out_dir, std::numeric_limits<std::int64_t>::max());
-  DemSystem dem(ctx.comm, o.params, MaterialTable(o.materials), o.wall_materials, o.walls);
-  Measurements measurements(ctx.comm, mo, ctx.out_dir, o.params.domain);
+  StudyFrame frame(ctx.comm, with_sheet_count(ctx.out_dir, fe.grid_layers), fo, o,
+                   std::numeric_limits<std::int64_t>::max());
+  RunSummary &summary = frame.summary;
+  Checkpointing &checkpoints = frame.checkpoints;
+  DemSystem &dem = frame.dem;
+  StudyRun &run = frame.run_loop;
   Packing packing(po, o, fe, cp, dem);
-  StudyRun run(ctx.comm, ctx.out_dir, dem, checkpoints, lo);
-  run.set_measurements(&measurements);
   StudyPosition from;
   if (checkpoints.restarting()) {
     const CheckpointReader &r = checkpoints.restart_file();
@@ -106,7 +104,7 @@ void run_pack_study(const StudyContext &ctx) {
                     0.5 * po.sizes.min_diameter());
   }
   packing.set_packing_materials(true);
-  summary.phase("setup", MPI_Wtime() - t0);
+  frame.setup_done();
   if (summary.rank() == 0) {
     std::printf(
         "[pack] %d stages: sample from z = %.4g to %.4g m, %d geogrid sheet(s); dt = %.4e s, %d rank(s)\n",
@@ -114,32 +112,22 @@ void run_pack_study(const StudyContext &ctx) {
     std::fflush(stdout);
   }
   PackStudy study(packing, dem);
-  PetscLogStage stage;
-  FEDEM_PETSC(PetscLogStageRegister("Packing", &stage));
-  FEDEM_PETSC(PetscLogStagePush(stage));
-  const double t1 = MPI_Wtime();
-  run.run(study, from);
-  FEDEM_PETSC(PetscLogStagePop());
-  summary.phase("stages", MPI_Wtime() - t1);
-  const std::string path = pack_file_path(po, ctx.out_dir, fe.grid_layers);
+  summary.phase("stages", frame.run(study, from, "Packing"));
+  const std::string path = pack_file_path(po, frame.out_dir(), fe.grid_layers);
   const double t2 = MPI_Wtime();
   finish_packing(run, packing, path, summary);
   run.snapshot();
-  if (!o.export_file.empty()) export_particles_text(dem, o.export_file);
-  summary.phase("output", run.output_seconds() + MPI_Wtime() - t2);
-  for (const PhaseTimer *t : dem.timers()) summary.phase(t->name(), t->seconds(), true);
+  frame.add_output_seconds(MPI_Wtime() - t2);
+  frame.export_particles(o.export_file);
   if (packing.fe() != nullptr)
     for (const PhaseTimer *t : packing.fe()->coupling().timers())
       summary.phase(t->name(), t->seconds(), true);
-  checkpoints.summarize(summary);
-  measurements.summarize(summary);
   summary.set("study", "pack");
   summary.set("dt", dem.dt());
   summary.set("steps", dem.step_count());
   summary.set("simulated_time", dem.time());
-  summary.set("stages", run.stage_report());
   summary.set("packing_file", path);
-  summary.write();
+  frame.write_summary();
 }
 
 }  // namespace fedem

@@ -16,6 +16,7 @@
 #include "fem/static_solve.hpp"
 #include "mpi/error.hpp"
 #include "mpi/options.hpp"
+#include "studies/common/sheet_count.hpp"
 
 namespace fedem {
 
@@ -52,9 +53,11 @@ void run_geogrid_tension_study(const StudyContext &ctx) {
   OptionErrors e;
   e.require(strain > 0 && strain < 0.5, "-tension_strain must be in (0, 0.5)");
   e.throw_if_any();
+  const std::string out_dir = with_sheet_count(ctx.out_dir, fe.grid_layers);
+  make_out_dir(ctx.comm, out_dir);
 
   // 2. One sheet (the layer options do not apply: the test pulls a single sheet).
-  RunSummary summary(ctx.comm, ctx.out_dir);
+  RunSummary summary(ctx.comm, out_dir);
   double t0 = MPI_Wtime();
   const HexMesh serial = build_geogrid(fe.grid, fe.grid_top_z, "geogrid0");
   FeMesh mesh(ctx.comm, serial);
@@ -107,7 +110,7 @@ void run_geogrid_tension_study(const StudyContext &ctx) {
   double output_seconds = 0;
   if (fe.output) {
     t0 = MPI_Wtime();
-    FeOutput out(ctx.out_dir, "geogrid");
+    FeOutput out(out_dir, "geogrid");
     out.write(model, r.steps * dr.dt(), r.steps);
     output_seconds = MPI_Wtime() - t0;
   }
@@ -172,7 +175,7 @@ void run_geogrid_tension_study(const StudyContext &ctx) {
         "%s/summary.json\n",
         r.converged ? "converged" : "NOT converged", static_cast<long long>(r.steps), r.residual_ratio, force,
         100 * strain, stiffness / 1e3, 100 * (stiffness / expected - 1), expected / 1e3, rib_stiffness / 1e3,
-        100 * (rib_stiffness / expected - 1), us_per_element_step, ctx.out_dir.c_str());
+        100 * (rib_stiffness / expected - 1), us_per_element_step, out_dir.c_str());
   if (!r.converged && !allow_unconverged)
     throw Error("geogrid tension: dynamic relaxation did not converge in -fe_max_steps " +
                     std::to_string(fe.dr.max_steps) + " steps (residual ratio " +

@@ -6,12 +6,12 @@
 #include <functional>
 #include <limits>
 
-#include "app/study.hpp"
 #include "app/study_run.hpp"
 #include "dem/dem_options.hpp"
 #include "mpi/error.hpp"
 #include "mpi/options.hpp"
 #include "mpi/reduce.hpp"
+#include "studies/common/sheet_count.hpp"
 
 namespace fedem {
 

@@ -32,8 +32,8 @@
 #include "app/coupled_checkpoint.hpp"
 #include "app/dem_checkpoint.hpp"
 #include "app/equilibrium.hpp"
-#include "app/measurements.hpp"
 #include "app/study.hpp"
+#include "app/study_frame.hpp"
 #include "app/study_run.hpp"
 #include "coupling/coupling_options.hpp"
 #include "dem/dem_options.hpp"
@@ -45,6 +45,7 @@
 #include "studies/common/fe_bodies.hpp"
 #include "studies/common/pack_file.hpp"
 #include "studies/common/packing.hpp"
+#include "studies/common/sheet_count.hpp"
 #include "studies/footing/footing.hpp"
 
 namespace fedem {
@@ -183,7 +184,7 @@ class FootingStage : public Stage {
 
 class FootingStudy : public Study {
  public:
-  FootingStudy(const StudyContext &ctx, const DemOptions &o, const FeOptions &fe, const CouplingParams &cp,
+  FootingStudy(const std::string &out_dir, const DemOptions &o, const FeOptions &fe, const CouplingParams &cp,
                const PackOptions &po, const FootingOptions &f, DemSystem &dem, Checkpointing &ck,
                RunSummary &summary);
   std::string name() const override { return "footing"; }
@@ -217,7 +218,6 @@ class FootingStudy : public Study {
   void use_run_materials();
   Vec3 gravity() const { return o_.params.gravity; }
 
-  const StudyContext &ctx_;
   const DemOptions &o_;
   FeOptions fe_;
   CouplingParams cp_;
@@ -323,10 +323,10 @@ void FootingStage::load(const SavedState &s) {
 
 namespace {
 
-FootingStudy::FootingStudy(const StudyContext &ctx, const DemOptions &o, const FeOptions &fe,
+FootingStudy::FootingStudy(const std::string &out_dir, const DemOptions &o, const FeOptions &fe,
                            const CouplingParams &cp, const PackOptions &po, const FootingOptions &f,
                            DemSystem &dem, Checkpointing &ck, RunSummary &summary)
-    : ctx_(ctx), o_(o), fe_(fe), cp_(cp), po_(po), f_(f), dem_(dem), ck_(ck), summary_(summary) {
+    : o_(o), fe_(fe), cp_(cp), po_(po), f_(f), dem_(dem), ck_(ck), summary_(summary) {
   const Box &box = dem.params().domain;
   width_y_ = f.length > 0 ? f.length : box.hi.y - box.lo.y;
   center_x_ = f.center_x >= 0 ? f.center_x : 0.5 * (box.lo.x + box.hi.x);
@@ -350,7 +350,7 @@ FootingStudy::FootingStudy(const StudyContext &ctx, const DemOptions &o, const F
   fe_.grid_top_z = top;
   fe_.grid_spacing = f.h;
   check_sheets_inside(fe_, {box.lo.x, box.lo.y, box.lo.z}, {box.hi.x, box.hi.y, box.hi.z}, "-dem_box");
-  pack_path_ = pack_file_path(po, ctx.out_dir, fe.grid_layers);
+  pack_path_ = pack_file_path(po, out_dir, fe.grid_layers);
   std::string bad;
   if (center_x_ - 0.5 * f.width < box.lo.x || center_x_ + 0.5 * f.width > box.hi.x ||
       width_y_ > box.hi.y - box.lo.y + 1e-12)
@@ -711,7 +711,6 @@ void FootingStudy::finish(StudyRun &run) {
     std::snprintf(name, sizeof name, "geogrid_%09lld.h5", static_cast<long long>(r[10]));
     summary_.set("geogrid_fields_at_field_pressure", std::string(name));
   }
-  summary_.set("stages", run.stage_report());
   if (run.rank() == 0) {
     if (failed_)
       std::printf("[footing] done: bearing capacity %.4g kPa (the last pressure held; %s)\n", 1e-3 * q_held_,
@@ -732,39 +731,22 @@ void run_footing_study(const StudyContext &ctx) {
   cp.subcycles = fe.subcycles;
   const PackOptions po = read_pack_options(ctx.comm);
   const FootingOptions f = read_footing_options(ctx.comm);
-  const CheckpointOptions co = read_checkpoint_options(ctx.comm);
-  const MeasureOptions mo = Measurements::read(ctx.comm);
-  const RunLoopOptions lo = read_run_loop_options(ctx.comm, o, fe);
+  const FrameOptions fo = read_frame_options(ctx.comm, o, &fe);
   if (ctx.help) return;
   reject_option("-dem_steps",
                 "does not apply to -study footing: the loading runs to failure, -footing_max_settlement or "
                 "-footing_max_pressure (-footing_max_steps caps one increment)");
   check_leftover_options(ctx.comm);
 
-  RunSummary summary(ctx.comm, ctx.out_dir);
-  Checkpointing checkpoints(ctx.comm, co, ctx.out_dir, std::numeric_limits<std::int64_t>::max());
-  DemSystem dem(ctx.comm, o.params, MaterialTable(o.materials), o.wall_materials, o.walls);
-  Measurements measurements(ctx.comm, mo, ctx.out_dir, o.params.domain);
-  StudyRun run(ctx.comm, ctx.out_dir, dem, checkpoints, lo);
-  run.set_measurements(&measurements);
-  FootingStudy study(ctx, o, fe, cp, po, f, dem, checkpoints, summary);
-  const double t0 = MPI_Wtime();
-  const StudyPosition from = study.start(run);
+  StudyFrame frame(ctx.comm, with_sheet_count(ctx.out_dir, fe.grid_layers), fo, o,
+                   std::numeric_limits<std::int64_t>::max());
+  FootingStudy study(frame.out_dir(), o, fe, cp, po, f, frame.dem, frame.checkpoints, frame.summary);
+  const StudyPosition from = study.start(frame.run_loop);
   study.mark_start();
-  summary.phase("setup", MPI_Wtime() - t0);
-  PetscLogStage stage;
-  FEDEM_PETSC(PetscLogStageRegister("Footing", &stage));
-  FEDEM_PETSC(PetscLogStagePush(stage));
-  const double t1 = MPI_Wtime();
-  run.run(study, from);
-  FEDEM_PETSC(PetscLogStagePop());
-  summary.phase("stages", MPI_Wtime() - t1);
-  summary.phase("output", run.output_seconds());
-  for (const PhaseTimer *t : dem.timers()) summary.phase(t->name(), t->seconds(), true);
-  checkpoints.summarize(summary);
-  measurements.summarize(summary);
-  study.finish(run);
-  summary.write();
+  frame.setup_done();
+  frame.summary.phase("stages", frame.run(study, from, "Footing"));
+  study.finish(frame.run_loop);
+  frame.write_summary();
 }
 
 }  // namespace fedem
