@@ -1,4 +1,5 @@
-// The direct-shear test (the paper's calibration, study C): `-study shear`.
+// The direct-shear test (the paper's calibration, study C): `-study shear`; options in
+// shear_options.hpp.
 //
 // The sample sits in a two-part rigid box (-pack_shear_box lx,ly,lower height,upper height, on the
 // floor of -dem_box): the lower half is fixed, the upper half moves along +x at -shear_rate. Each
@@ -33,11 +34,8 @@
 #include <limits>
 
 #include "app/dem_checkpoint.hpp"
-#include "app/measurements.hpp"
-#include "app/pack_file.hpp"
-#include "app/packing.hpp"
-#include "app/shear.hpp"
 #include "app/study.hpp"
+#include "app/study_frame.hpp"
 #include "app/study_run.hpp"
 #include "coupling/coupling_options.hpp"
 #include "dem/dem_options.hpp"
@@ -48,6 +46,10 @@
 #include "mpi/error.hpp"
 #include "mpi/options.hpp"
 #include "mpi/reduce.hpp"
+#include "studies/common/pack_file.hpp"
+#include "studies/common/packing.hpp"
+#include "studies/common/sheet_count.hpp"
+#include "studies/shear/shear_options.hpp"
 
 namespace fedem {
 
@@ -731,7 +733,6 @@ void ShearStudy::finish(StudyRun &run) {
   summary_.set("dt", dem_.dt());
   summary_.set("neighbor_rebuilds", dem_.rebuild_count() - rebuilds_at_start_);
   summary_.set("packing_file", o_.particles_file.empty() ? pack_path_ : o_.particles_file);
-  summary_.set("stages", run.stage_report());
   if (run.rank() == 0)
     std::printf(
         "[shear] done: peak friction angle %.2f deg at %.3f mm, residual %.2f deg, dilation %.2f deg "
@@ -745,12 +746,10 @@ void ShearStudy::finish(StudyRun &run) {
 void run_shear_study(const StudyContext &ctx) {
   const DemOptions o = read_dem_options(ctx.comm);
   const FeOptions fe = read_fe_options(ctx.comm);
-  CouplingParams cp = read_coupling_options(ctx.comm).params;
+  const CouplingParams cp = read_coupling_options(ctx.comm).params;
   const PackOptions po = read_pack_options(ctx.comm);
   const ShearOptions s = read_shear_options(ctx.comm);
-  const CheckpointOptions co = read_checkpoint_options(ctx.comm);
-  const MeasureOptions mo = Measurements::read(ctx.comm);
-  const RunLoopOptions lo = read_run_loop_options(ctx.comm, o);
+  const FrameOptions fo = read_frame_options(ctx.comm, o, nullptr);
   if (ctx.help) return;
   reject_option(
       "-dem_steps",
@@ -759,30 +758,14 @@ void run_shear_study(const StudyContext &ctx) {
   reject_option("-dem_export_file", "does not apply to -study shear");
   check_leftover_options(ctx.comm);
 
-  RunSummary summary(ctx.comm, ctx.out_dir);
-  Checkpointing checkpoints(ctx.comm, co, ctx.out_dir, std::numeric_limits<std::int64_t>::max());
-  DemSystem dem(ctx.comm, o.params, MaterialTable(o.materials), o.wall_materials, o.walls);
-  Measurements measurements(ctx.comm, mo, ctx.out_dir, o.params.domain);
-  StudyRun run(ctx.comm, ctx.out_dir, dem, checkpoints, lo);
-  run.set_measurements(&measurements);
-  ShearStudy study(o, fe, cp, po, s, ctx.out_dir, dem, checkpoints, summary);
-  const double t0 = MPI_Wtime();
-  const StudyPosition from = study.start(run);
-  summary.phase("setup", MPI_Wtime() - t0);
-  PetscLogStage stage;
-  FEDEM_PETSC(PetscLogStageRegister("Shear", &stage));
-  FEDEM_PETSC(PetscLogStagePush(stage));
-  const double t1 = MPI_Wtime();
-  run.run(study, from);
-  FEDEM_PETSC(PetscLogStagePop());
-  summary.phase("stages", MPI_Wtime() - t1);
-  summary.phase("stepping", run.stepping_seconds());
-  summary.phase("output", run.output_seconds());
-  for (const PhaseTimer *t : dem.timers()) summary.phase(t->name(), t->seconds(), true);
-  checkpoints.summarize(summary);
-  measurements.summarize(summary);
-  study.finish(run);
-  summary.write();
+  StudyFrame frame(ctx.comm, with_sheet_count(ctx.out_dir, 0), fo, o,
+                   std::numeric_limits<std::int64_t>::max());
+  ShearStudy study(o, fe, cp, po, s, frame.out_dir(), frame.dem, frame.checkpoints, frame.summary);
+  const StudyPosition from = study.start(frame.run_loop);
+  frame.setup_done();
+  frame.summary.phase("stages", frame.run(study, from, "Shear"));
+  study.finish(frame.run_loop);
+  frame.write_summary();
 }
 
 }  // namespace fedem
