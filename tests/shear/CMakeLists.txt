@@ -1,30 +1,27 @@
-# The direct-shear study (-study shear) on a small sample through the real program: the demo deck
-# (inputs/shear-demo.opts) with grains of 4 mm (the box 15 of them long; about 1,700 grains), two
-# packing layers and 3 mm of travel. The first test packs the sample (the fixture); the others read
-# it.
+# The direct-shear study (-study shear) through the real program: the demo deck
+# (inputs/shear-demo.opts) on its shipped sample (5,603 grains of 2.5 mm in the 60 x 60 mm box),
+# sheared 3 mm (past the peak at friction 0) at 40 mm/s, twice the deck's rate (the inertial number
+# stays below 1e-3). Each run takes about 40,000 DE steps.
 set(deck ${CMAKE_SOURCE_DIR}/inputs/shear-demo.opts)
 set(env "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
 set(work ${CMAKE_CURRENT_BINARY_DIR})
-set(small -pack_file ${work}/small.h5 -pack_mean_diameter 4e-3 -pack_sd_diameter 0.8e-3
-          -pack_shake_amplitude 0.1e-3 -pack_shake_frequency 30 -pack_layer_thickness 0.013
-          -shear_max_displacement 3e-3 -shear_rate 0.04 -shear_record_every 250)
+set(small -shear_max_displacement 3e-3 -shear_rate 0.04 -shear_record_every 250)
 
 # At tan(phi_micro) = 0.68 and 50 kPa: the servo holds the platen within 1 % of the normal stress
 # all through the shearing, the shear stress from the box halves and from the contacts across the
 # shear plane agree within 2 % (their mean difference past the first tenth of the travel), the
-# inertial number stays below 1e-3 and the peak angle lies in the range of dense sands.
+# inertial number stays below 1e-3 and the largest angle reached lies in the range of dense sands.
 fedem_add_cli_test(NAME shear_small_068 NP 2 TIMEOUT 300
                    ARGS ${deck} -out_dir ${work}/f068 ${small} -dem_friction 0.68
                    REGEX "^\\[shear\\] done: peak friction angle"
                    SUMMARY ${work}/f068/summary.json "servo_deviation_max <= 0.01"
                            ${work}/f068/summary.json "box_contact_shear_difference <= 0.02"
                            ${work}/f068/summary.json "inertial_number_max < 1e-3"
-                           ${work}/f068/summary.json "25 <= peak_friction_angle_deg <= 60")
-set_tests_properties(shear_small_068 PROPERTIES FIXTURES_SETUP shear_small)
+                           ${work}/f068/summary.json "25 <= peak_friction_angle_deg <= 55")
 
 # Frictionless grains on the same sample: far weaker (a frictionless assembly keeps only the
 # interlocking of its grains' shapes).
-fedem_add_cli_test(NAME shear_small_frictionless NP 2 TIMEOUT 200
+fedem_add_cli_test(NAME shear_small_frictionless NP 2 TIMEOUT 300
                    ARGS ${deck} -out_dir ${work}/f0 ${small} -dem_friction 0 -dem_rolling_beta 0
                    REGEX "^\\[shear\\] done: peak friction angle")
 add_test(NAME shear_frictionless_weaker
@@ -33,16 +30,17 @@ a = json.load(open(sys.argv[1]))['results']; b = json.load(open(sys.argv[2]))['r
 print('peak angle: frictionless', a['peak_friction_angle_deg'], 'friction 0.68', b['peak_friction_angle_deg'])
 sys.exit(0 if a['peak_friction_angle_deg'] < b['peak_friction_angle_deg'] - 10 else 1)"
                  ${work}/f0/summary.json ${work}/f068/summary.json)
-set_tests_properties(shear_small_frictionless PROPERTIES FIXTURES_REQUIRED shear_small FIXTURES_SETUP shear_f0)
-set_tests_properties(shear_frictionless_weaker PROPERTIES TIMEOUT 30 FIXTURES_REQUIRED "shear_small;shear_f0")
+set_tests_properties(shear_small_068 PROPERTIES FIXTURES_SETUP shear_068)
+set_tests_properties(shear_small_frictionless PROPERTIES FIXTURES_SETUP shear_f0)
+set_tests_properties(shear_frictionless_weaker PROPERTIES TIMEOUT 30 FIXTURES_REQUIRED "shear_068;shear_f0")
 
 # A run interrupted in the shearing and resumed from its checkpoint writes the uninterrupted run's
 # shear.csv, byte for byte, at np 2 and resumed at np 1.
 add_test(NAME shear_resume
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/resume.sh $<TARGET_FILE:fedem> ${FEDEM_MPIEXEC} ${work}/resume
                  -- ${deck} ${small} -dem_friction 0.68)
-set_tests_properties(shear_resume PROPERTIES TIMEOUT 300 PROCESSORS 2 ENVIRONMENT "${env}"
-                     FIXTURES_REQUIRED shear_small WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+set_tests_properties(shear_resume PROPERTIES TIMEOUT 400 PROCESSORS 2 ENVIRONMENT "${env}"
+                     WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 
 # Bad input: a gap a grain could pass, a travel beyond half the box, a study without its box.
 fedem_add_error_test(NAME shear_gap_too_wide NP 2 REGEX "-shear_gap 0.003.* lets grains through"
@@ -51,3 +49,9 @@ fedem_add_error_test(NAME shear_travel_too_long NP 2 REGEX "-shear_max_displacem
                      ARGS ${deck} -out_dir ${work}/bad ${small} -shear_max_displacement 0.04)
 fedem_add_error_test(NAME shear_no_box NP 2 REGEX "-study shear needs the box: -pack_shear_box"
                      ARGS ${deck} -out_dir ${work}/bad ${small} -pack_shear_box "")
+
+# The sweep, plot and calibration tools' logic on synthetic runs (no fedem run): the Mohr-Coulomb
+# fit recovers a known envelope, the bisection converges on a known phi(mu) within its budget, a
+# target outside the bracket is refused.
+add_test(NAME shear_tools COMMAND ${FEDEM_H5PY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_shear_tools.py)
+set_tests_properties(shear_tools PROPERTIES TIMEOUT 60)

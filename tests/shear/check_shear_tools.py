@@ -297,8 +297,7 @@ def check_cli_errors(tmp, deck):
              (["--deck", deck, "--friction", "0", "--fedem", make_fedem(tmp, "old-fedem", False)], None)]
     for extra, msg in cases:
         argv = base + extra
-        if msg is None:  # the probe runs only without --dry-run
-            argv = [a for a in argv if a != "--dry-run"]
+        if msg is None:  # the binary is probed, with --dry-run too
             msg = "lists no -shear_rate"
         r = subprocess.run(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         lines = [ln for ln in r.stderr.splitlines() if ln.strip()]

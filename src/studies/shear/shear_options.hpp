@@ -22,7 +22,7 @@ struct ShearOptions {
   EquilibriumRule rule{1e-2, 0, 500, 0, 400000};  // consolidation; its cap is an error
   std::int64_t record_every = 200;                // DE steps between rows of shear.csv
   double band_diameters = 10;      // shear-zone thickness in mean diameters (the shear rate's length)
-  double smooth_fraction = 0.02;   // the peak: tau / sigma averaged over this fraction of the travel
+  double smooth_fraction = 0.05;   // the peak: tau / sigma averaged over this fraction of the travel
   double dilation_fraction = 0.1;  // the dilation angle: slope fitted over this fraction at the peak
   double residual_fraction = 0.2;  // the residual: mean over the last fraction of the travel
 };

@@ -150,6 +150,7 @@ enum Column : int {
   kSigmaContacts,  // Pa, across the shear plane
   kSigmaN,         // Pa: the platen's plus the weight of the grains above the plane
   kRise,           // m, the platen's since the shear began (dilation positive)
+  kSigmaFlange,    // Pa: what the lower flange carries (the upper sand overhanging the lower half)
   kUnbalanced,
   kInertial,
   kRowWidth
@@ -574,7 +575,7 @@ void ShearStudy::record(StudyRun &run) {
     if (a_up == b_up) continue;
     const Vec3 f = b_up ? pc.force_on_b() : -1.0 * pc.force_on_b();
     sum[0].add(f.x);
-    sum[1].add(f.z);
+    sum[1].add(f.z);  // the grains' own normal stress across the plane
   }
   for (const BoundaryContact &bc : c.boundary) {
     if (bc.wall < 0) continue;
@@ -582,9 +583,7 @@ void ShearStudy::record(StudyRun &run) {
     const bool body_up = body == kUpper || body == flange_upper_ || body == platen_;
     const bool grain_up = bc.centre.z >= zp;
     if (body_up == grain_up) continue;
-    const Vec3 f = grain_up ? bc.force : -1.0 * bc.force;  // on the upper set
-    sum[0].add(f.x);
-    sum[1].add(f.z);
+    sum[0].add(grain_up ? bc.force.x : -bc.force.x);  // on the upper set
   }
   const ParticleStore &p = dem_.particles();
   const double g = std::fabs(dem_.params().gravity.z);
@@ -602,6 +601,7 @@ void ShearStudy::record(StudyRun &run) {
   row[kSigmaContacts] = sum[1].value() / a;
   row[kSigmaN] = row[kSigmaPlaten] + sum[2].value() / a;
   row[kRise] = platen_z() - z_start_;
+  row[kSigmaFlange] = fl_low.force.z < 0 ? -fl_low.force.z / a : 0.0;
   row[kUnbalanced] = dem_.unbalanced_force_ratio();
   row[kInertial] =
       s_.rate / s_.band_diameters * std::sqrt(o_.materials.at(0).density / std::max(row[kSigmaN], 1e-30));
@@ -611,18 +611,23 @@ void ShearStudy::record(StudyRun &run) {
 void ShearStudy::write_csv(StudyRun &run) const {
   if (run.rank() != 0) return;
   std::string t =
-      "# direct shear (fedem -study shear): tau from the upper half (box), the fixed parts and the contacts "
-      "across the shear plane; sigma_n = platen + weight of the grains above the plane, over the box area\n"
+      "# direct shear (fedem -study shear), stresses over the box's nominal area: tau from the upper half "
+      "(box), the fixed parts and the contacts across the shear plane; sigma_n = platen + weight of the "
+      "grains "
+      "above the plane; sigma_contacts = the grain-grain contacts' normal force across the plane; "
+      "sigma_flange = "
+      "what the lower flange carries\n"
       "step,time_s,shear_displacement_mm,tau_box_kPa,tau_fixed_kPa,tau_contacts_kPa,sigma_platen_kPa,"
-      "sigma_contacts_kPa,sigma_n_kPa,tau_over_sigma,platen_rise_mm,unbalanced_force_ratio,inertial_number\n";
+      "sigma_contacts_kPa,sigma_n_kPa,tau_over_sigma,platen_rise_mm,unbalanced_force_ratio,inertial_number,"
+      "sigma_flange_kPa\n";
   char b[400];
   for (std::size_t k = 0; k + kRowWidth <= rows_.size(); k += kRowWidth) {
     const double *r = &rows_[k];
-    std::snprintf(b, sizeof b, "%lld,%.8e,%.6f,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6f,%.6f,%.4e,%.4e\n",
+    std::snprintf(b, sizeof b, "%lld,%.8e,%.6f,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6f,%.6f,%.4e,%.4e,%.6g\n",
                   static_cast<long long>(r[kStep]), r[kTime], 1e3 * r[kTravel], 1e-3 * r[kTauBox],
                   1e-3 * r[kTauFixed], 1e-3 * r[kTauContacts], 1e-3 * r[kSigmaPlaten],
                   1e-3 * r[kSigmaContacts], 1e-3 * r[kSigmaN], r[kTauBox] / r[kSigmaN], 1e3 * r[kRise],
-                  r[kUnbalanced], r[kInertial]);
+                  r[kUnbalanced], r[kInertial], 1e-3 * r[kSigmaFlange]);
     t += b;
   }
   write_file_atomic(out_dir_ + "/shear.csv", t);
