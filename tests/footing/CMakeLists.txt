@@ -169,3 +169,8 @@ foreach(n 0 1)
                      SUMMARY ${demo_out}/summary.json
                      "bearing_capacity_kPa == 10 and geogrid_sheets == ${n} and abs(final_settlement_mm - ${demo_s${n}}) < 1e-6 and 0 < neighbor_rebuilds < 1000")
 endforeach()
+
+# tools/footing_compare.py: the pressure at fixed settlement ratios and the bearing capacity ratios
+# against a hand interpolation of two synthetic curves (no fedem run).
+add_test(NAME footing_compare_tool COMMAND ${FEDEM_H5PY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_compare.py)
+set_tests_properties(footing_compare_tool PROPERTIES TIMEOUT 30)
