@@ -34,14 +34,17 @@ def read_packing(path):
         base, top = float(pack.attrs["base_z"]), float(pack.attrs["top_z"])
         levels = pack["sheet_levels"][:] if "sheet_levels" in pack else np.zeros(0)
         options = bytes(f["options"][:]).decode(errors="replace") if "options" in f else ""
-    box = None
+    box, rib = None, 1.3e-3  # -fe_grid_rib_thickness's default
     words = options.split()
     for k, w in enumerate(words[:-1]):
         if w == "-dem_box":
             box = [float(v) for v in words[k + 1].split(",")]
+        elif w == "-fe_grid_rib_thickness":
+            rib = float(words[k + 1])
     if box is None or len(box) != 6:
         raise SystemExit(f"{path}: no -dem_box in its options: give --x-interior and --y-interior")
-    return {"x": x, "r": r, "base": base, "top": top, "levels": np.asarray(levels, float), "box": box}
+    return {"x": x, "r": r, "base": base, "top": top, "levels": np.asarray(levels, float), "box": box,
+            "rib_thickness": rib}
 
 
 def cap_below(r, t):
@@ -131,6 +134,20 @@ def profile(p, dz, x_interior=None, y_interior=None):
     return z0, por, count, (xi, yi)
 
 
+def slab_porosity(p, z0, z1, xi, yi):
+    """The porosity of one slab [z0, z1] of the interior."""
+    q = dict(p, base=z0, top=z1)
+    return profile(q, z1 - z0, xi, yi)[1][0]
+
+
+def sheet_slabs(p, w, xi, yi, levels=None):
+    """For each sheet level: (level, porosity of the slab w under its bottom face, of the slab w
+    over its top face)."""
+    h = 0.5 * p["rib_thickness"]
+    return [(z, slab_porosity(p, z - h - w, z - h, xi, yi), slab_porosity(p, z + h, z + h + w, xi, yi))
+            for z in (p["levels"] if levels is None else levels)]
+
+
 def slice_of(z0, dz, z):
     k = int(np.floor((z - z0[0]) / dz + 1e-9))
     return min(max(k, 0), len(z0) - 1)
@@ -152,6 +169,11 @@ def main():
     ap.add_argument("--against", help="a second packing (e.g. the unreinforced one) to compare with")
     ap.add_argument("--at", type=float, nargs="*", default=[], help="print the slices holding these heights (m)")
     ap.add_argument("--csv", help="write the profile to this CSV file")
+    ap.add_argument("--sheet-slabs", type=float, metavar="W",
+                    help="also the slabs W thick under each sheet's bottom face and over its top face (m)")
+    ap.add_argument("--max-diff", type=float, metavar="TOL",
+                    help="with --sheet-slabs and --against: exit 1 unless every sheet slab is within TOL "
+                         "of the other packing's at the same heights")
     a = ap.parse_args()
     if a.slice <= 0:
         raise SystemExit("--slice must be > 0")
@@ -188,6 +210,19 @@ def main():
         if ref is not None:
             line += f",ref={ref[k]:.4f},diff={por[k] - ref[k]:+.4f}"
         print(line)
+    failed = []
+    if a.sheet_slabs:
+        mine = sheet_slabs(p, a.sheet_slabs, xi, yi)
+        other = sheet_slabs(q, a.sheet_slabs, xi, yi, p["levels"]) if a.against else None
+        for k, (z, below, above) in enumerate(mine):
+            for side, v, ref in (("under", below, other[k][1] if other else None),
+                                 ("over", above, other[k][2] if other else None)):
+                line = f"sheet {k} at z={z:g}: {side} its face ({a.sheet_slabs * 1e3:g} mm) porosity={v:.4f}"
+                if ref is not None:
+                    line += f" against={ref:.4f} diff={v - ref:+.4f}"
+                    if a.max_diff is not None and abs(v - ref) > a.max_diff:
+                        failed.append(f"sheet {k} {side}: {v - ref:+.4f}")
+                print(line)
     if a.csv:
         with open(a.csv, "w") as f:
             f.write(f"# {a.packing}; interior x {xi[0]:.6g}-{xi[1]:.6g} m, y {yi[0]:.6g}-{yi[1]:.6g} m\n")
@@ -198,6 +233,9 @@ def main():
                 if ref is not None:
                     row += f",{ref[k]:.6f},{por[k] - ref[k]:.6f}"
                 f.write(row + "\n")
+    if failed:
+        print(f"FAILED: beyond {a.max_diff:g} of {a.against}: " + "; ".join(failed))
+        return 1
     return 0
 
 

@@ -8,7 +8,7 @@
 namespace fedem {
 
 FeBodies::FeBodies(DemSystem &dem, const FeOptions &fe, const CouplingParams &cp, Vec3 gravity, int sheets,
-                   bool attach) {
+                   bool attach, double top_lift) {
   // layer_heights() lists the sheets from the top down: the lowest `sheets` are its last ones.
   const std::vector<double> all = fe.layer_heights();
   sheets_ = sheets < 0 ? fe.grid_layers : std::min(sheets, fe.grid_layers);
@@ -19,7 +19,13 @@ FeBodies::FeBodies(DemSystem &dem, const FeOptions &fe, const CouplingParams &cp
   std::reverse(levels_.begin(), levels_.end());
   if (sheets_ == 0 && !o.formation)
     throw Error("the study needs an FE body here: -fe_grid_layers >= 1 or -fe_formation", true);
-  const HexMesh serial = build_fe_mesh(o);
+  HexMesh serial = build_fe_mesh(o);
+  if (top_lift != 0 && sheets_ > 0) {
+    std::vector<double> z = o.layer_heights();
+    z.front() += top_lift;
+    serial = build_geogrid_layers(o.grid, z);
+    if (o.formation) serial.append(build_formation(o.formation_params));
+  }
   mesh_ = std::make_unique<FeMesh>(dem.comm(), serial);
   model_ = std::make_unique<FeModel>(*mesh_, group_materials(o, serial), o.kinematics, o.element);
   // Sheets are "geogrid<k>" from the top down; sheet_groups_ lists them from the lowest up.

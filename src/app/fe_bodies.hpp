@@ -19,9 +19,11 @@ class FeBodies {
  public:
   // Collective. Sheets: the first `sheets` of the options' layers counted from the lowest (the
   // packing inserts them bottom up); -1: all. `attach` as for Coupling (false on a restart: the
-  // coupled checkpoint attaches it).
+  // coupled checkpoint attaches it). `top_lift`: the highest of these sheets is built that much
+  // above its level (m; the packing lays a sheet there and presses it down with prescribed
+  // displacements).
   FeBodies(DemSystem &dem, const FeOptions &fe, const CouplingParams &cp, Vec3 gravity, int sheets = -1,
-           bool attach = true);
+           bool attach = true, double top_lift = 0);
   ~FeBodies();
 
   FeMesh &mesh() { return *mesh_; }

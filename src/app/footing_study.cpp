@@ -402,7 +402,7 @@ StudyPosition FootingStudy::start(StudyRun &run) {
       read_coupled_checkpoint(r, fe_bodies_->model(), fe_bodies_->relaxation(), fe_bodies_->coupling());
       run.attach(&fe_bodies_->coupling(), &fe_bodies_->model(), &fe_bodies_->relaxation());
     } else if (!released_ && s.get("fe") != 0) {
-      packing_->rebuild_sheets(sheets, false);
+      packing_->rebuild_sheets(sheets, false, s.get("sheet_lift"));
       FeBodies &b = *packing_->fe();
       read_coupled_checkpoint(r, b.model(), b.relaxation(), b.coupling());
       run.attach(&b.coupling(), &b.model(), &b.relaxation());
@@ -670,6 +670,7 @@ std::string FootingStudy::save(CheckpointWriter &w) {
   s.scalars["failed"] = failed_;
   s.scalars["sheets"] = b != nullptr ? b->sheets() : 0;
   s.scalars["fe"] = b != nullptr;
+  s.scalars["sheet_lift"] = !released_ && packing_ ? packing_->sheet_lift() : 0.0;
   s.scalars["curve_width"] = kCurveWidth;
   s.series["curve"] = curve_;
   s.series["profiles"] = profiles_;

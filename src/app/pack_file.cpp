@@ -154,6 +154,15 @@ PackFileInfo finish_packing(StudyRun &run, Packing &packing, const std::string &
   summary.set("pack_trims", trim_report(dem, packing));
   summary.set("pack_facet_contacts",
               packing.fe() != nullptr ? packing.fe()->coupling().contact_count() : std::int64_t{0});
+  // The grains resting on a sheet touch its ribs by their contact overlap only.
+  const double rib_overlap = packing.deepest_rib_overlap();
+  summary.set("pack_rib_overlap", rib_overlap);
+  summary.set("pack_sheet_placement", o.sheet_placement);
+  if (run.rank() == 0 && !info.sheet_levels.empty()) {
+    std::printf("[pack] sheets placed by %s; the deepest grain overlap into a rib is %.3g of its radius\n",
+                o.sheet_placement.c_str(), rib_overlap);
+    std::fflush(stdout);
+  }
   return info;
 }
 

@@ -41,6 +41,7 @@ class PackStudy : public Study {
     SavedState s;
     s.scalars["sheets"] = packing_.sheets_inserted();
     s.scalars["fe"] = b != nullptr;
+    s.scalars["sheet_lift"] = packing_.sheet_lift();
     std::vector<double> &trims = s.series["trims"];
     for (const TrimRecord &t : packing_.trims())
       for (double v : t.flat()) trims.push_back(v);
@@ -94,7 +95,7 @@ void run_pack_study(const StudyContext &ctx) {
       trims.push_back(TrimRecord::from(&flat[k]));
     packing.set_trims(trims);
     if (s.get("fe") != 0) {
-      packing.rebuild_sheets(sheets, false);
+      packing.rebuild_sheets(sheets, false, s.get("sheet_lift"));
       FeBodies &b = *packing.fe();
       read_coupled_checkpoint(r, b.model(), b.relaxation(), b.coupling());
       run.attach(&b.coupling(), &b.model(), &b.relaxation());

@@ -9,6 +9,7 @@
 #include "app/study.hpp"
 #include "app/study_run.hpp"
 #include "dem/dem_options.hpp"
+#include "fem/fe_boundary.hpp"
 #include "mpi/error.hpp"
 #include "mpi/options.hpp"
 #include "mpi/reduce.hpp"
@@ -78,6 +79,19 @@ PetscErrorCode read_all(MPI_Comm comm, PackOptions &o, long long &seed, long lon
       opt_int(PetscOptionsObject, "-pack_check_every", "DE steps between equilibrium checks", &check_every));
   PetscCall(opt_int(PetscOptionsObject, "-pack_max_steps",
                     "DE steps a layer may take to settle; more is an error (-)", &max_steps));
+  PetscCall(
+      opt_choice(PetscOptionsObject, "-pack_sheet_placement",
+                 "How a geogrid sheet is placed: press (lay it -pack_sheet_press_depth above its level, "
+                 "the particles above removed, and press it down), cut (remove the particles above "
+                 "its bottom face, lay it at its level) or ribs (remove only the particles "
+                 "overlapping its ribs)",
+                 {"press", "cut", "ribs"}, &o.sheet_placement));
+  PetscCall(opt_real(PetscOptionsObject, "-pack_sheet_press_depth",
+                     "press: how far above its level a sheet is laid before it is pressed down (m); < 0: "
+                     "two mean diameters",
+                     &o.press_depth));
+  PetscCall(opt_real(PetscOptionsObject, "-pack_sheet_press_speed", "press: the sheet's speed (m/s)",
+                     &o.press_speed));
   PetscCall(opt_reals(PetscOptionsObject, "-pack_region",
                       "Clouds' region xlo,xhi,ylo,yhi (m); default: the box", &o.region));
   PetscCall(
@@ -123,6 +137,38 @@ double max_particle_id(const DemSystem &dem) {
   return global_max(dem.comm(), m);
 }
 
+// The solid of one sheet: its ribs as boxes (the lattice of fem/geogrid_mesh.cpp: rib k's lower
+// face at lo + k pitch, the last one ending at the sheet's outer face), mid-plane at z.
+std::vector<Box> rib_boxes(const GeogridParams &g, double z) {
+  std::vector<Box> ribs;
+  const double zlo = z - 0.5 * g.rib_thickness, zhi = z + 0.5 * g.rib_thickness;
+  auto lattice = [&](double lo, double hi, int n, int k) {
+    const double a = k + 1 == n ? hi - g.rib_width : lo + k * (hi - lo - g.rib_width) / (n - 1);
+    return std::pair<double, double>{a, k + 1 == n ? hi : a + g.rib_width};
+  };
+  for (int k = 0; k < g.transverse_ribs; ++k) {  // along y, one per x position
+    const auto x = lattice(g.x_min(), g.x_max(), g.transverse_ribs, k);
+    ribs.push_back({{x.first, g.y_min(), zlo}, {x.second, g.y_max(), zhi}});
+  }
+  for (int k = 0; k < g.longitudinal_ribs; ++k) {  // along x, one per y position
+    const auto y = lattice(g.y_min(), g.y_max(), g.longitudinal_ribs, k);
+    ribs.push_back({{g.x_min(), y.first, zlo}, {g.x_max(), y.second, zhi}});
+  }
+  return ribs;
+}
+
+// The distance from a point to the ribs (m; 0 inside one).
+double rib_distance(const std::vector<Box> &ribs, Vec3 x) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const Box &b : ribs) {
+    const double dx = std::max({b.lo.x - x.x, 0.0, x.x - b.hi.x});
+    const double dy = std::max({b.lo.y - x.y, 0.0, x.y - b.hi.y});
+    const double dz = std::max({b.lo.z - x.z, 0.0, x.z - b.hi.z});
+    best = std::min(best, std::sqrt(dx * dx + dy * dy + dz * dz));
+  }
+  return best;
+}
+
 }  // namespace
 
 PackOptions read_pack_options(MPI_Comm comm) {
@@ -149,6 +195,7 @@ PackOptions read_pack_options(MPI_Comm comm) {
   e.require(o.settle.unbalanced > 0, "-pack_tolerance must be > 0");
   e.require(o.layer_tolerance < 0 || o.layer_tolerance >= o.settle.unbalanced,
             "-pack_layer_tolerance must be >= -pack_tolerance (the final settling is the strict one)");
+  e.require(o.press_speed > 0, "-pack_sheet_press_speed must be > 0 (m/s)");
   e.require(check_every >= 1, "-pack_check_every must be >= 1");
   e.require(max_steps >= 1, "-pack_max_steps must be >= 1");
   e.require(
@@ -329,7 +376,11 @@ class PackLayerStage : public Stage {
 };
 
 // A trim: the particles above a level are removed; at a grid level the sheet and its facets are
-// inserted, held rigid. Then the sample settles.
+// inserted, held rigid (-pack_sheet_placement). press: the particles reaching above the sheet's
+// bottom face laid -pack_sheet_press_depth above its level are removed, the sheet is laid there
+// and pressed down to its level at -pack_sheet_press_speed (every node of it prescribed), then
+// held; cut: the particles above its bottom face at its level removed; ribs: only those that
+// overlap its ribs. Then the sample settles.
 class PackTrimStage : public Stage {
  public:
   PackTrimStage(Packing &p, const PackStep &s, bool final_settle)
@@ -346,27 +397,54 @@ class PackTrimStage : public Stage {
     DemSystem &dem = run.dem();
     if (final_) dem.set_freeze_level(-std::numeric_limits<double>::infinity());  // all of it settles
     if (!final_) {
-      // A sheet's bottom face is half its thickness below the level.
-      const double cut = step_.top - (step_.sheet >= 0 ? 0.5 * p_.fe_o_.grid.rib_thickness : 0.0);
+      const PackOptions &o = p_.options();
+      const bool sheet = step_.sheet >= 0;
+      const std::string &how = o.sheet_placement;
+      const double lift = sheet && how == "press" ? p_.press_depth() : 0.0;
+      // A sheet's bottom face is half its thickness below the level (press: where it is laid).
+      const double cut = step_.top + lift - (sheet ? 0.5 * p_.fe_o_.grid.rib_thickness : 0.0);
       TrimRecord t;
       t.level = step_.top;
       t.cut = cut;
       t.sheet = step_.sheet;
       t.before = dem.counts().particles;
       t.above_cut = count_if_owned(dem, [cut](Vec3 x, double r) { return x.z + r > cut; });
-      removed_ = dem.remove_particles([cut](std::int64_t, Vec3 x, double r) { return x.z + r > cut; });
+      if (sheet && how == "ribs") {
+        // Only the particles that the ribs would overlap; those in the apertures stay.
+        const std::vector<Box> ribs = rib_boxes(p_.fe_o_.grid, step_.top);
+        removed_ = dem.remove_particles(
+            [&ribs](std::int64_t, Vec3 x, double r) { return rib_distance(ribs, x) < r; });
+      } else {
+        removed_ = dem.remove_particles([cut](std::int64_t, Vec3 x, double r) { return x.z + r > cut; });
+      }
       t.removed = removed_;
       t.after = dem.counts().particles;
       t.last_id = static_cast<std::int64_t>(max_particle_id(dem));
       p_.trims_.push_back(t);
-      if (step_.sheet >= 0) {
-        p_.rebuild_sheets(step_.sheet + 1, true);
-        p_.fe()->coupling().hold(true);
+      if (sheet) {
+        // press: the new sheet is built `lift` above its level, every node of it prescribed.
+        p_.rebuild_sheets(step_.sheet + 1, true, lift);
         run.attach(&p_.fe()->coupling(), &p_.fe()->model(), &p_.fe()->relaxation());
+        pressing_ = lift > 0;
+        if (pressing_) press_to(0.0);
+        p_.fe()->coupling().hold(!pressing_);
       }
     }
   }
   StageStatus after_step(StudyRun &run) override {
+    if (pressing_) {
+      // The sheet goes down at the press speed; at its level it is held rigid again.
+      const double down = std::min(p_.options().press_speed * run.stage_time(), p_.press_depth());
+      press_to(-down);
+      // Two more FE intervals at the level, so that the facets have reached it when it is held.
+      const double at_level =
+          p_.press_depth() / p_.options().press_speed + 2 * p_.fe()->coupling().interval();
+      if (run.stage_time() >= at_level) {
+        pressing_ = false;
+        p_.fe()->coupling().hold(true);
+      }
+      return StageStatus::running;
+    }
     if (!watch_.due(run.stage_steps())) return StageStatus::running;
     if (watch_.met(run)) return StageStatus::done;
     return watch_.capped(run.stage_steps()) ? StageStatus::failed : StageStatus::running;
@@ -377,18 +455,34 @@ class PackTrimStage : public Stage {
   }
   std::string progress(StudyRun &run) override {
     return (removed_ > 0 ? std::to_string(removed_) + " particles removed, " : std::string()) +
-           watch_.progress();
+           (pressing_ ? "pressing the sheet down, " : std::string()) + watch_.progress();
   }
   double eta_seconds(double rate) const override { return watch_.eta_seconds(rate); }
-  void save(SavedState &s) const override { s.scalars["removed"] = static_cast<double>(removed_); }
-  void load(const SavedState &s) override { removed_ = static_cast<std::int64_t>(s.get("removed")); }
+  void save(SavedState &s) const override {
+    s.scalars["removed"] = static_cast<double>(removed_);
+    s.scalars["pressing"] = pressing_ ? 1.0 : 0.0;
+  }
+  void load(const SavedState &s) override {
+    removed_ = static_cast<std::int64_t>(s.get("removed"));
+    pressing_ = s.get("pressing") != 0;
+  }
 
  private:
+  // Collective: the nodes of the sheet being placed (the highest) prescribed at a vertical
+  // displacement dz from where it was built.
+  void press_to(double dz) {
+    FeModel &m = p_.fe()->model();
+    const std::vector<PetscInt> nodes = nodes_of_group(m.mesh(), p_.fe()->sheet_groups().back());
+    m.constrain_local_nodes(nodes, {true, true, true}, {0.0, 0.0, dz});
+    m.apply_constraints();
+  }
+
   Packing &p_;
   PackStep step_;
   bool final_;
   EquilibriumWatch watch_;
   std::int64_t removed_ = 0;
+  bool pressing_ = false;
 };
 
 std::vector<double> TrimRecord::flat() const {
@@ -505,10 +599,25 @@ void Packing::add_shear_box() {
   }
 }
 
-void Packing::rebuild_sheets(int count, bool attach) {
+void Packing::rebuild_sheets(int count, bool attach, double top_lift) {
   fe_.reset();
+  top_lift_ = count > 0 ? top_lift : 0.0;
   if (count <= 0 && !fe_o_.formation) return;
-  fe_ = std::make_unique<FeBodies>(dem_, fe_o_, cp_, dem_o_.params.gravity, count, attach);
+  fe_ = std::make_unique<FeBodies>(dem_, fe_o_, cp_, dem_o_.params.gravity, count, attach, top_lift);
+}
+
+double Packing::deepest_rib_overlap() const {
+  std::vector<Box> ribs;
+  for (int k = 0; k < sheets_inserted(); ++k) {
+    const std::vector<Box> b = rib_boxes(fe_o_.grid, levels_[static_cast<std::size_t>(k)]);
+    ribs.insert(ribs.end(), b.begin(), b.end());
+  }
+  double deepest = 0;
+  const ParticleStore &p = dem_.particles();
+  if (!ribs.empty())
+    for (std::size_t i = 0; i < p.n_owned; ++i)
+      deepest = std::max(deepest, (p.r[i] - rib_distance(ribs, p.x[i])) / p.r[i]);
+  return global_max(dem_.comm(), deepest);
 }
 
 void Packing::set_packing_materials(bool packing) {

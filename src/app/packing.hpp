@@ -3,9 +3,12 @@
 // spheres (particle_cloud.hpp) with the solid volume that the target porosity needs for the
 // layer's thickness is placed above the current surface; it falls under gravity with zero
 // friction (particles, walls, facets) while the box shakes laterally, and settles. At a geogrid
-// level the particles above the level are removed, the sheet and its interface facets are
-// inserted (held rigid), and the next layers settle through its apertures and on its ribs. The
-// top is trimmed flat at the sample's height and the sample settles once more.
+// level a sheet and its interface facets are inserted (held rigid): by default it is laid on the
+// sand two mean diameters above its level (the particles above removed) and pressed down to it,
+// so that the grains under its ribs touch them; the paper's way, the particles above the level
+// removed and the sheet laid at it, leaves a loose seam under the ribs (-pack_sheet_placement).
+// The next layers settle through its apertures and on its ribs. The top is trimmed flat at the
+// sample's height and the sample settles once more.
 //
 // The plan is fixed by the options, so the stage list is known up front (a resumed run rebuilds
 // it): layers fill each interval between grid levels (and the top) in equal layers no thicker than
@@ -54,6 +57,15 @@ struct PackOptions {
     if (layer_tolerance > 0) r.unbalanced = layer_tolerance;
     return r;
   }
+  // How a sheet is placed on the sand under it: "press" removes the particles reaching above
+  // press_depth over the sheet's bottom face, lays the sheet there and presses it down to its
+  // level at press_speed, so that the sand under its ribs is in contact with them; "cut" removes
+  // every particle reaching above the sheet's bottom face and lays it at its level (the paper's
+  // method: it leaves a loose seam under the ribs); "ribs" removes only the particles that
+  // overlap the sheet's ribs.
+  std::string sheet_placement = "press";
+  double press_depth = -1;     // m; < 0: two mean diameters
+  double press_speed = 0.05;   // m/s
   std::vector<double> region;  // xlo,xhi,ylo,yhi of the clouds (m); empty: the box inside
   // A two-part shear box (the direct-shear study) to pack into: lx,ly,lower height,upper height (m),
   // centred on the box's floor; empty: none. Its halves are bodies 1 and 2.
@@ -110,16 +122,25 @@ class Packing {
   // Collective: builds the FE bodies with the lowest `count` sheets (and the formation, if the
   // options have one), held rigid; attach = false for a resumed run (the coupled checkpoint
   // attaches them). count = 0 without a formation: none.
-  void rebuild_sheets(int count, bool attach);
+  // top_lift: the highest sheet built that much above its level (m; see sheet_lift()).
+  void rebuild_sheets(int count, bool attach, double top_lift = 0);
+  // The lift the FE bodies were built with (m): a pressed sheet keeps its lifted mesh, displaced
+  // down to its level; a checkpoint saves it so that a resumed run rebuilds the same mesh.
+  double sheet_lift() const { return top_lift_; }
   bool has_formation() const { return fe_o_.formation; }
   // Collective: packing friction on (true) or the run's materials back (false).
   void set_packing_materials(bool packing);
 
   const PackOptions &options() const { return o_; }
+  // press: how far above its level a sheet is laid before it is pressed down (m).
+  double press_depth() const { return o_.press_depth >= 0 ? o_.press_depth : 2 * o_.sizes.mean_diameter; }
   double base() const { return base_; }
   // The trims done so far, in order (a resumed run gets the earlier ones back with set_trims).
   const std::vector<TrimRecord> &trims() const { return trims_; }
   void set_trims(std::vector<TrimRecord> t) { trims_ = std::move(t); }
+  // Collective: the deepest overlap of a particle into the ribs of the sheets inserted so far, as a
+  // fraction of its radius (0: none touches a rib).
+  double deepest_rib_overlap() const;
   // The x-y region the clouds fill (m): the box, -pack_region, or the shear box's inside.
   void cloud_region(double &x0, double &x1, double &y0, double &y1) const;
 
@@ -136,6 +157,7 @@ class Packing {
   double base_ = 0;
   std::vector<PackStep> plan_;
   std::unique_ptr<FeBodies> fe_;
+  double top_lift_ = 0;
   std::vector<TrimRecord> trims_;
 };
 

@@ -48,15 +48,16 @@ add_test(NAME pack_reload_bitwise
 set_tests_properties(pack_reload_bitwise PROPERTIES TIMEOUT 60 PROCESSORS 2 FIXTURES_REQUIRED pack_small
                      ENVIRONMENT "${env};REFERENCE=${small}/particles.txt")
 
-# A geogrid level: a 76 x 76 mm sheet of 3 x 3 ribs at z = 0.04 m in a 0.08 x 0.08 m box. The trim
-# removes exactly the particles reaching above the sheet's bottom face (counted before the removal;
-# the rest stay), the next layer rests on the grid (facet contacts), and no later particle goes
-# deeper than one largest diameter (14.2 mm) under the sheet: the 34 mm apertures let grains into
-# the pockets of the surface below, not through the sample.
+# A geogrid level placed the paper's way (-pack_sheet_placement cut): a 76 x 76 mm sheet of 3 x 3
+# ribs at z = 0.04 m in a 0.08 x 0.08 m box. The trim removes exactly the particles reaching above
+# the sheet's bottom face (counted before the removal; the rest stay), the next layer rests on the
+# grid (facet contacts), and no later particle goes deeper than one largest diameter (14.2 mm)
+# under the sheet: the 34 mm apertures let grains into the pockets of the surface below, not
+# through the sample.
 set(grid ${CMAKE_CURRENT_BINARY_DIR}/geogrid)
 fedem_add_cli_test(NAME pack_geogrid_level NP 2 TIMEOUT 180
                    ARGS ${deck} -out_dir ${grid} -dem_box 0,0.08,0,0.08,0,0.3 -pack_top_z 0.08
-                        -pack_layer_thickness 0.06 ${fast} -fe_grid_layers 1 -fe_grid_top_z 0.04
+                        -pack_layer_thickness 0.06 ${fast} -pack_sheet_placement cut -fe_grid_layers 1 -fe_grid_top_z 0.04
                         -fe_grid_length 0.076 -fe_grid_width 0.076 -fe_grid_center 0.04,0.04
                         -fe_grid_long_ribs 3 -fe_grid_trans_ribs 3 -fe_substeps 10 -fe_mass_scaling auto
                    REGEX "^\\[pack\\] stage 1: geogrid 1 at z = 0.04"
@@ -65,6 +66,52 @@ fedem_add_cli_test(NAME pack_geogrid_level NP 2 TIMEOUT 180
                            ${grid}/summary.json "pack_trims['0']['later'] > 100 and pack_facet_contacts > 0"
                            ${grid}/summary.json "pack_trims['0']['later_lowest_centre'] > pack_trims['0']['cut'] - 0.0142"
                            ${grid}/summary.json "0.3 < porosity_interior < 0.45")
+
+# The seam at a sheet: a 0.19 x 0.09 m box packed to 0.1 m with no sheet (the reference) and with
+# one strip of the demo's SS-0 grid (6 x 4 ribs, pitches 37.0 and 29.0 mm, 1 mm clear of the x
+# walls) at z = 0.06 m, placed by press (the default: laid 2 mean diameters = 20.4 mm higher, the
+# particles above removed, pressed down to its level) and by cut. tools/porosity_profile.py
+# compares the 10 mm of sand under the sheet's bottom face and over its top face with the
+# reference's at the same heights (interior one largest diameter from the walls).
+# Measured with -pack_seed 1, 2, 3 (each against its own reference; the tests run seed 1):
+#   press: under +0.033 +0.039 +0.028, over +0.014 +0.013 +0.016
+#   cut:   under +0.091 +0.084 +0.099, over +0.026 +0.009 +0.021
+# so 0.05 passes press by at least 0.011 and fails cut by at least 0.034 (under the sheet);
+# 0.02 is not met under a pressed sheet (nor by any placement tried). (The remaining
+# excess under a pressed sheet is the ribs' own wall effect, now the same on both faces: the
+# 1 mm slices through a rib are as loose under it as over it. The 10 mm slice that holds the
+# sheet stays about 0.08 looser than the reference whatever the placement.)
+# Each run: a held sheet after the press (the deepest grain overlap into a rib below 1 % of its
+# radius: measured 5e-4), the trim removing exactly the particles above the press's cut.
+set(seam ${CMAKE_CURRENT_BINARY_DIR}/seam)
+set(seam_box -dem_box 0,0.19,0,0.09,0,0.35 -pack_top_z 0.1 -pack_layer_thickness 0.05 ${fast})
+set(seam_grid -fe_grid_layers 1 -fe_grid_top_z 0.06 -fe_grid_length 0.188 -fe_grid_width 0.09
+              -fe_grid_center 0.095,0.045 -fe_grid_long_ribs 4 -fe_grid_trans_ribs 6 -fe_substeps 10
+              -fe_mass_scaling auto)
+set(profile ${FEDEM_H5PY_PYTHON} ${CMAKE_SOURCE_DIR}/tools/porosity_profile.py)
+fedem_add_cli_test(NAME pack_seam_reference NP 2 TIMEOUT 240
+                   ARGS ${deck} -out_dir ${seam}/N0 ${seam_box} -fe_grid_layers 0
+                   REGEX "^\\[pack\\] [0-9]+ particles, porosity")
+fedem_add_cli_test(NAME pack_seam_press NP 2 TIMEOUT 240
+                   ARGS ${deck} -out_dir ${seam}/press ${seam_box} ${seam_grid}
+                   REGEX "^\\[pack\\] sheets placed by press; the deepest grain overlap into a rib is"
+                   SUMMARY ${seam}/press/summary.json "pack_sheet_placement == 'press' and pack_rib_overlap < 0.01 and pack_facet_contacts > 0"
+                           ${seam}/press/summary.json "pack_trims['0']['removed'] == pack_trims['0']['above_cut'] > 0 and abs(pack_trims['0']['cut'] - (0.06 + 0.0204 - 0.00065)) < 1e-9")
+fedem_add_cli_test(NAME pack_seam_cut NP 2 TIMEOUT 240
+                   ARGS ${deck} -out_dir ${seam}/cut ${seam_box} ${seam_grid} -pack_sheet_placement cut
+                   REGEX "^\\[pack\\] sheets placed by cut"
+                   SUMMARY ${seam}/cut/summary.json "pack_rib_overlap < 0.01 and pack_trims['0']['removed'] == pack_trims['0']['above_cut'] > 0 and abs(pack_trims['0']['cut'] - (0.06 - 0.00065)) < 1e-9")
+set_tests_properties(pack_seam_reference PROPERTIES FIXTURES_SETUP pack_seam_N0)
+set_tests_properties(pack_seam_press PROPERTIES FIXTURES_SETUP pack_seam_press_run)
+set_tests_properties(pack_seam_cut PROPERTIES FIXTURES_SETUP pack_seam_cut_run)
+add_test(NAME pack_seam_profile_press
+         COMMAND ${profile} ${seam}/press/packing.h5 --against ${seam}/N0/packing.h5 --sheet-slabs 0.01 --max-diff 0.05)
+set_tests_properties(pack_seam_profile_press PROPERTIES TIMEOUT 60 FIXTURES_REQUIRED "pack_seam_N0;pack_seam_press_run")
+# The same check fails on the cut's seam (the check can fail).
+add_test(NAME pack_seam_profile_cut_fails
+         COMMAND ${profile} ${seam}/cut/packing.h5 --against ${seam}/N0/packing.h5 --sheet-slabs 0.01 --max-diff 0.05)
+set_tests_properties(pack_seam_profile_cut_fails PROPERTIES TIMEOUT 60 FIXTURES_REQUIRED "pack_seam_N0;pack_seam_cut_run"
+                     PASS_REGULAR_EXPRESSION "FAILED: beyond 0.05 of .*: sheet 0 under: \\+0\\.[0-9]+")
 
 # Around a formation block (0.03 m thick, its cavity filled) and inside the two-part shear box
 # (80 x 80 mm, halves 30 and 240 mm tall: the upper one above the clouds): no particle inside the
