@@ -160,8 +160,10 @@ endforeach()
 # at 0.589861 mm for N = 0, 0.760688 mm for N = 1; the run is deterministic at any rank count, so
 # the tolerance is the 6 printed digits' rounding). Any change of rounding moves N = 1's: the
 # condensed-stiffness evaluation of the sheet's bricks took it from 0.743676 (README, Sensitivity).
+# N = 1's packing was remade with its sheet pressed into place (-pack_sheet_placement press, the
+# default): 1.035174 mm, against 0.760688 mm from the cut packing shipped before.
 set(demo_s0 0.589861)
-set(demo_s1 0.760688)
+set(demo_s1 1.035174)
 foreach(n 0 1)
   set(demo_out ${CMAKE_CURRENT_BINARY_DIR}/work/demo_deck_N${n})
   fedem_add_cli_test(NAME footing_demo_deck_N${n} NP 2 TIMEOUT 300
