@@ -469,11 +469,19 @@ class PackTrimStage : public Stage {
 
  private:
   // Collective: the nodes of the sheet being placed (the highest) prescribed at a vertical
-  // displacement dz from where it was built.
+  // displacement dz from where it was built; those of the sheets below it at zero (the FE steps
+  // while the new one moves, and they must stay where they are).
   void press_to(double dz) {
     FeModel &m = p_.fe()->model();
-    const std::vector<PetscInt> nodes = nodes_of_group(m.mesh(), p_.fe()->sheet_groups().back());
-    m.constrain_local_nodes(nodes, {true, true, true}, {0.0, 0.0, dz});
+    const std::vector<int> &groups = p_.fe()->sheet_groups();
+    std::vector<PetscInt> nodes;
+    std::vector<std::array<double, 3>> values;
+    for (std::size_t g = 0; g < groups.size(); ++g)
+      for (PetscInt v : nodes_of_group(m.mesh(), groups[g])) {
+        nodes.push_back(v);
+        values.push_back({0.0, 0.0, g + 1 == groups.size() ? dz : 0.0});
+      }
+    m.constrain_local_nodes(nodes, {true, true, true}, values);
     m.apply_constraints();
   }
 
