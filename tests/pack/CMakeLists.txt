@@ -81,6 +81,7 @@ fedem_add_cli_test(NAME pack_geogrid_level NP 2 TIMEOUT 180
 # excess under a pressed sheet is the ribs' own wall effect, now the same on both faces: the
 # 1 mm slices through a rib are as loose under it as over it. The 10 mm slice that holds the
 # sheet stays about 0.08 looser than the reference whatever the placement.)
+# The runs take 35-90 s each at np 2 (pack_seam_press 73-156 s on a machine at load 6-10).
 # Each run: a held sheet after the press (the deepest grain overlap into a rib below 1 % of its
 # radius: measured 5e-4), the trim removing exactly the particles above the press's cut.
 set(seam ${CMAKE_CURRENT_BINARY_DIR}/seam)
