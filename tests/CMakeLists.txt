@@ -60,6 +60,11 @@ function(fedem_add_cli_test)
                        ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
 endfunction()
 
+# The layers of src/: no file includes a header of an upper layer (tools/check_layers.sh; the build
+# refuses the same through each layer's include path).
+add_test(NAME layers_include_check COMMAND ${CMAKE_SOURCE_DIR}/tools/check_layers.sh)
+set_tests_properties(layers_include_check PROPERTIES TIMEOUT 30)
+
 add_subdirectory(mpi)
 add_subdirectory(dem)
 add_subdirectory(fem)

@@ -9,5 +9,7 @@ export OMPI_MCA_rmaps_base_oversubscribe=1
 # Code style (.clang-format at the root): a changed file must be formatted.
 (cd "$here" && git ls-files '*.cpp' '*.hpp' | xargs clang-format --dry-run --Werror) \
   || { echo "test.sh: run clang-format -i on the files above" >&2; exit 1; }
+# The layers of src/ (docs/design.md): no #include of an upper layer's header.
+"$here/tools/check_layers.sh"
 cd "${FEDEM_BUILD_DIR:-$here/build}"
 ctest --output-on-failure -j 2 "$@"

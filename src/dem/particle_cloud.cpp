@@ -62,7 +62,7 @@ std::vector<CloudSphere> make_cloud(const CloudParams &p, std::string &error) {
   const SizeDistribution &s = p.sizes;
   if (!(s.mean_diameter > 0) || !(s.sd_diameter >= 0) || !(s.truncate_sd >= 0) || !(s.min_diameter() > 0)) {
     error = "particle size distribution: the mean diameter must be > 0 and mean - " +
-            std::to_string(s.truncate_sd) + " SD must stay positive (-pack_mean_diameter, -pack_sd_diameter)";
+            std::to_string(s.truncate_sd) + " SD must stay positive";
     return {};
   }
   const Vec3 ext = p.hi - p.lo;
@@ -129,7 +129,7 @@ std::vector<CloudSphere> make_cloud(const CloudParams &p, std::string &error) {
       error = "cannot place particle " + std::to_string(k + 1) + " of " + std::to_string(order.size()) +
               " without overlap after " + std::to_string(p.attempts_per_sphere) +
               " tries: the cloud box is too small for a solid fraction of " + std::to_string(volume / box) +
-              " (make the cloud box taller: -pack_cloud_fraction lower)";
+              " (a taller cloud box, for a lower solid fraction, gives them room)";
       return {};
     }
   }

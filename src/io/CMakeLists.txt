@@ -1,2 +1,2 @@
-target_sources(libfedem PRIVATE json.cpp hdf5_file.cpp snapshot_series.cpp)
-target_sources(libfedem PRIVATE checkpoint.cpp)
+target_sources(fedem_io PRIVATE json.cpp hdf5_file.cpp snapshot_series.cpp)
+target_sources(fedem_io PRIVATE checkpoint.cpp)

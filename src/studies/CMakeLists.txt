@@ -1,4 +1,4 @@
 # The studies (-study NAME), their shared building blocks (common/) and the front door.
-target_sources(libfedem PRIVATE front_door.cpp registry.cpp dem_study.cpp tension_study.cpp heap_study.cpp pack_study.cpp
+target_sources(fedem_studies PRIVATE front_door.cpp registry.cpp dem_study.cpp tension_study.cpp heap_study.cpp pack_study.cpp
                                 footing/footing_study.cpp)
-target_sources(libfedem PRIVATE common/fe_bodies.cpp common/packing.cpp common/pack_file.cpp)
+target_sources(fedem_studies PRIVATE common/fe_bodies.cpp common/packing.cpp common/pack_file.cpp)

@@ -155,5 +155,7 @@ TEST(ParticleCloud, TooDenseIsAnErrorWithItsFix) {
   c.attempts_per_sphere = 200;
   std::string error;
   EXPECT_TRUE(make_cloud(c, error).empty());
-  EXPECT_NE(error.find("-pack_cloud_fraction"), std::string::npos) << error;
+  EXPECT_NE(error.find("a taller cloud box"), std::string::npos) << error;
+  // The DEM layer names no option of the studies above it: the packing adds them.
+  EXPECT_EQ(error.find("-pack_"), std::string::npos) << error;
 }

@@ -240,6 +240,10 @@ class PackLayerStage : public Stage {
         mine.push_back(q);
       }
     }
+    if (!error.empty())
+      error = "packing layer: " + error +
+              " (-pack_cloud_fraction sets the cloud box's solid fraction; the sizes: -pack_mean_diameter, "
+              "-pack_sd_diameter, -pack_truncate_sd)";
     check_collective(run.comm(), error);
     cloud_ = static_cast<std::int64_t>(global_sum(run.comm(), static_cast<std::int64_t>(mine.size())));
     if (o.freeze_depth > 0) dem.set_freeze_level(surface - o.freeze_depth);
