@@ -1,4 +1,6 @@
 # The studies (-study NAME), their shared building blocks (common/) and the front door.
 target_sources(fedem_studies PRIVATE front_door.cpp registry.cpp dem_study.cpp tension_study.cpp heap_study.cpp pack_study.cpp
-                                footing/footing_study.cpp)
+                                footing/footing_study.cpp footing/footing_options.cpp footing/footing_stage.cpp
+                                footing/footing_packing.cpp footing/footing_resume.cpp footing/footing_profiles.cpp
+                                footing/footing_curves.cpp footing/footing_checkpoint.cpp footing/footing_summary.cpp)
 target_sources(fedem_studies PRIVATE common/fe_bodies.cpp common/packing.cpp common/pack_file.cpp)

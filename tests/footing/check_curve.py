@@ -38,7 +38,7 @@ import re
 import sys
 
 SLACK = 1e-4
-DEFAULTS = {  # footing.hpp's defaults, for options the run did not give
+DEFAULTS = {  # footing_options.hpp's defaults, for options the run did not give
     "-footing_increment": 10e3, "-footing_min_increment": 1.25e3, "-footing_refine_settlement": 0.01,
     "-footing_failure_settlement": 0.05, "-footing_max_settlement": 0.25, "-footing_max_pressure": 2e6,
     "-footing_rest_speed": 1e-4, "-footing_pressure_tolerance": 0.02, "-footing_tolerance": 1e-2,

@@ -1,5 +1,4 @@
-// Options of the strip-footing study (-footing_*), read in one place; the study is
-// footing_study.cpp.
+// Options of the strip-footing study (-footing_*), read in one place (footing_options.cpp).
 #pragma once
 #include <mpi.h>
 

@@ -1,0 +1,101 @@
+// The -footing_* options: read, with their help, and checked.
+#include "studies/footing/footing_options.hpp"
+
+#include <petscsys.h>
+
+#include "mpi/error.hpp"
+#include "mpi/options.hpp"
+
+namespace fedem {
+
+namespace {
+
+PetscErrorCode read_all(MPI_Comm comm, FootingOptions &f, long long &check_every, long long &max_steps) {
+  PetscFunctionBeginUser;
+  PetscOptionsBegin(comm, "", "Strip footing study (-footing_)", "");
+  PetscCall(opt_real(PetscOptionsObject, "-footing_width", "Footing width B along x (m)", &f.width));
+  PetscCall(opt_real(PetscOptionsObject, "-footing_length",
+                     "Footing length along y (m); 0: the box's width (plane strain)", &f.length));
+  PetscCall(opt_real(PetscOptionsObject, "-footing_height", "Footing thickness (m)", &f.height));
+  PetscCall(opt_real(PetscOptionsObject, "-footing_center_x",
+                     "Footing centre along x (m); < 0: the box's centre", &f.center_x));
+  PetscCall(opt_real(PetscOptionsObject, "-footing_friction", "Friction of the footing's faces (-): rough",
+                     &f.friction));
+  PetscCall(opt_real(PetscOptionsObject, "-footing_u", "Depth of the top geogrid below the footing base (m)",
+                     &f.u));
+  PetscCall(opt_real(PetscOptionsObject, "-footing_h", "Vertical spacing of the geogrids (m)", &f.h));
+  PetscCall(opt_real(PetscOptionsObject, "-footing_seat_pressure",
+                     "Servo pressure while the footing is seated, before the first increment (Pa)",
+                     &f.seat_pressure));
+  PetscCall(opt_real(PetscOptionsObject, "-footing_increment", "Load increment (Pa)", &f.increment));
+  PetscCall(opt_real(PetscOptionsObject, "-footing_min_increment", "Smallest load increment (Pa)",
+                     &f.min_increment));
+  PetscCall(opt_real(PetscOptionsObject, "-footing_refine_settlement",
+                     "An increment settling more than this x B halves the next increments (-; not the first)",
+                     &f.refine_settlement));
+  PetscCall(opt_real(PetscOptionsObject, "-footing_failure_settlement",
+                     "Failure: one increment settles on by more than this x B without equilibrium (-)",
+                     &f.failure_settlement));
+  PetscCall(opt_real(PetscOptionsObject, "-footing_max_settlement", "Stop at this settlement / B (-)",
+                     &f.max_settlement));
+  PetscCall(opt_real(PetscOptionsObject, "-footing_max_pressure",
+                     "Largest pressure applied: the loading stops once it is held (Pa)", &f.max_pressure));
+  PetscCall(opt_real(PetscOptionsObject, "-footing_gain", "Servo gain (-), in (0, 1]", &f.gain));
+  PetscCall(opt_real(PetscOptionsObject, "-footing_max_speed",
+                     "Fastest footing motion the servo may ask for (m/s)", &f.max_speed));
+  PetscCall(opt_real(PetscOptionsObject, "-footing_tolerance",
+                     "Equilibrium: DE unbalanced-force ratio below this (-)", &f.rule.unbalanced));
+  PetscCall(opt_real(PetscOptionsObject, "-footing_fe_tolerance",
+                     "Equilibrium: FE residual ratio below this (-); 0: not checked", &f.rule.fe_residual));
+  PetscCall(opt_real(PetscOptionsObject, "-footing_rest_speed",
+                     "Equilibrium: the footing moves slower than this (m/s)", &f.rest_speed));
+  PetscCall(opt_real(PetscOptionsObject, "-footing_pressure_tolerance",
+                     "Equilibrium: the measured pressure within this fraction of the target (-)",
+                     &f.pressure_tolerance));
+  PetscCall(opt_int(PetscOptionsObject, "-footing_check_every", "DE steps between equilibrium checks",
+                    &check_every));
+  PetscCall(opt_int(PetscOptionsObject, "-footing_max_steps",
+                    "DE steps an increment may take; more is failure (the release stage: an error)",
+                    &max_steps));
+  PetscCall(opt_real(PetscOptionsObject, "-footing_field_pressure",
+                     "The geogrid fields at this pressure are kept apart (Pa)", &f.field_pressure));
+  PetscOptionsEnd();
+  PetscFunctionReturn(0);
+}
+
+}  // namespace
+
+FootingOptions read_footing_options(MPI_Comm comm) {
+  FootingOptions f;
+  long long check_every = f.rule.check_every, max_steps = f.rule.max_steps;
+  FEDEM_PETSC_ALL(read_all(comm, f, check_every, max_steps));
+  OptionErrors e;
+  e.require(f.width > 0, "-footing_width must be > 0 (m)");
+  e.require(f.length >= 0, "-footing_length must be >= 0 (m)");
+  e.require(f.height > 0, "-footing_height must be > 0 (m)");
+  e.require(f.friction >= 0, "-footing_friction must be >= 0");
+  e.require(f.u > 0 && f.h > 0, "-footing_u and -footing_h must be > 0 (m)");
+  e.require(f.seat_pressure >= 0, "-footing_seat_pressure must be >= 0 (Pa)");
+  e.require(f.increment > 0, "-footing_increment must be > 0 (Pa)");
+  e.require(f.min_increment > 0 && f.min_increment <= f.increment,
+            "-footing_min_increment must be in (0, -footing_increment]");
+  e.require(f.refine_settlement > 0, "-footing_refine_settlement must be > 0");
+  e.require(f.failure_settlement > 0, "-footing_failure_settlement must be > 0");
+  e.require(f.max_settlement > 0, "-footing_max_settlement must be > 0");
+  e.require(f.max_pressure > 0, "-footing_max_pressure must be > 0 (Pa)");
+  e.require(f.gain > 0 && f.gain <= 1, "-footing_gain must be in (0, 1]");
+  e.require(f.max_speed > 0, "-footing_max_speed must be > 0 (m/s)");
+  e.require(f.rule.unbalanced > 0, "-footing_tolerance must be > 0");
+  e.require(f.rule.fe_residual >= 0, "-footing_fe_tolerance must be >= 0");
+  e.require(f.rest_speed > 0, "-footing_rest_speed must be > 0 (m/s)");
+  e.require(f.pressure_tolerance > 0 && f.pressure_tolerance < 1,
+            "-footing_pressure_tolerance must be in (0, 1)");
+  e.require(check_every >= 1, "-footing_check_every must be >= 1");
+  e.require(max_steps >= 1, "-footing_max_steps must be >= 1");
+  e.throw_if_any();
+  f.rule.check_every = check_every;
+  f.rule.max_steps = max_steps;
+  return f;
+}
+
+}  // namespace fedem

@@ -1,0 +1,140 @@
+// The strip footing on (geogrid-reinforced) sand (the paper's study A): `-study footing`, its
+// study and stage types. One file per job:
+//   footing_study.cpp     the study: set-up, stages, the footing body and its servo, the entry point
+//   footing_options.cpp   the -footing_* options
+//   footing_stage.cpp     the release stage and the load increments (the stop rules)
+//   footing_packing.cpp   the saved packing looked up and checked, or the packing stages planned
+//   footing_resume.cpp    a run resumed from a checkpoint
+//   footing_profiles.cpp  the geogrid maxima per sheet at each held increment
+//   footing_curves.cpp    load_settlement.csv and geogrid_profiles.csv
+//   footing_checkpoint.cpp  the study's checkpoint section (group "footing")
+//   footing_summary.cpp   the results in summary.json
+//
+// footing_study.cpp says what the study does.
+#pragma once
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "app/equilibrium.hpp"
+#include "app/stage.hpp"
+#include "app/study_run.hpp"
+#include "coupling/coupling_options.hpp"
+#include "dem/dem_options.hpp"
+#include "fem/fe_options.hpp"
+#include "studies/common/fe_bodies.hpp"
+#include "studies/common/packing.hpp"
+#include "studies/footing/footing_options.hpp"
+
+namespace fedem {
+class Checkpointing;
+class RunSummary;
+}  // namespace fedem
+
+namespace fedem::footing {
+
+// One row of the load-settlement curve, kept flat in the study's state (series "curve"): q, sigma,
+// s, converged, steps, unbalanced, fe residual, wall s, increment, footing speed, the DE step of
+// the record (the snapshot files of the increment carry it in their names).
+constexpr int kCurveWidth = 11;
+// One row of geogrid_profiles.csv (series "profiles").
+constexpr int kProfileWidth = 5;  // q, sheet, max downward displacement, max Sxx, min Sxx
+
+class FootingStudy;
+
+// The release stage (target = the seating pressure) and the load increments (target = q).
+class FootingStage : public Stage {
+ public:
+  FootingStage(FootingStudy &study, std::string label, double target, bool release);
+  void begin(StudyRun &run) override;
+  StageStatus after_step(StudyRun &run) override;
+  void end(StudyRun &run, StageStatus status) override;
+  std::string failure() const override { return failure_; }
+  std::string progress(StudyRun &run) override;
+  double eta_seconds(double rate) const override { return watch_.eta_seconds(rate); }
+  void save(SavedState &s) const override;
+  void load(const SavedState &s) override;
+  double target() const { return target_; }
+  bool release() const { return release_; }
+  double sigma() const { return sigma_; }
+  // The footing's speed over the last check interval (m/s).
+  double speed() const { return speed_; }
+  const EquilibriumWatch &watch() const { return watch_; }
+  double start_settlement() const { return s_start_; }
+
+ private:
+  FootingStudy &study_;
+  double target_;
+  bool release_;
+  EquilibriumWatch watch_;
+  double s_start_ = 0, s_check_ = 0, sigma_ = 0, speed_ = 0;
+  std::string failure_;
+};
+
+class FootingStudy : public Study {
+ public:
+  FootingStudy(const std::string &out_dir, const DemOptions &o, const FeOptions &fe, const CouplingParams &cp,
+               const PackOptions &po, const FootingOptions &f, DemSystem &dem, Checkpointing &ck,
+               RunSummary &summary);
+  std::string name() const override { return "footing"; }
+  std::unique_ptr<Stage> stage(int index) override;
+  bool stage_finished(StudyRun &run, int index, Stage &stage, StageStatus status) override;
+  std::string save(CheckpointWriter &w) override;
+
+  // Collective: sets everything up (a fresh run or a resumed one); returns where to start.
+  StudyPosition start(StudyRun &run);
+  // The DEM state's rebuild count once set up (a packing file's or a checkpoint's state carries
+  // its own): the summary reports the rebuilds of this run.
+  void mark_start() { rebuilds_at_start_ = dem_.rebuild_count(); }
+  void finish(StudyRun &run);
+
+  // --- what the stages use ---
+  const FootingOptions &f() const { return f_; }
+  int footing() const { return footing_; }
+  double area() const { return width_y_ * f_.width; }
+  // Settlement since the footing was seated (m, positive downwards).
+  double settlement() const { return -(dem_.body(footing_).displacement.z - seated_dz_); }
+  void place_footing(StudyRun &run);
+  void release_sheets(StudyRun &run);
+  BodyMotion servo(double target) const;
+
+ private:
+  // Collective: the study's state and the engine's back from the -restart checkpoint
+  // (footing_resume.cpp); returns where the run resumes.
+  StudyPosition resume(StudyRun &run);
+  // Collective: the saved packing read and checked against this run's sheets, or the packing
+  // stages planned when there is none (footing_packing.cpp).
+  void open_packing(StudyRun &run);
+  void write_curves(StudyRun &run);
+  void record_profiles(StudyRun &run, double q);
+  void add_curve_steps(std::int64_t next_stage_start);
+  void add_footing_body(double base_z);
+  // Table 1 for the loading: the run's particle and wall materials and damping (-dem_*).
+  void use_run_materials();
+  Vec3 gravity() const { return o_.params.gravity; }
+
+  const DemOptions &o_;
+  FeOptions fe_;
+  CouplingParams cp_;
+  PackOptions po_;
+  FootingOptions f_;
+  DemSystem &dem_;
+  Checkpointing &ck_;
+  RunSummary &summary_;
+  std::unique_ptr<Packing> packing_;
+  std::unique_ptr<FeBodies> fe_bodies_;
+  int pack_stages_ = 0;
+  std::string pack_path_;
+  double width_y_ = 0, center_x_ = 0, center_y_ = 0;
+  // State (checkpointed in group "footing"):
+  int footing_ = -1;      // the footing's body index, once placed
+  double base_z_ = 0;     // the footing's base when placed (m)
+  double seated_dz_ = 0;  // its vertical displacement when seated (m)
+  double q_next_ = 0, dq_ = 0, q_held_ = 0;
+  bool released_ = false, finished_ = false, failed_ = false;
+  std::vector<double> curve_, profiles_;
+  std::int64_t rebuilds_at_start_ = 0;
+};
+
+}  // namespace fedem::footing
