@@ -140,6 +140,29 @@ fedem_add_error_test(NAME particle_jumps_a_slab NP 2 REGEX "particle 1 moved 0.2
 fedem_add_error_test(NAME unwritable_out_dir NP 2 REGEX "cannot create output directory '.*empty.txt/out'"
                      ARGS ${bed} -out_dir ${bad}/empty.txt/out)
 
+# Options a study reads for another study's sake and does not use are refused, naming the option,
+# not read and ignored.
+set(footing_deck ${CMAKE_SOURCE_DIR}/inputs/footing-demo.opts)
+set(pack_deck ${CMAKE_SOURCE_DIR}/inputs/pack-demo.opts)
+fedem_add_error_test(NAME footing_refuses_particles_file NP 2
+                     REGEX "^fedem: option -dem_particles_file does not apply to -study footing"
+                     ARGS ${footing_deck} -dem_particles_file x)
+fedem_add_error_test(NAME footing_refuses_particles_max NP 1
+                     REGEX "^fedem: option -dem_particles_max does not apply to -study footing"
+                     ARGS ${footing_deck} -dem_particles_max 100)
+fedem_add_error_test(NAME footing_refuses_export_file NP 1
+                     REGEX "^fedem: option -dem_export_file does not apply to -study footing"
+                     ARGS ${footing_deck} -dem_export_file x.txt)
+fedem_add_error_test(NAME pack_refuses_particles_file NP 2
+                     REGEX "^fedem: option -dem_particles_file does not apply to -study pack"
+                     ARGS ${pack_deck} -dem_particles_file x)
+fedem_add_error_test(NAME pack_refuses_particles_max NP 1
+                     REGEX "^fedem: option -dem_particles_max does not apply to -study pack"
+                     ARGS ${pack_deck} -dem_particles_max 100)
+fedem_add_error_test(NAME dem_refuses_pack_options NP 2
+                     REGEX "^fedem: option -pack_porosity does not apply to -study dem"
+                     ARGS ${bed} -pack_porosity 0.4)
+
 # A failure on one rank inside collective HDF5 output (io/hdf5_file.hpp's test hook) ends the run
 # on every rank within seconds, never a hang: a write that fails on rank 1 (a full disk) is one
 # collective error naming the rank (and the temporary file is removed); a local error on rank 1

@@ -183,6 +183,18 @@ void reject_option(const char *name, const std::string &why) {
   if (set) throw Error(std::string("option ") + name + " " + why, true);
 }
 
+void reject_unread_options(const char *prefix, const std::string &why) {
+  PetscInt n = 0;
+  char **names = nullptr, **values = nullptr;
+  FEDEM_PETSC(PetscOptionsLeftGet(nullptr, &n, &names, &values));
+  std::string name;
+  const std::string p = prefix[0] == '-' ? prefix + 1 : prefix;  // PETSc's names lack the dash
+  for (PetscInt k = 0; k < n && name.empty(); ++k)
+    if (std::string(names[k]).rfind(p, 0) == 0) name = std::string("-") + names[k];
+  FEDEM_PETSC(PetscOptionsLeftRestore(nullptr, &n, &names, &values));
+  if (!name.empty()) throw Error("option " + name + " " + why, true);
+}
+
 void check_leftover_options(MPI_Comm) {
   PetscInt n = 0;
   char **names = nullptr, **values = nullptr;

@@ -48,6 +48,11 @@ PetscErrorCode opt_choice(PetscOptionItems *PetscOptionsObject, const char *name
 // stages decide its length): given, it is a collective error "option NAME WHY".
 void reject_option(const char *name, const std::string &why);
 
+// Options under `prefix` ("-pack_") that no module read, because the running study reads only
+// some of a module's options: given, the first is a collective error "option NAME WHY" (call
+// before check_leftover_options, which would call it unknown).
+void reject_unread_options(const char *prefix, const std::string &why);
+
 // After every module has read its options: an option nobody read is a collective error
 // naming it (and the closest known option).
 // Every rank of `comm` holds the same database, so every rank throws the same error.

@@ -26,6 +26,17 @@ namespace fedem {
 
 namespace {
 
+// The one packing option the plain DEM study reads: the others make a packing, which it does not.
+PetscErrorCode read_pack_file_option(MPI_Comm comm, std::string &file) {
+  PetscFunctionBeginUser;
+  PetscOptionsBegin(comm, "", "The plain DEM study (-study dem)", "");
+  PetscCall(opt_string(PetscOptionsObject, "-pack_file",
+                       "A saved packing (HDF5, -study pack) to start from instead of -dem_particles_file",
+                       &file));
+  PetscOptionsEnd();
+  PetscFunctionReturn(0);
+}
+
 class DemStudy : public Study {
  public:
   DemStudy(DemSystem &dem, std::int64_t last_step) : dem_(dem), last_step_(last_step) {}
@@ -59,9 +70,13 @@ std::unique_ptr<Stage> DemStudy::stage(int index) {
 
 void run_dem_study(const StudyContext &ctx) {
   const DemOptions o = read_dem_options(ctx.comm);
-  const std::string pack_file = read_pack_options(ctx.comm).file;
+  std::string pack_file;
+  FEDEM_PETSC_ALL(read_pack_file_option(ctx.comm, pack_file));
   const FrameOptions fo = read_frame_options(ctx.comm, o, nullptr);
   if (ctx.help) return;
+  reject_unread_options("-pack_",
+                        "does not apply to -study dem: it starts from a saved packing (-pack_file) and makes "
+                        "none (-study pack does)");
   check_leftover_options(ctx.comm);
   if (o.particles_file.empty() && pack_file.empty() && fo.checkpoint.restart.empty())
     throw Error("no particles: give -dem_particles_file FILE (text 'x y z r' per line) or -pack_file", true);

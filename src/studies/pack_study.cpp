@@ -69,6 +69,8 @@ void run_pack_study(const StudyContext &ctx) {
       "-dem_steps",
       "does not apply to -study pack: each layer settles to -pack_tolerance (-pack_max_steps caps one "
       "settling)");
+  for (const char *name : {"-dem_particles_file", "-dem_particles_max"})
+    reject_option(name, "does not apply to -study pack: it makes its particles (the -pack_* options)");
   check_leftover_options(ctx.comm);
   const Box &box = o.params.domain;
   check_sheets_inside(fe, {box.lo.x, box.lo.y, box.lo.z}, {box.hi.x, box.hi.y, box.hi.z}, "-dem_box");

@@ -226,6 +226,10 @@ void run_footing_study(const StudyContext &ctx) {
   reject_option("-dem_steps",
                 "does not apply to -study footing: the loading runs to failure, -footing_max_settlement or "
                 "-footing_max_pressure (-footing_max_steps caps one increment)");
+  for (const char *name : {"-dem_particles_file", "-dem_particles_max"})
+    reject_option(name, "does not apply to -study footing: its particles are the packing's (-pack_file)");
+  reject_option("-dem_export_file",
+                "does not apply to -study footing: its particles are in the snapshots (-dem_output_every)");
   check_leftover_options(ctx.comm);
 
   StudyFrame frame(ctx.comm, with_sheet_count(ctx.out_dir, fe.grid_layers), fo, o,
