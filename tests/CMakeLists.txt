@@ -27,11 +27,16 @@ function(fedem_add_mpi_test)
   endforeach()
 endfunction()
 
-#   fedem_add_cli_test(NAME n NP k ARGS ... [REGEX r...] [SUMMARY file expression]... [TIMEOUT s])
+#   fedem_add_cli_test(NAME n NP k ARGS ... [REGEX r...] [SUMMARY file expression]... [TIMEOUT s]
+#                      [WORKDIR dir])
 # runs the real fedem program through tests/cli/expect_success.sh: it must exit 0, print a line
-# matching every REGEX and satisfy every SUMMARY expression (Python, on summary.json's keys).
+# matching every REGEX and satisfy every SUMMARY expression (Python, on summary.json's keys). It
+# runs in the source tree's root, or in WORKDIR.
 function(fedem_add_cli_test)
-  cmake_parse_arguments(T "" "NAME;NP;TIMEOUT" "ARGS;REGEX;SUMMARY" ${ARGN})
+  cmake_parse_arguments(T "" "NAME;NP;TIMEOUT;WORKDIR" "ARGS;REGEX;SUMMARY" ${ARGN})
+  if(NOT T_WORKDIR)
+    set(T_WORKDIR ${CMAKE_SOURCE_DIR})
+  endif()
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 60)
   endif()
@@ -55,7 +60,7 @@ function(fedem_add_cli_test)
   add_test(NAME ${T_NAME}
            COMMAND ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/cli/expect_success.sh ${checks} --
                    ${FEDEM_MPIEXEC} --oversubscribe -np ${T_NP} $<TARGET_FILE:fedem> ${T_ARGS}
-           WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+           WORKING_DIRECTORY ${T_WORKDIR})
   set_tests_properties(${T_NAME} PROPERTIES TIMEOUT ${T_TIMEOUT} PROCESSORS ${T_NP}
                        ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
 endfunction()

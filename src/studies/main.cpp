@@ -6,6 +6,7 @@
 #include <petscsys.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -84,6 +85,12 @@ int main(int argc, char **argv) {
     }
     std::fclose(fp);
   }
+  // The options typed on the command line (their paths stay relative to the working directory).
+  std::vector<std::string> typed;
+  for (std::size_t k = 1; k < args.size(); ++k)
+    if (args[k][0] == '-' && args[k][1] != '\0' && !std::isdigit(static_cast<unsigned char>(args[k][1])) &&
+        args[k][1] != '.')
+      typed.emplace_back(args[k]);
   int nargs = static_cast<int>(args.size());
   args.push_back(nullptr);
   char **pargv = args.data();
@@ -97,7 +104,7 @@ int main(int argc, char **argv) {
   fedem::install_petsc_error_handler();
   int rc = 0;
   try {
-    rc = fedem::run_fedem(PETSC_COMM_WORLD);
+    rc = fedem::run_fedem(PETSC_COMM_WORLD, file, typed);
   } catch (const fedem::Error &e) {
     if (!e.collective()) {
       std::fprintf(stderr, "[rank %d] fedem: %s\n", rank, e.what());

@@ -24,9 +24,10 @@ struct StudyEntry {
 // Every study, in the order -help lists them.
 const std::vector<StudyEntry> &study_registry();
 
-// Runs the program: the app options (-out_dir, -study), then the chosen study. Returns the exit
-// code.
-int run_fedem(MPI_Comm comm);
+// Runs the program: the app options (-out_dir, -study, -data_dir), the input paths of the options
+// file `deck` ("" for none) made relative to its folder, then the chosen study. `typed`: the
+// options given on the command line, whose paths stay as they are. Returns the exit code.
+int run_fedem(MPI_Comm comm, const std::string &deck, const std::vector<std::string> &typed);
 
 // "  dem               particles from a text file ..." one line per study, for the usage text.
 std::string study_list();

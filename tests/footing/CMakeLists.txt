@@ -169,3 +169,16 @@ foreach(n 0 1)
                      SUMMARY ${demo_out}/summary.json
                      "bearing_capacity_kPa == 10 and geogrid_sheets == ${n} and abs(final_settlement_mm - ${demo_s${n}}) < 1e-6 and 0 < neighbor_rebuilds < 1000")
 endforeach()
+# The deck's paths are relative to its folder: the same run from another working directory finds
+# the shipped packing (inputs/data) and gives the same settlement.
+set(demo_out ${CMAKE_CURRENT_BINARY_DIR}/work/demo_deck_elsewhere)
+fedem_add_cli_test(NAME footing_demo_deck_from_elsewhere NP 2 TIMEOUT 300 WORKDIR ${CMAKE_CURRENT_BINARY_DIR}
+                   ARGS ${CMAKE_SOURCE_DIR}/inputs/footing-demo.opts -fe_grid_layers 0 -out_dir ${demo_out}
+                        -footing_max_pressure 10e3
+                   REGEX "^\\[footing\\] packing .*/inputs/data/footing-demo-N0.h5: "
+                   SUMMARY ${demo_out}/summary.json "bearing_capacity_kPa == 10 and abs(final_settlement_mm - ${demo_s0}) < 1e-6")
+# A shipped input that is not there is an error, never a packing made on the quiet (-data_dir
+# moves the deck's inputs to an empty folder).
+fedem_add_error_test(NAME footing_missing_packing NP 2
+                     REGEX "^fedem: packing file '.*/no_data/data/footing-demo-N1.h5' does not exist \\(-pack_file\\)"
+                     ARGS ${CMAKE_SOURCE_DIR}/inputs/footing-demo.opts -data_dir ${CMAKE_CURRENT_BINARY_DIR}/no_data)

@@ -59,6 +59,10 @@ PetscErrorCode read_all(MPI_Comm comm, FootingOptions &f, long long &check_every
                     &max_steps));
   PetscCall(opt_real(PetscOptionsObject, "-footing_field_pressure",
                      "The geogrid fields at this pressure are kept apart (Pa)", &f.field_pressure));
+  PetscCall(opt_bool(PetscOptionsObject, "-footing_make_packing",
+                     "Make the packing first (the packing stages, saved to -pack_file) when -pack_file does "
+                     "not exist; false: a missing -pack_file is an error",
+                     &f.make_packing));
   PetscOptionsEnd();
   PetscFunctionReturn(0);
 }

@@ -25,6 +25,7 @@ struct FootingOptions {
   double pressure_tolerance = 0.02;                 // -
   EquilibriumRule rule{1e-2, 1e-3, 500, 0, 200000};
   double field_pressure = 125e3;  // Pa
+  bool make_packing = false;      // a missing -pack_file is made by the run (else an error)
 };
 
 // Collective (range errors too); prints the help under -help.

@@ -32,12 +32,16 @@ void FootingStudy::open_packing(StudyRun &run) {
                       " geogrid sheet(s) and its surface at z = " + std::to_string(info.top_z) +
                       " m; this run asks for " + std::to_string(want.size()) + " (-fe_grid_layers) at u = " +
                       std::to_string(f_.u) + " m, h = " + std::to_string(f_.h) + " m below -pack_top_z " +
-                      std::to_string(po_.top_z) +
-                      " m: give another -pack_file (a missing one is made by the run)",
+                      std::to_string(po_.top_z) + " m: give another -pack_file",
                   true);
     if (run.rank() == 0)
       std::printf("[footing] packing %s: %lld particles, porosity %.4f, %zu sheet(s)\n", pack_path_.c_str(),
                   static_cast<long long>(info.particles), info.porosity, info.sheet_levels.size());
+  } else if (!f_.make_packing) {
+    throw Error("packing file '" + pack_path_ +
+                    "' does not exist (-pack_file): make it with -study pack (inputs/pack-footing.opts for "
+                    "the full-scale samples), or give -footing_make_packing true to make it in this run",
+                true);
   } else {
     packing_ = std::make_unique<Packing>(po_, o_, fe_, cp_, dem_);
     pack_stages_ = packing_->stage_count();
