@@ -20,6 +20,8 @@ packing=$(bench_bed bench_checkpoint.sh "$bed")
 n=${1:-0}
 nps=${2:-"1 2"}
 fedem=${FEDEM:-$here/build/src/fedem}
+source "$here/tools/bench_native.sh"
+bench_check_native "$fedem"
 [ -x "$fedem" ] || { echo "bench_checkpoint.sh: no fedem at $fedem (run tools/setup.sh)" >&2; exit 1; }
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 work=$(mktemp -d)

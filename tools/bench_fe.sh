@@ -13,6 +13,8 @@
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 fedem=${FEDEM:-$(command -v fedem || echo "$here/build/src/fedem")}
+source "$here/tools/bench_native.sh"
+bench_check_native "$fedem"
 steps=${1:-2000}
 out=${FEDEM_BENCH_DIR:-$(mktemp -d)}
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1

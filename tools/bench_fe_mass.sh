@@ -27,6 +27,8 @@
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 fedem=${FEDEM:-$here/build/src/fedem}
+source "$here/tools/bench_native.sh"
+bench_check_native "$fedem"
 np=${1:-2}
 steps=${2:-110000}
 hold=${HOLD:-50000}

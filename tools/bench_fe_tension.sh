@@ -12,6 +12,8 @@
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 fedem=${FEDEM:-$here/build/src/fedem}
+source "$here/tools/bench_native.sh"
+bench_check_native "$fedem"
 np=${1:-2}
 shift || true
 meshes=${*:-4/1/1 8/2/1 16/4/1 32/2/1 32/8/1 64/8/1}

@@ -16,6 +16,8 @@ packing=$(bench_bed "$0" "${1:-}")
 np=${2:-2}
 steps=${3:-20}
 fedem=${FEDEM:-$here/build/src/fedem}
+source "$here/tools/bench_native.sh"
+bench_check_native "$fedem"
 python=python3
 [ -x /usr/bin/python3 ] && python=/usr/bin/python3
 [ -x "$fedem" ] || { echo "bench_measure.sh: no fedem at $fedem (build first)" >&2; exit 1; }

@@ -11,6 +11,8 @@ here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 np=${1:-2}
 shift || true
 fedem=${FEDEM:-$here/build/src/fedem}
+source "$here/tools/bench_native.sh"
+bench_check_native "$fedem"
 [ -x "$fedem" ] || { echo "bench_pack.sh: no fedem at $fedem (run tools/setup.sh)" >&2; exit 1; }
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 out=$here/out/bench-pack

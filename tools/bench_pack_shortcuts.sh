@@ -15,6 +15,8 @@ here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 np=${1:-2}
 shift || true
 fedem=${FEDEM:-$here/build/src/fedem}
+source "$here/tools/bench_native.sh"
+bench_check_native "$fedem"
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 out=$here/out/bench-pack-shortcuts
 mkdir -p "$out"

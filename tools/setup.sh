@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Idempotent setup: Debian packages, CMake configure + build (both cores), install `fedem` on the PATH.
 # Usage: tools/setup.sh            (build dir: build/, install prefix: /usr/local or $FEDEM_PREFIX)
+# The build is portable; for benchmarks: FEDEM_CMAKE_ARGS=-DFEDEM_NATIVE=ON tools/setup.sh
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=${FEDEM_BUILD_DIR:-$here/build}
@@ -20,7 +21,9 @@ if [ ${#missing[@]} -gt 0 ]; then
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 fi
 
-cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release -DCMAKE_INSTALL_PREFIX="$prefix" >/dev/null
+# FEDEM_CMAKE_ARGS: more configure options (tools/test.sh: -DFEDEM_WERROR=ON).
+# shellcheck disable=SC2086
+cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release -DCMAKE_INSTALL_PREFIX="$prefix" ${FEDEM_CMAKE_ARGS:-} >/dev/null
 cmake --build "$build" -j "$(nproc)"
 if [ -w "$prefix/bin" ] || [ "$(id -u)" -eq 0 ]; then
   cmake --install "$build" >/dev/null

@@ -2,7 +2,8 @@
 # Setup (idempotent), then the whole test suite through ctest.
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
-"$here/tools/setup.sh"
+# Our own code builds without a warning: -Werror (FEDEM_WERROR) in the suite's build.
+FEDEM_CMAKE_ARGS="-DFEDEM_WERROR=ON ${FEDEM_CMAKE_ARGS:-}" "$here/tools/setup.sh"
 # Open MPI refuses to run as root unless told; CI runs as root.
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 export OMPI_MCA_rmaps_base_oversubscribe=1

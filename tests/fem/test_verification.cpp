@@ -292,7 +292,9 @@ TEST(Verification, SlenderCantileverOneBrickThick) {
   }
   EXPECT_GT(std::fabs(1 - im_tip[0]), 3.5 * std::fabs(1 - im_tip[1]));  // second order: 6.3 % -> 1.6 %
   for (int k = 0; k < 3; ++k) {
-    if (counts[k] >= 4) EXPECT_NEAR(im_tip[k], 1.0, 0.02) << counts[k] << " bricks";
+    if (counts[k] >= 4) {
+      EXPECT_NEAR(im_tip[k], 1.0, 0.02) << counts[k] << " bricks";
+    }
     // Exact for a constant moment on rectangular bricks: the nodal error is the round-off of the
     // direct solve, whose condition number grows with the slenderness (measured 2e-11 to 6e-9
     // relative at np 1 and 2, depending on MUMPS' ordering); an element that only converged
