@@ -27,11 +27,16 @@ function(fedem_add_mpi_test)
   endforeach()
 endfunction()
 
-#   fedem_add_cli_test(NAME n NP k ARGS ... [REGEX r...] [SUMMARY file expression]... [TIMEOUT s])
+#   fedem_add_cli_test(NAME n NP k ARGS ... [REGEX r...] [SUMMARY file expression]... [TIMEOUT s]
+#                      [WORKDIR dir])
 # runs the real fedem program through tests/cli/expect_success.sh: it must exit 0, print a line
-# matching every REGEX and satisfy every SUMMARY expression (Python, on summary.json's keys).
+# matching every REGEX and satisfy every SUMMARY expression (Python, on summary.json's keys). It
+# runs in the source tree's root, or in WORKDIR.
 function(fedem_add_cli_test)
-  cmake_parse_arguments(T "" "NAME;NP;TIMEOUT" "ARGS;REGEX;SUMMARY" ${ARGN})
+  cmake_parse_arguments(T "" "NAME;NP;TIMEOUT;WORKDIR" "ARGS;REGEX;SUMMARY" ${ARGN})
+  if(NOT T_WORKDIR)
+    set(T_WORKDIR ${CMAKE_SOURCE_DIR})
+  endif()
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 60)
   endif()
@@ -55,10 +60,15 @@ function(fedem_add_cli_test)
   add_test(NAME ${T_NAME}
            COMMAND ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/cli/expect_success.sh ${checks} --
                    ${FEDEM_MPIEXEC} --oversubscribe -np ${T_NP} $<TARGET_FILE:fedem> ${T_ARGS}
-           WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+           WORKING_DIRECTORY ${T_WORKDIR})
   set_tests_properties(${T_NAME} PROPERTIES TIMEOUT ${T_TIMEOUT} PROCESSORS ${T_NP}
                        ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
 endfunction()
+
+# The layers of src/: no file includes a header of an upper layer (tools/check_layers.sh; the build
+# refuses the same through each layer's include path).
+add_test(NAME layers_include_check COMMAND ${CMAKE_SOURCE_DIR}/tools/check_layers.sh)
+set_tests_properties(layers_include_check PROPERTIES TIMEOUT 30)
 
 add_subdirectory(mpi)
 add_subdirectory(dem)
@@ -134,6 +144,29 @@ fedem_add_error_test(NAME particle_jumps_a_slab NP 2 REGEX "particle 1 moved 0.2
                      ARGS -dem_particles_file ${bad}/too_fast.txt -dem_dt 2e-5 -dem_steps 5)
 fedem_add_error_test(NAME unwritable_out_dir NP 2 REGEX "cannot create output directory '.*empty.txt/out'"
                      ARGS ${bed} -out_dir ${bad}/empty.txt/out)
+
+# Options a study reads for another study's sake and does not use are refused, naming the option,
+# not read and ignored.
+set(footing_deck ${CMAKE_SOURCE_DIR}/inputs/footing-demo.opts)
+set(pack_deck ${CMAKE_SOURCE_DIR}/inputs/pack-demo.opts)
+fedem_add_error_test(NAME footing_refuses_particles_file NP 2
+                     REGEX "^fedem: option -dem_particles_file does not apply to -study footing"
+                     ARGS ${footing_deck} -dem_particles_file x)
+fedem_add_error_test(NAME footing_refuses_particles_max NP 1
+                     REGEX "^fedem: option -dem_particles_max does not apply to -study footing"
+                     ARGS ${footing_deck} -dem_particles_max 100)
+fedem_add_error_test(NAME footing_refuses_export_file NP 1
+                     REGEX "^fedem: option -dem_export_file does not apply to -study footing"
+                     ARGS ${footing_deck} -dem_export_file x.txt)
+fedem_add_error_test(NAME pack_refuses_particles_file NP 2
+                     REGEX "^fedem: option -dem_particles_file does not apply to -study pack"
+                     ARGS ${pack_deck} -dem_particles_file x)
+fedem_add_error_test(NAME pack_refuses_particles_max NP 1
+                     REGEX "^fedem: option -dem_particles_max does not apply to -study pack"
+                     ARGS ${pack_deck} -dem_particles_max 100)
+fedem_add_error_test(NAME dem_refuses_pack_options NP 2
+                     REGEX "^fedem: option -pack_porosity does not apply to -study dem"
+                     ARGS ${bed} -pack_porosity 0.4)
 
 # A failure on one rank inside collective HDF5 output (io/hdf5_file.hpp's test hook) ends the run
 # on every rank within seconds, never a hang: a write that fails on rank 1 (a full disk) is one

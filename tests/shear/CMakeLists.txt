@@ -55,3 +55,11 @@ fedem_add_error_test(NAME shear_no_box NP 2 REGEX "-study shear needs the box: -
 # target outside the bracket is refused.
 add_test(NAME shear_tools COMMAND ${FEDEM_H5PY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_shear_tools.py)
 set_tests_properties(shear_tools PROPERTIES TIMEOUT 60)
+
+# A missing sample is an error, not a packing made on the quiet (-data_dir moves the deck's inputs
+# to an empty folder); FE and interface options are refused (the study has no FE body).
+fedem_add_error_test(NAME shear_missing_packing NP 2
+                     REGEX "^fedem: packing file '.*/no_data/data/shear-demo.h5' does not exist \\(-pack_file\\)"
+                     ARGS ${deck} -out_dir ${work}/bad -data_dir ${work}/no_data)
+fedem_add_error_test(NAME shear_refuses_fe_options NP 2 REGEX "-fe_grid_layers.*does not apply to -study shear"
+                     ARGS ${deck} -out_dir ${work}/bad -fe_grid_layers 1)

@@ -25,6 +25,7 @@ struct ShearOptions {
   double smooth_fraction = 0.05;   // the peak: tau / sigma averaged over this fraction of the travel
   double dilation_fraction = 0.1;  // the dilation angle: slope fitted over this fraction at the peak
   double residual_fraction = 0.2;  // the residual: mean over the last fraction of the travel
+  bool make_packing = false;       // a missing -pack_file is made by the run (else an error)
 };
 
 // Collective (range errors too); prints the help under -help.

@@ -99,6 +99,9 @@ PetscErrorCode read_all(MPI_Comm comm, ShearOptions &s, long long &check_every, 
   PetscCall(opt_real(PetscOptionsObject, "-shear_residual_fraction",
                      "Residual angle: tau/sigma averaged over the last fraction of the travel (-)",
                      &s.residual_fraction));
+  PetscCall(opt_bool(PetscOptionsObject, "-shear_make_packing",
+                     "A missing -pack_file is packed by this run (otherwise it is an error)",
+                     &s.make_packing));
   PetscOptionsEnd();
   PetscFunctionReturn(0);
 }
@@ -335,8 +338,6 @@ ShearStudy::ShearStudy(const DemOptions &o, const FeOptions &fe, const CouplingP
     : o_(o), fe_(fe), cp_(cp), po_(po), s_(s), out_dir_(out_dir), dem_(dem), ck_(ck), summary_(summary) {
   if (po.shear_box.size() != 4)
     throw Error("-study shear needs the box: -pack_shear_box lx,ly,lower height,upper height (m)", true);
-  if (fe.grid_layers != 0 || fe.formation)
-    throw Error("-study shear has no geogrid or formation: set -fe_grid_layers 0", true);
   const Box &box = dem.params().domain;
   lx_ = po.shear_box[0], ly_ = po.shear_box[1];
   cx_ = 0.5 * (box.lo.x + box.hi.x), cy_ = 0.5 * (box.lo.y + box.hi.y);
@@ -457,6 +458,12 @@ StudyPosition ShearStudy::start(StudyRun &run) {
       if (run.rank() == 0)
         std::printf("[shear] packing %s: %lld particles, porosity %.4f\n", pack_path_.c_str(),
                     static_cast<long long>(info.particles), info.porosity);
+    } else if (!s_.make_packing) {
+      throw Error(
+          "packing file '" + pack_path_ +
+              "' does not exist (-pack_file): give -shear_make_packing true to pack it in this run, or a "
+              "particle file (-dem_particles_file)",
+          true);
     } else {
       pack_stages_ = packing_->stage_count();
       dem_.start_empty(0.5 * po_.sizes.max_diameter(), 0.5 * po_.sizes.mean_diameter,
@@ -750,8 +757,12 @@ void ShearStudy::finish(StudyRun &run) {
 
 void run_shear_study(const StudyContext &ctx) {
   const DemOptions o = read_dem_options(ctx.comm);
-  const FeOptions fe = read_fe_options(ctx.comm);
-  const CouplingParams cp = read_coupling_options(ctx.comm).params;
+  // No FE bodies: the packing is given a grid-less FE set-up, and -fe_ / -iface_ options are
+  // refused rather than read and ignored.
+  FeOptions fe;
+  fe.grid_layers = 0;
+  fe.formation = false;
+  const CouplingParams cp;
   const PackOptions po = read_pack_options(ctx.comm);
   const ShearOptions s = read_shear_options(ctx.comm);
   const FrameOptions fo = read_frame_options(ctx.comm, o, nullptr);
@@ -761,6 +772,8 @@ void run_shear_study(const StudyContext &ctx) {
       "does not apply to -study shear: the shear runs to -shear_max_displacement (-shear_max_steps caps "
       "the consolidation)");
   reject_option("-dem_export_file", "does not apply to -study shear");
+  reject_unread_options("-fe_", "does not apply to -study shear: it has no geogrid or formation");
+  reject_unread_options("-iface_", "does not apply to -study shear: it has no interface facets");
   check_leftover_options(ctx.comm);
 
   StudyFrame frame(ctx.comm, with_sheet_count(ctx.out_dir, 0), fo, o,
