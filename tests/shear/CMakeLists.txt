@@ -20,9 +20,10 @@ fedem_add_cli_test(NAME shear_small_068 NP 2 TIMEOUT 300
                            ${work}/f068/summary.json "25 <= peak_friction_angle_deg <= 55")
 
 # Frictionless grains on the same sample: far weaker (a frictionless assembly keeps only the
-# interlocking of its grains' shapes).
+# interlocking of its grains' shapes). Consolidated to an unbalanced-force ratio of 5e-2 instead of
+# the deck's 1e-2: frictionless grains creep there for 90,000 steps (two thirds of the run).
 fedem_add_cli_test(NAME shear_small_frictionless NP 2 TIMEOUT 300
-                   ARGS ${deck} -out_dir ${work}/f0 ${small} -dem_friction 0 -dem_rolling_beta 0
+                   ARGS ${deck} -out_dir ${work}/f0 ${small} -dem_friction 0 -dem_rolling_beta 0 -shear_tolerance 5e-2
                    REGEX "^\\[shear\\] done: peak friction angle")
 add_test(NAME shear_frictionless_weaker
          COMMAND ${FEDEM_H5PY_PYTHON} -c "import json,sys

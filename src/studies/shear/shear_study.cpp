@@ -8,12 +8,9 @@
 // its own), so that no grain leaves the box through the opening the travel makes. A rigid platen
 // on the sample is held at -shear_normal_stress by the stress servo (dem/body.hpp): free to move
 // vertically, so the sample dilates, and carried along x with the upper half. Bodies translate;
-// they do not tilt (a platen free to tilt would let the upper half's sand rotate as a block and
-// lower the measured peak a little; a fixed-orientation platen is the common laboratory cap).
-//
+// they do not tilt (docs/model.md section 6.3).
 // Stages:
-//   packing       (only without a saved packing or a particle file) the multilayer gravitational
-//                 packing into the box, saved to -pack_file;
+//   packing       (only with -shear_make_packing and no -pack_file) the layered packing, saved;
 //   consolidate   the run's materials (Table 1: friction on), the platen placed on the sample and
 //                 servoed to the normal stress, until the DE unbalanced-force ratio is below
 //                 -shear_tolerance, the platen's stress is within -shear_stress_tolerance of the
@@ -50,114 +47,11 @@
 #include "studies/common/packing.hpp"
 #include "studies/common/sheet_count.hpp"
 #include "studies/shear/shear_options.hpp"
+#include "studies/shear/shear_rows.hpp"
 
 namespace fedem {
 
 namespace {
-
-PetscErrorCode read_all(MPI_Comm comm, ShearOptions &s, long long &check_every, long long &max_steps,
-                        long long &record_every) {
-  PetscFunctionBeginUser;
-  PetscOptionsBegin(comm, "", "Direct-shear study (-shear_)", "");
-  PetscCall(opt_real(PetscOptionsObject, "-shear_normal_stress", "Normal stress held on the platen (Pa)",
-                     &s.normal_stress));
-  PetscCall(opt_real(PetscOptionsObject, "-shear_rate", "Speed of the upper half along +x (m/s)", &s.rate));
-  PetscCall(opt_real(PetscOptionsObject, "-shear_max_displacement", "Travel of the upper half (m)",
-                     &s.max_displacement));
-  PetscCall(opt_real(PetscOptionsObject, "-shear_gap",
-                     "The upper half is lifted by this before it moves (m); below the smallest diameter",
-                     &s.gap));
-  PetscCall(opt_real(PetscOptionsObject, "-shear_wall_friction", "Friction of the halves' inner faces (-)",
-                     &s.wall_friction));
-  PetscCall(opt_real(PetscOptionsObject, "-shear_platen_friction", "Friction of the platen's face (-)",
-                     &s.platen_friction));
-  PetscCall(opt_real(PetscOptionsObject, "-shear_gain", "Platen servo gain (-), in (0, 1]", &s.gain));
-  PetscCall(opt_real(PetscOptionsObject, "-shear_max_speed",
-                     "Fastest platen motion the servo may ask for (m/s)", &s.max_speed));
-  PetscCall(opt_real(PetscOptionsObject, "-shear_rest_speed",
-                     "Consolidation: the platen moves slower than this (m/s)", &s.rest_speed));
-  PetscCall(opt_real(PetscOptionsObject, "-shear_stress_tolerance",
-                     "Consolidation: the platen's stress within this fraction of the target (-)",
-                     &s.stress_tolerance));
-  PetscCall(opt_real(PetscOptionsObject, "-shear_tolerance",
-                     "Consolidation: DE unbalanced-force ratio below this (-)", &s.rule.unbalanced));
-  PetscCall(opt_int(PetscOptionsObject, "-shear_check_every", "DE steps between consolidation checks",
-                    &check_every));
-  PetscCall(opt_int(PetscOptionsObject, "-shear_max_steps",
-                    "DE steps the consolidation may take (more is an error)", &max_steps));
-  PetscCall(opt_int(PetscOptionsObject, "-shear_record_every", "DE steps between rows of shear.csv",
-                    &record_every));
-  PetscCall(opt_real(PetscOptionsObject, "-shear_band_diameters",
-                     "Shear-zone thickness in mean diameters: the shear rate is -shear_rate over it (-)",
-                     &s.band_diameters));
-  PetscCall(opt_real(PetscOptionsObject, "-shear_smooth_fraction",
-                     "Peak: tau/sigma averaged over this fraction of the travel (-)", &s.smooth_fraction));
-  PetscCall(
-      opt_real(PetscOptionsObject, "-shear_dilation_fraction",
-               "Dilation angle: the platen's rise fitted over this fraction of the travel at the peak (-)",
-               &s.dilation_fraction));
-  PetscCall(opt_real(PetscOptionsObject, "-shear_residual_fraction",
-                     "Residual angle: tau/sigma averaged over the last fraction of the travel (-)",
-                     &s.residual_fraction));
-  PetscCall(opt_bool(PetscOptionsObject, "-shear_make_packing",
-                     "A missing -pack_file is packed by this run (otherwise it is an error)",
-                     &s.make_packing));
-  PetscOptionsEnd();
-  PetscFunctionReturn(0);
-}
-
-}  // namespace
-
-ShearOptions read_shear_options(MPI_Comm comm) {
-  ShearOptions s;
-  long long check_every = s.rule.check_every, max_steps = s.rule.max_steps, record_every = s.record_every;
-  FEDEM_PETSC_ALL(read_all(comm, s, check_every, max_steps, record_every));
-  OptionErrors e;
-  e.require(s.normal_stress > 0, "-shear_normal_stress must be > 0 (Pa)");
-  e.require(s.rate > 0, "-shear_rate must be > 0 (m/s)");
-  e.require(s.max_displacement > 0, "-shear_max_displacement must be > 0 (m)");
-  e.require(s.gap >= 0, "-shear_gap must be >= 0 (m)");
-  e.require(s.wall_friction >= 0, "-shear_wall_friction must be >= 0");
-  e.require(s.platen_friction >= 0, "-shear_platen_friction must be >= 0");
-  e.require(s.gain > 0 && s.gain <= 1, "-shear_gain must be in (0, 1]");
-  e.require(s.max_speed > 0, "-shear_max_speed must be > 0 (m/s)");
-  e.require(s.rest_speed > 0, "-shear_rest_speed must be > 0 (m/s)");
-  e.require(s.stress_tolerance > 0 && s.stress_tolerance < 1, "-shear_stress_tolerance must be in (0, 1)");
-  e.require(s.rule.unbalanced > 0, "-shear_tolerance must be > 0");
-  e.require(check_every >= 1, "-shear_check_every must be >= 1");
-  e.require(max_steps >= 1, "-shear_max_steps must be >= 1");
-  e.require(record_every >= 1, "-shear_record_every must be >= 1");
-  e.require(s.band_diameters > 0, "-shear_band_diameters must be > 0");
-  e.require(s.smooth_fraction >= 0 && s.smooth_fraction < 1, "-shear_smooth_fraction must be in [0, 1)");
-  e.require(s.dilation_fraction > 0 && s.dilation_fraction < 1, "-shear_dilation_fraction must be in (0, 1)");
-  e.require(s.residual_fraction > 0 && s.residual_fraction <= 1,
-            "-shear_residual_fraction must be in (0, 1]");
-  e.throw_if_any();
-  s.rule.check_every = check_every;
-  s.rule.max_steps = max_steps;
-  s.record_every = record_every;
-  return s;
-}
-
-namespace {
-
-// One row of shear.csv, kept flat in the study's state (series "rows").
-enum Column : int {
-  kStep,
-  kTime,
-  kTravel,         // m
-  kTauBox,         // Pa, from the upper half
-  kTauFixed,       // Pa, from the fixed parts
-  kTauContacts,    // Pa, across the shear plane
-  kSigmaPlaten,    // Pa
-  kSigmaContacts,  // Pa, across the shear plane
-  kSigmaN,         // Pa: the platen's plus the weight of the grains above the plane
-  kRise,           // m, the platen's since the shear began (dilation positive)
-  kSigmaFlange,    // Pa: what the lower flange carries (the upper sand overhanging the lower half)
-  kUnbalanced,
-  kInertial,
-  kRowWidth
-};
 
 constexpr int kLower = 1, kUpper = 2;  // the packing's shear-box halves (packing.hpp)
 
@@ -616,28 +510,7 @@ void ShearStudy::record(StudyRun &run) {
 }
 
 void ShearStudy::write_csv(StudyRun &run) const {
-  if (run.rank() != 0) return;
-  std::string t =
-      "# direct shear (fedem -study shear), stresses over the box's nominal area: tau from the upper half "
-      "(box), the fixed parts and the contacts across the shear plane; sigma_n = platen + weight of the "
-      "grains "
-      "above the plane; sigma_contacts = the grain-grain contacts' normal force across the plane; "
-      "sigma_flange = "
-      "what the lower flange carries\n"
-      "step,time_s,shear_displacement_mm,tau_box_kPa,tau_fixed_kPa,tau_contacts_kPa,sigma_platen_kPa,"
-      "sigma_contacts_kPa,sigma_n_kPa,tau_over_sigma,platen_rise_mm,unbalanced_force_ratio,inertial_number,"
-      "sigma_flange_kPa\n";
-  char b[400];
-  for (std::size_t k = 0; k + kRowWidth <= rows_.size(); k += kRowWidth) {
-    const double *r = &rows_[k];
-    std::snprintf(b, sizeof b, "%lld,%.8e,%.6f,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6f,%.6f,%.4e,%.4e,%.6g\n",
-                  static_cast<long long>(r[kStep]), r[kTime], 1e3 * r[kTravel], 1e-3 * r[kTauBox],
-                  1e-3 * r[kTauFixed], 1e-3 * r[kTauContacts], 1e-3 * r[kSigmaPlaten],
-                  1e-3 * r[kSigmaContacts], 1e-3 * r[kSigmaN], r[kTauBox] / r[kSigmaN], 1e3 * r[kRise],
-                  r[kUnbalanced], r[kInertial], 1e-3 * r[kSigmaFlange]);
-    t += b;
-  }
-  write_file_atomic(out_dir_ + "/shear.csv", t);
+  if (run.rank() == 0) write_file_atomic(out_dir_ + "/shear.csv", shear_csv(rows_));
 }
 
 std::string ShearStudy::save(CheckpointWriter &w) {
@@ -654,69 +527,8 @@ std::string ShearStudy::save(CheckpointWriter &w) {
   return note;
 }
 
-// The numbers of a sheared sample, from its rows (every rank has them all).
-struct ShearResult {
-  double peak_ratio = 0, peak_travel = 0, residual_ratio = 0, dilation_slope = 0;
-  double peak_ratio_contacts = 0, box_contact_difference = 0, servo_deviation = 0, inertial_max = 0;
-};
-
-ShearResult analyse(const std::vector<double> &rows, const ShearOptions &s) {
-  ShearResult out;
-  const std::size_t n = rows.size() / kRowWidth;
-  if (n < 2) return out;
-  auto at = [&](std::size_t i, int c) { return rows[i * kRowWidth + c]; };
-  const double travel = at(n - 1, kTravel);
-  // tau / sigma averaged over rows within half the smoothing window on either side.
-  auto smoothed = [&](int tau, int sigma, std::size_t i) {
-    const double h = 0.5 * s.smooth_fraction * s.max_displacement;
-    double sum = 0;
-    int count = 0;
-    for (std::size_t j = 0; j < n; ++j)
-      if (std::fabs(at(j, kTravel) - at(i, kTravel)) <= h) sum += at(j, tau) / at(j, sigma), ++count;
-    return sum / count;
-  };
-  std::size_t peak = 0;
-  double best = -1e300, best_c = -1e300;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double r = smoothed(kTauBox, kSigmaN, i);
-    if (r > best) best = r, peak = i;
-    best_c = std::max(best_c, smoothed(kTauContacts, kSigmaContacts, i));
-  }
-  out.peak_ratio = best;
-  out.peak_ratio_contacts = best_c;
-  out.peak_travel = at(peak, kTravel);
-  double sum = 0;
-  int count = 0;
-  for (std::size_t i = 0; i < n; ++i)
-    if (at(i, kTravel) >= (1 - s.residual_fraction) * travel) sum += at(i, kTauBox) / at(i, kSigmaN), ++count;
-  out.residual_ratio = count ? sum / count : 0;
-  // The platen's rise against the travel, a least-squares line over the window at the peak.
-  const double h = 0.5 * s.dilation_fraction * s.max_displacement;
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
-  int m = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double x = at(i, kTravel), y = at(i, kRise);
-    if (std::fabs(x - out.peak_travel) > h) continue;
-    sx += x, sy += y, sxx += x * x, sxy += x * y, ++m;
-  }
-  const double den = m * sxx - sx * sx;
-  out.dilation_slope = m >= 2 && den > 0 ? (m * sxy - sx * sy) / den : 0;
-  // Past the first tenth of the travel: the box's and the contacts' shear stress, the servo.
-  double diff = 0, mean_box = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    out.servo_deviation =
-        std::max(out.servo_deviation, std::fabs(at(i, kSigmaPlaten) - s.normal_stress) / s.normal_stress);
-    out.inertial_max = std::max(out.inertial_max, at(i, kInertial));
-    if (at(i, kTravel) < 0.1 * travel) continue;
-    diff += at(i, kTauBox) - at(i, kTauContacts);
-    mean_box += at(i, kTauBox);
-  }
-  out.box_contact_difference = mean_box > 0 ? std::fabs(diff) / mean_box : 0;
-  return out;
-}
-
 void ShearStudy::finish(StudyRun &run) {
-  const ShearResult r = analyse(rows_, s_);
+  const ShearResult r = analyse_shear_rows(rows_, s_);
   const double deg = 180.0 / 3.14159265358979323846;
   const DemCounts c = dem_.counts();
   summary_.set("study", "shear");
@@ -757,8 +569,7 @@ void ShearStudy::finish(StudyRun &run) {
 
 void run_shear_study(const StudyContext &ctx) {
   const DemOptions o = read_dem_options(ctx.comm);
-  // No FE bodies: the packing is given a grid-less FE set-up, and -fe_ / -iface_ options are
-  // refused rather than read and ignored.
+  // No FE body: a grid-less FE set-up for the packing; -fe_ and -iface_ options are refused.
   FeOptions fe;
   fe.grid_layers = 0;
   fe.formation = false;
