@@ -144,6 +144,7 @@ std::string write_dem_checkpoint(CheckpointWriter &w, const DemSystem &dem) {
   w.write("dem/v", vectors(s.v), 3);
   w.write("dem/w", vectors(s.w), 3);
   w.write("dem/x_ref", vectors(s.x_ref), 3);
+  w.write("dem/rot", vectors(s.rot), 3);
   w.write("dem/x_build", vectors(s.x_build), 3);
   // Each particle's records by partner: their order in memory follows the rank's list.
   partner.reserve(s.records.partner.size());
@@ -215,6 +216,10 @@ DemState read_dem_state(const CheckpointReader &r) {
     col->resize(n);
     r.read(name, first, count, 3, reinterpret_cast<double *>(col->data()));
   }
+  // The rotations since the displacement reference; a file written before they were kept (the
+  // shipped packings among them) has none: they count from zero.
+  s.rot.assign(n, Vec3{});
+  if (r.has("dem/rot")) r.read("dem/rot", first, count, 3, reinterpret_cast<double *>(s.rot.data()));
   r.read("dem/record_count", first, count, 1, nrec);
   // This rank's records follow those of the particles before its share.
   std::int64_t mine = 0, before = 0, total = 0;

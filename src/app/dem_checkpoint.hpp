@@ -15,7 +15,8 @@ namespace fedem {
 //   bodies (B x 29): each body's displacement, velocity, displacement at the last rebuild, motion
 //              law (kind, velocity, amplitude, frequency, axis, target, area, gain, max step), its
 //              start time and displacement, active flag; the faces are the study's
-//   id, material, radius (N); x, v, w, x_ref, x_build (N x 3)   sorted by id
+//   id, material, radius (N); x, v, w, x_ref, rot, x_build (N x 3)   sorted by id (rot is
+//              optional on reading: zero when absent)
 //   record_count (N); record_partner (M), record_history (M x 6: ft, roll)   each particle's
 //              records in turn, sorted by partner (contact_records.hpp: ids, walls, external keys)
 // so the file does not depend on the rank count.

@@ -408,21 +408,23 @@ void Measurements::at_stage_end(const std::string &label, DemSystem &dem) {
     h5.write("position", xyz(rows.x), 3);
     h5.write("reference_position", xyz(rows.x_ref), 3);
     h5.write("displacement", xyz(u), 3);
+    h5.write("rotation", xyz(rows.rot), 3);
     h5.attribute("/", "reference_stage", from);
     h5.attribute("/", "stage", label);
-    h5.attribute("/", "units", std::string("m"));
+    h5.attribute("/", "units", std::string("m; rotation rad"));
     h5.attribute("time", dem.time());
     h5.close();
     write_text(name + ".xdmf", xdmf_document("displacement",
                                              xdmf_points_grid(name, name + ".h5", n, "position",
                                                               {{"displacement", "displacement", 3},
+                                                               {"rotation", "rotation", 3},
                                                                {"radius", "radius", 1},
                                                                {"id", "id", 1, true, 8}}),
                                              false));
     done += " displacement";
   }
   if (displacement_ref) {
-    reset_displacement_reference(dem.particles());
+    dem.reset_reference_positions();
     done += " displacement_reference";
   }
   if (network) {

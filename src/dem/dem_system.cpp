@@ -371,7 +371,7 @@ void DemSystem::append_received(const double *in) {
   ps_.v[i] = get3(in);
   ps_.w[i] = get3(in);
   ps_.x_ref[i] = ps_.x_build[i] = ps_.x[i];
-  ps_.f[i] = ps_.t[i] = Vec3{};
+  ps_.rot[i] = ps_.f[i] = ps_.t[i] = Vec3{};
   set_mass(i);
   records_.close_particle();
   record_row_.push_back(records_.offset.size() - 2);
@@ -389,7 +389,10 @@ void DemSystem::set_particle_materials(const std::vector<Material> &materials) {
 }
 
 void DemSystem::reset_reference_positions() {
-  for (std::size_t i = 0; i < ps_.n_owned; ++i) ps_.x_ref[i] = ps_.x[i];
+  for (std::size_t i = 0; i < ps_.n_owned; ++i) {
+    ps_.x_ref[i] = ps_.x[i];
+    ps_.rot[i] = Vec3{};
+  }
 }
 
 void DemSystem::export_state(DemState &s) const {
@@ -413,6 +416,7 @@ void DemSystem::export_state(DemState &s) const {
   s.v.assign(ps_.v.begin(), ps_.v.begin() + n);
   s.w.assign(ps_.w.begin(), ps_.w.begin() + n);
   s.x_ref.assign(ps_.x_ref.begin(), ps_.x_ref.begin() + n);
+  s.rot.assign(ps_.rot.begin(), ps_.rot.begin() + n);
   s.x_build.assign(ps_.x_build.begin(), ps_.x_build.begin() + n);
   // The records a rebuild now would carry: the pairs' histories live in the list between rebuilds.
   std::vector<ExternalHistory> ext;
@@ -656,6 +660,7 @@ void DemSystem::integrate() {
       return a * (1.0 - lambda * static_cast<double>((p > 0) - (p < 0)));
     };
     Vec3 *xs = ps_.x.data(), *vs = ps_.v.data(), *ws = ps_.w.data(), *fs = ps_.f.data(), *ts = ps_.t.data();
+    Vec3 *rs = ps_.rot.data();
     const Vec3 *xb = ps_.x_build.data();
     const double *im = ps_.inv_mass.data(), *ii = ps_.inv_inertia.data();
     if (acc2_reset_ || acc2_.size() != ps_.n_owned) acc2_.assign(ps_.n_owned, 0.0);
@@ -674,6 +679,7 @@ void DemSystem::integrate() {
       w.x = keep * (w.x + dt * damp(al.x, w.x));
       w.y = keep * (w.y + dt * damp(al.y, w.y));
       w.z = keep * (w.z + dt * damp(al.z, w.z));
+      rs[i] += dt * w;
       const double d2 = norm2(x - xb[i]);
       // A NaN (a non-finite force or velocity) counts as infinitely far: the rebuild it asks for
       // reports the particle (check_domain).

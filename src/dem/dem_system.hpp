@@ -88,7 +88,7 @@ struct DemState {
   std::vector<std::int64_t> id;
   std::vector<int> mat;
   std::vector<double> r;
-  std::vector<Vec3> x, v, w, x_ref, x_build;
+  std::vector<Vec3> x, v, w, x_ref, rot, x_build;
   // Contact histories carried by particle k: [records.offset[k], records.offset[k + 1]), keyed by
   // partner (contact_records.hpp: particle ids, walls, the ExternalInteraction's keys).
   ContactRecords records;
@@ -103,7 +103,7 @@ struct DemState {
 
   // Particle k with its records as doubles, for moving particles between ranks (ids as raw bits;
   // the layout DemSystem's migration uses): packed_size(k) values.
-  static constexpr std::size_t kPackedHead = 3 + 5 * 3 + 1, kPackedRecord = 7;
+  static constexpr std::size_t kPackedHead = 3 + 6 * 3 + 1, kPackedRecord = 7;
   std::size_t packed_size(std::size_t k) const {
     return kPackedHead + kPackedRecord * (records.offset[k + 1] - records.offset[k]);
   }

@@ -42,6 +42,7 @@ void DemSystem::pack_particle(std::size_t i, std::vector<double> &out, bool with
   put(out, ps_.w[i]);
   if (with_ref) {
     put(out, ps_.x_ref[i]);
+    put(out, ps_.rot[i]);
     put(out, ps_.x_build[i]);
   }
   const std::size_t row = record_row_[i];
@@ -60,9 +61,9 @@ void DemSystem::pack_particle(std::size_t i, std::vector<double> &out, bool with
 
 void DemSystem::reserve_for_received(bool with_ref) {
   // Exact room for what the receive buffers hold (pack_particle's layout, that of DemState::pack
-  // when with_ref, without x_ref and x_build otherwise), so that appending never doubles a
+  // when with_ref, without x_ref, rot and x_build otherwise), so that appending never doubles a
   // capacity: the records and the particle arrays are the largest arrays.
-  const std::size_t head = DemState::kPackedHead - 1 - (with_ref ? 0 : 6),
+  const std::size_t head = DemState::kPackedHead - 1 - (with_ref ? 0 : 9),
                     per_record = DemState::kPackedRecord;
   std::size_t particles = 0, records = 0;
   for (const std::vector<double> &b : buf_.recv)
@@ -92,9 +93,11 @@ void DemSystem::append_particle(const double *&in, bool with_ref) {
   ps_.w[i] = get3(in);
   if (with_ref) {
     ps_.x_ref[i] = get3(in);
+    ps_.rot[i] = get3(in);
     ps_.x_build[i] = get3(in);
   } else {
     ps_.x_ref[i] = ps_.x_build[i] = ps_.x[i];
+    ps_.rot[i] = Vec3{};
   }
   ps_.f[i] = ps_.t[i] = Vec3{};
   set_mass(i);
@@ -106,7 +109,7 @@ void DemState::clear() {
   id.clear();
   mat.clear();
   r.clear();
-  for (auto *a : {&x, &v, &w, &x_ref, &x_build}) a->clear();
+  for (auto *a : {&x, &v, &w, &x_ref, &rot, &x_build}) a->clear();
   records.clear();
 }
 
@@ -114,7 +117,7 @@ double *DemState::pack(std::size_t k, double *o) const {
   *o++ = bits_as_double(id[k]);
   *o++ = mat[k];
   *o++ = r[k];
-  for (const Vec3 &a : {x[k], v[k], w[k], x_ref[k], x_build[k]}) {
+  for (const Vec3 &a : {x[k], v[k], w[k], x_ref[k], rot[k], x_build[k]}) {
     *o++ = a.x;
     *o++ = a.y;
     *o++ = a.z;
@@ -134,7 +137,7 @@ const double *DemState::unpack(const double *in) {
   id.push_back(bits_as_int64(*in++));
   mat.push_back(static_cast<int>(*in++));
   r.push_back(*in++);
-  for (auto *col : {&x, &v, &w, &x_ref, &x_build}) col->push_back(get3(in));
+  for (auto *col : {&x, &v, &w, &x_ref, &rot, &x_build}) col->push_back(get3(in));
   unpack_records(in, records);
   return in;
 }

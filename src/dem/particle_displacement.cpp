@@ -9,19 +9,15 @@
 
 namespace fedem {
 
-void reset_displacement_reference(ParticleStore &ps) {
-  std::copy(ps.x.begin(), ps.x.begin() + ps.n_owned, ps.x_ref.begin());
-}
-
 ParticleRows particle_rows_by_id(const DemSystem &dem) {
   const ParticleStore &ps = dem.particles();
   const std::size_t n = ps.n_owned;
-  constexpr int kRow = 8;  // id bits, radius, x, x_ref
+  constexpr int kRow = 11;  // id bits, radius, x, x_ref, rot
   std::vector<double> rows;
   rows.reserve(kRow * n);
   for (std::size_t i = 0; i < n; ++i)
     for (double v : {bits_as_double(ps.gid[i]), ps.r[i], ps.x[i].x, ps.x[i].y, ps.x[i].z, ps.x_ref[i].x,
-                     ps.x_ref[i].y, ps.x_ref[i].z})
+                     ps.x_ref[i].y, ps.x_ref[i].z, ps.rot[i].x, ps.rot[i].y, ps.rot[i].z})
       rows.push_back(v);
   int size = 1;
   MPI_Comm_size(dem.comm(), &size);
@@ -49,12 +45,14 @@ ParticleRows particle_rows_by_id(const DemSystem &dem) {
   out.radius.resize(m);
   out.x.resize(m);
   out.x_ref.resize(m);
+  out.rot.resize(m);
   for (std::size_t k = 0; k < m; ++k) {
     const double *p = &rows[kRow * order[k]];
     out.id[k] = bits_as_int64(p[0]);
     out.radius[k] = p[1];
     out.x[k] = {p[2], p[3], p[4]};
     out.x_ref[k] = {p[5], p[6], p[7]};
+    out.rot[k] = {p[8], p[9], p[10]};
   }
   return out;
 }

@@ -24,14 +24,14 @@ void ParticleSnapshots::write(DemSystem &dem) {
   const std::size_t n = ps.n_owned;
   int rank = 0;
   MPI_Comm_rank(dem.comm(), &rank);
-  std::vector<double> pos(3 * n), vel(3 * n), spin(3 * n), disp(3 * n), rad(n);
+  std::vector<double> pos(3 * n), vel(3 * n), spin(3 * n), disp(3 * n), rot(3 * n), rad(n);
   std::vector<std::int64_t> id(n);
   std::vector<int> mat(n), owner(n, rank);
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3 d = ps.x[i] - ps.x_ref[i];
-    const Vec3 *src[4] = {&ps.x[i], &ps.v[i], &ps.w[i], &d};
-    std::vector<double> *dst[4] = {&pos, &vel, &spin, &disp};
-    for (int k = 0; k < 4; ++k) {
+    const Vec3 *src[5] = {&ps.x[i], &ps.v[i], &ps.w[i], &d, &ps.rot[i]};
+    std::vector<double> *dst[5] = {&pos, &vel, &spin, &disp, &rot};
+    for (int k = 0; k < 5; ++k) {
       (*dst[k])[3 * i] = src[k]->x;
       (*dst[k])[3 * i + 1] = src[k]->y;
       (*dst[k])[3 * i + 2] = src[k]->z;
@@ -48,6 +48,7 @@ void ParticleSnapshots::write(DemSystem &dem) {
   h5.write("velocity", vel, 3);
   h5.write("angular_velocity", spin, 3);
   h5.write("displacement", disp, 3);
+  h5.write("rotation", rot, 3);
   h5.write("id", id);
   h5.write("material", mat);
   h5.write("rank", owner);
@@ -61,6 +62,7 @@ void ParticleSnapshots::write(DemSystem &dem) {
                                       {"velocity", "velocity", 3},
                                       {"angular_velocity", "angular_velocity", 3},
                                       {"displacement", "displacement", 3},
+                                      {"rotation", "rotation", 3},
                                       {"id", "id", 1, true, 8},
                                       {"material", "material", 1, true, 4},
                                       {"rank", "rank", 1, true, 4}};

@@ -3,8 +3,8 @@
 // Layout: owned particles first, [0, n_owned), then ghosts, [n_owned, size()) (copies of the
 // neighbouring slabs' particles, refreshed every step). Every array has size() entries; the
 // per-step force arrays of ghosts are scratch and never read back.
-// Memory: 8 (gid) + 4 (mat) + 3*8 (r, 1/m, 1/I) + 7*24 (x, v, w, f, t, x_ref, x_build) = 204 B per
-// particle; the neighbour list adds 67 B per pair (pair_list.hpp: ids, stiffness, material pair,
+// Memory: 8 (gid) + 4 (mat) + 3*8 (r, 1/m, 1/I) + 8*24 (x, v, w, f, t, x_ref, rot, x_build) = 228 B
+// per particle; the neighbour list adds 67 B per pair (pair_list.hpp: ids, stiffness, material pair,
 // history, live flag) and the contact records 56 B per record (contact_records.hpp).
 #pragma once
 #include <cstdint>
@@ -21,6 +21,10 @@ struct ParticleStore {
   std::vector<Vec3> x, v, w;  // position (m), velocity at the half step (m/s), spin (rad/s)
   std::vector<Vec3> f, t;     // net force (N) and torque (N m) of the current step
   std::vector<Vec3> x_ref;    // reference position for displacement output (m)
+  // Rotation since the same reference (rad): the spin integrated over time, sum of w dt. Its
+  // component about an axis is the angle turned about that axis (the y one in a shear along x);
+  // for rotations about changing axes it is the path's sum, not a finite rotation.
+  std::vector<Vec3> rot;
   std::vector<Vec3> x_build;  // position at the last neighbour rebuild (m)
   std::size_t n_owned = 0;
 
@@ -64,7 +68,7 @@ struct ParticleStore {
   template <class Store, class F>
   static void fields(Store &s, F &f) {
     f(s.gid), f(s.mat), f(s.r), f(s.inv_mass), f(s.inv_inertia), f(s.x), f(s.v), f(s.w), f(s.f), f(s.t),
-        f(s.x_ref), f(s.x_build);
+        f(s.x_ref), f(s.rot), f(s.x_build);
   }
 };
 

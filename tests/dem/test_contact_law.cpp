@@ -278,3 +278,47 @@ TEST(History, ContactHistorySurvivesRebuilds) {
     EXPECT_GT(std::fabs(plain.second[k]), 1.0);  // friction acted during the contact
   }
 }
+
+// The rotation field (ParticleStore::rot, the spin integrated since the displacement reference):
+// a sphere launched along the floor slides, then rolls without slipping at 5/7 of its launch
+// speed (no rolling resistance), so once it rolls the angle it turns about y is the distance it
+// travels over its radius. The reference reset zeroes it.
+TEST(Rotation, RollingSphereTurnsByDistanceOverRadius) {
+  const Box box{{0, 0, 0}, {0.3, 0.1, 0.1}};
+  const double r = 0.005, v0 = 0.1, dt = 2e-6;
+  DemParams p = quiet_params(box, dt);
+  p.gravity = {0, 0, -9.81};
+  Material m = sand();
+  m.rolling_beta = 0;
+  DemSystem dem(PETSC_COMM_WORLD, p, MaterialTable({m}), {m}, test::box_walls(box));
+  std::vector<ParticleInit> one(1);
+  const double m_s = sphere_mass(r, m.density);
+  const double kn = normal_stiffness(m.young, r, m.young, r);
+  one[0].gid = 1, one[0].r = r, one[0].x = {0.05, 0.05, r - m_s * 9.81 / kn}, one[0].v = {v0, 0, 0};
+  int rank = 0;
+  MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
+  if (rank != 0) one.clear();
+  dem.set_particles(one);
+  // Sliding lasts 2 v0 / (7 mu g) = 3.0 ms (mu = 0.68): after 10 ms it rolls.
+  dem.run(5000);
+  dem.reset_reference_positions();
+  // The one sphere's values, wherever it is owned, on every rank (one owner: a sum is a copy).
+  auto owned = [&dem](auto get) {
+    const ParticleStore &ps = dem.particles();
+    double a = ps.n_owned == 1 ? get(ps) : 0.0, b = 0;
+    MPI_Allreduce(&a, &b, 1, MPI_DOUBLE, MPI_SUM, PETSC_COMM_WORLD);
+    return b;
+  };
+  const double rot0 = owned([](const ParticleStore &ps) { return norm(ps.rot[0]); });
+  dem.run(20000);
+  const double dx = owned([](const ParticleStore &ps) { return ps.x[0].x - ps.x_ref[0].x; });
+  const double turned = owned([](const ParticleStore &ps) { return ps.rot[0].y; });
+  const double v = owned([](const ParticleStore &ps) { return ps.v[0].x; });
+  std::printf("rolling sphere: travelled %.6e m, r * rotation %.6e m (%.2e relative), speed / v0 %.4f\n", dx,
+              r * turned, std::fabs(r * turned / dx - 1), v / v0);
+  EXPECT_EQ(rot0, 0.0);
+  EXPECT_NEAR(v / v0, 5.0 / 7.0, 5e-3);
+  EXPECT_GT(dx, 2e-3);
+  // Rolling along +x turns it about +y.
+  EXPECT_NEAR(r * turned / dx, 1.0, 2e-3);
+}

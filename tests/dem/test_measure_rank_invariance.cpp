@@ -45,7 +45,7 @@ Results run(MPI_Comm comm) {
   DemSystem dem(comm, p, MaterialTable({Material{}}), {Material{}}, test::box_walls(kBed));
   dem.set_particles(read_particles_text(comm, FEDEM_TEST_DATA "/bed_4k.txt"));
   dem.run(60);
-  reset_displacement_reference(dem.particles());
+  dem.reset_reference_positions();
   dem.run(60);
   Results r;
   const ContactSet c = measured_contacts(dem);
@@ -64,7 +64,8 @@ Results run(MPI_Comm comm) {
   std::vector<double> flat;
   for (std::size_t k = 0; k < mine.size(); ++k)
     for (double v : {static_cast<double>(mine.id[k]), mine.radius[k], mine.x[k].x, mine.x[k].y, mine.x[k].z,
-                     mine.x_ref[k].x, mine.x_ref[k].y, mine.x_ref[k].z})
+                     mine.x_ref[k].x, mine.x_ref[k].y, mine.x_ref[k].z, mine.rot[k].x, mine.rot[k].y,
+                     mine.rot[k].z})
       flat.push_back(v);
   int size = 1;
   MPI_Comm_size(comm, &size);
@@ -75,11 +76,12 @@ Results run(MPI_Comm comm) {
   for (int k = 0; k < size; ++k) displs[k] = total, total += counts[k];
   std::vector<double> all(total);
   MPI_Allgatherv(flat.data(), n, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE, comm);
-  for (int k = 0; k < total; k += 8) {
+  for (int k = 0; k < total; k += 11) {
     r.rows.id.push_back(static_cast<std::int64_t>(all[k]));
     r.rows.radius.push_back(all[k + 1]);
     r.rows.x.push_back({all[k + 2], all[k + 3], all[k + 4]});
     r.rows.x_ref.push_back({all[k + 5], all[k + 6], all[k + 7]});
+    r.rows.rot.push_back({all[k + 8], all[k + 9], all[k + 10]});
   }
   return r;
 }
@@ -95,6 +97,9 @@ TEST(MeasureRankInvariance, SameBitsAsSerial) {
   for (std::size_t k = 0; k < par.rows.size(); ++k)
     moved = std::max(moved, norm(par.rows.x[k] - par.rows.x_ref[k]));
   EXPECT_GT(moved, 1e-6);
+  double turned = 0;
+  for (const Vec3 &a : par.rows.rot) turned = std::max(turned, norm(a));
+  EXPECT_GT(turned, 1e-6);  // rotations since the reference, not since the start
   for (std::size_t k = 1; k < par.rows.size(); ++k) EXPECT_LT(par.rows.id[k - 1], par.rows.id[k]);
 
   int rank = 0;
@@ -124,5 +129,6 @@ TEST(MeasureRankInvariance, SameBitsAsSerial) {
   for (std::size_t k = 0; k < par.rows.size(); ++k) {
     EXPECT_TRUE(same_bits(par.rows.x[k], ser.rows.x[k])) << "particle " << par.rows.id[k];
     EXPECT_TRUE(same_bits(par.rows.x_ref[k], ser.rows.x_ref[k])) << "particle " << par.rows.id[k];
+    EXPECT_TRUE(same_bits(par.rows.rot[k], ser.rows.rot[k])) << "particle " << par.rows.id[k];
   }
 }

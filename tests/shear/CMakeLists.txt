@@ -31,6 +31,11 @@ a = json.load(open(sys.argv[1]))['results']; b = json.load(open(sys.argv[2]))['r
 print('peak angle: frictionless', a['peak_friction_angle_deg'], 'friction 0.68', b['peak_friction_angle_deg'])
 sys.exit(0 if a['peak_friction_angle_deg'] < b['peak_friction_angle_deg'] - 10 else 1)"
                  ${work}/f0/summary.json ${work}/f068/summary.json)
+# The shear band in the 0.68 run's last snapshot: displacement and rotation fields since the
+# shearing began (the shear plane at 12 mm, a band of two mean diameters either side).
+add_test(NAME shear_band_fields
+         COMMAND ${FEDEM_H5PY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_band.py ${work}/f068 0.012 3e-3 5e-3)
+set_tests_properties(shear_band_fields PROPERTIES TIMEOUT 30 FIXTURES_REQUIRED shear_068)
 set_tests_properties(shear_small_068 PROPERTIES FIXTURES_SETUP shear_068)
 set_tests_properties(shear_small_frictionless PROPERTIES FIXTURES_SETUP shear_f0)
 set_tests_properties(shear_frictionless_weaker PROPERTIES TIMEOUT 30 FIXTURES_REQUIRED "shear_068;shear_f0")

@@ -26,6 +26,9 @@ PetscErrorCode read_all(MPI_Comm comm, ShearOptions &s, long long &check_every, 
                      &s.wall_friction));
   PetscCall(opt_real(PetscOptionsObject, "-shear_platen_friction", "Friction of the platen's face (-)",
                      &s.platen_friction));
+  PetscCall(opt_real(PetscOptionsObject, "-shear_base_friction",
+                     "Friction of the lower half's floor (the container's walls, -dem_walls) (-)",
+                     &s.base_friction));
   PetscCall(opt_real(PetscOptionsObject, "-shear_gain", "Platen servo gain (-), in (0, 1]", &s.gain));
   PetscCall(opt_real(PetscOptionsObject, "-shear_max_speed",
                      "Fastest platen motion the servo may ask for (m/s)", &s.max_speed));
@@ -74,6 +77,7 @@ ShearOptions read_shear_options(MPI_Comm comm) {
   e.require(s.gap >= 0, "-shear_gap must be >= 0 (m)");
   e.require(s.wall_friction >= 0, "-shear_wall_friction must be >= 0");
   e.require(s.platen_friction >= 0, "-shear_platen_friction must be >= 0");
+  e.require(s.base_friction >= 0, "-shear_base_friction must be >= 0");
   e.require(s.gain > 0 && s.gain <= 1, "-shear_gain must be in (0, 1]");
   e.require(s.max_speed > 0, "-shear_max_speed must be > 0 (m/s)");
   e.require(s.rest_speed > 0, "-shear_rest_speed must be > 0 (m/s)");

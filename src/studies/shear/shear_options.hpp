@@ -15,6 +15,7 @@ struct ShearOptions {
   double gap = 0;                  // m the upper half is lifted by before it moves
   double wall_friction = 0;        // the halves' inner faces (-)
   double platen_friction = 1.0;    // the platen's face (-): rough
+  double base_friction = 1.0;      // the lower half's floor, the container's walls (-): rough
   double gain = 0.5;               // platen servo gain (-)
   double max_speed = 0.05;         // fastest platen motion the servo may ask for (m/s)
   double rest_speed = 1e-4;        // consolidation: the platen slower than this (m/s)

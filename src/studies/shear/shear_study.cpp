@@ -292,7 +292,11 @@ void ShearStudy::add_platen(double z) {
 
 void ShearStudy::use_run_materials() {
   dem_.set_particle_materials(o_.materials);
-  dem_.set_body_material(0, o_.wall_materials.at(0));
+  // The floor under the lower half is rough, as the platen: a polished one lets the whole lower
+  // sample slide towards the far wall of its half instead of shearing at the plane.
+  Material base = o_.wall_materials.at(0);
+  base.friction = s_.base_friction;
+  dem_.set_body_material(0, base);
   Material wall = o_.wall_materials.at(0);
   wall.friction = s_.wall_friction;
   for (int b : {kLower, kUpper, flange_lower_, flange_upper_}) dem_.set_body_material(b, wall);
