@@ -102,11 +102,10 @@ void run_pack_study(const StudyContext &ctx) {
     }
     from = read_study_position(r);
     checkpoints.close_restart_file();
+    packing.set_packing_materials(true);
   } else {
-    dem.start_empty(0.5 * po.sizes.max_diameter(), 0.5 * po.sizes.mean_diameter,
-                    0.5 * po.sizes.min_diameter());
+    packing.start_in_empty_system();
   }
-  packing.set_packing_materials(true);
   frame.setup_done();
   if (summary.rank() == 0) {
     std::printf(

@@ -20,6 +20,15 @@
 
 namespace fedem {
 
+bool pack_file_exists(MPI_Comm comm, const std::string &path) {
+  int rank = 0, exists = 0;
+  MPI_Comm_rank(comm, &rank);
+  if (rank == 0) exists = std::filesystem::exists(path) ? 1 : 0;
+  MPI_Bcast(&exists, 1, MPI_INT, 0, comm);
+  return exists != 0;
+}
+
+
 namespace {
 
 // Collective: each trim's record, with what became of the particles added after it: how many have

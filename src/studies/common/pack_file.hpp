@@ -23,6 +23,9 @@ class Packing;
 class RunSummary;
 class StudyRun;
 
+// Collective: whether the file exists (rank 0 looks; every rank gets the answer).
+bool pack_file_exists(MPI_Comm comm, const std::string &path);
+
 struct PackFileInfo {
   std::int64_t particles = 0;
   double base_z = 0, top_z = 0;

@@ -130,6 +130,9 @@ class Packing {
   bool has_formation() const { return fe_o_.formation; }
   // Collective: packing friction on (true) or the run's materials back (false).
   void set_packing_materials(bool packing);
+  // Collective: the DEM, which has no particles yet, set up for the clouds of these sizes
+  // (DemSystem::start_empty), with the packing's materials.
+  void start_in_empty_system();
 
   const PackOptions &options() const { return o_; }
   // press: how far above its level a sheet is laid before it is pressed down (m).

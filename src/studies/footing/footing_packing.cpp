@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 
 #include "mpi/error.hpp"
 #include "studies/common/pack_file.hpp"
@@ -14,10 +13,7 @@ namespace fedem::footing {
 
 void FootingStudy::open_packing(StudyRun &run) {
   MPI_Comm comm = dem_.comm();
-  int exists = 0;
-  if (run.rank() == 0) exists = std::filesystem::exists(pack_path_) ? 1 : 0;
-  MPI_Bcast(&exists, 1, MPI_INT, 0, comm);
-  if (exists) {
+  if (pack_file_exists(comm, pack_path_)) {
     const PackFileInfo info = read_pack_file(comm, pack_path_, dem_);
     const std::vector<double> want = [&] {
       std::vector<double> z = fe_.layer_heights();
@@ -45,9 +41,7 @@ void FootingStudy::open_packing(StudyRun &run) {
   } else {
     packing_ = std::make_unique<Packing>(po_, o_, fe_, cp_, dem_);
     pack_stages_ = packing_->stage_count();
-    dem_.start_empty(0.5 * po_.sizes.max_diameter(), 0.5 * po_.sizes.mean_diameter,
-                     0.5 * po_.sizes.min_diameter());
-    packing_->set_packing_materials(true);
+    packing_->start_in_empty_system();
     if (run.rank() == 0)
       std::printf("[footing] no packing at %s: the run makes it (%d stages)\n", pack_path_.c_str(),
                   pack_stages_);

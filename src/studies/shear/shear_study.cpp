@@ -27,7 +27,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <limits>
 
 #include "app/dem_checkpoint.hpp"
@@ -343,10 +342,7 @@ StudyPosition ShearStudy::start(StudyRun &run) {
       std::printf("[shear] particles from %s: %lld\n", o_.particles_file.c_str(),
                   static_cast<long long>(dem_.counts().particles));
   } else {
-    int exists = 0;
-    if (run.rank() == 0) exists = std::filesystem::exists(pack_path_) ? 1 : 0;
-    MPI_Bcast(&exists, 1, MPI_INT, 0, comm);
-    if (exists) {
+    if (pack_file_exists(comm, pack_path_)) {
       const PackFileInfo info = read_pack_file(comm, pack_path_, dem_);
       if (!info.sheet_levels.empty())
         throw Error("packing file '" + pack_path_ +
@@ -364,9 +360,7 @@ StudyPosition ShearStudy::start(StudyRun &run) {
           true);
     } else {
       pack_stages_ = packing_->stage_count();
-      dem_.start_empty(0.5 * po_.sizes.max_diameter(), 0.5 * po_.sizes.mean_diameter,
-                       0.5 * po_.sizes.min_diameter());
-      packing_->set_packing_materials(true);
+      packing_->start_in_empty_system();
       if (run.rank() == 0)
         std::printf("[shear] no packing at %s: the run makes it (%d stages)\n", pack_path_.c_str(),
                     pack_stages_);
