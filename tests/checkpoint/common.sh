@@ -24,7 +24,7 @@ same_state() {
   # Not comparing is not passing: without h5py the test cannot show what it claims.
   [ $rc -eq 77 ] && fail "$what: $python has no h5py (Debian: python3-h5py), the final states were not compared"
   [ $rc -eq 0 ] || fail "$what: final states differ"
-  echo "ok: $what: final DEM state (x, v, w, x_ref, x_build, contact histories) bitwise identical"
+  echo "ok: $what: final DEM state (x, v, w, x_ref, rot, x_build, contact histories) bitwise identical"
 }
 # "[checkpoint] step S: FILE, ... lists of step L, rebuild pending: yes|no" -> "S FILE L yes|no"
 checkpoint_lines() {

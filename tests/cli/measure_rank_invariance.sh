@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Every -measure_* output of the plain DEM study is the same at np = 1, 2 and 3: the CSV files byte
-# for byte, the displacement files' datasets bit for bit (compared with h5py, when PYTHON has it),
+# for byte, the displacement files' datasets bit for bit (with h5py: without it the test fails),
 # and every XDMF file parses and names HDF5 files that exist.
 # Usage: measure_rank_invariance.sh FEDEM MPIEXEC OUTDIR PYTHON NP... -- fedem options...
 set -euo pipefail
@@ -43,14 +43,14 @@ try:
     import h5py
     import numpy as np_
 except ImportError:
-    print("h5py missing: the displacement datasets are not compared")
-    sys.exit(bad)
+    print("FAIL: no h5py/numpy (install python3-h5py; tools/setup.sh does): the displacement datasets were not compared")
+    sys.exit(1)
 ref = os.path.join(out, "np" + nps[0])
 for name in sorted(glob.glob(os.path.join(ref, "displacement_*.h5"))):
     with h5py.File(name) as a:
         for np in nps[1:]:
             with h5py.File(name.replace(ref, os.path.join(out, "np" + np))) as b:
-                for ds in ("id", "radius", "position", "reference_position", "displacement"):
+                for ds in ("id", "radius", "position", "reference_position", "displacement", "rotation"):
                     if a[ds].shape != b[ds].shape or a[ds][...].tobytes() != b[ds][...].tobytes():
                         print(f"FAIL: np={np} {os.path.basename(name)}:{ds} differs"); bad = 1
         print(f"{os.path.basename(name)}: {a['id'].shape[0]} particles, datasets identical at np = {' '.join(nps)}")

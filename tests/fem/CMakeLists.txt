@@ -26,8 +26,7 @@ fedem_add_cli_test(NAME fe_deck_geogrid_tension_paper_im_np2 NP 2 TIMEOUT 120 RE
 # Debian's python3 has h5py (python3-h5py); another python3 first on PATH may not.
 add_test(NAME fe_deck_geogrid_tension_output COMMAND ${FEDEM_H5PY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_fe_output.py
                                                      ${fe_deck_out})
-set_tests_properties(fe_deck_geogrid_tension_output PROPERTIES FIXTURES_REQUIRED fe_deck_output TIMEOUT 60
-                                                               SKIP_RETURN_CODE 77)
+set_tests_properties(fe_deck_geogrid_tension_output PROPERTIES FIXTURES_REQUIRED fe_deck_output TIMEOUT 60)
 
 # Bad FE input through the real program: a one-line error naming the options, non-zero exit on
 # every rank, no output (tests/cli/expect_error.sh).

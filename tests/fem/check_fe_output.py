@@ -2,7 +2,8 @@
 """Checks an FE snapshot of the geogrid tension deck as ParaView would read it: the XDMF file
 parses, every DataItem names an HDF5 dataset of the stated shape and precision, the connectivity
 indexes the node rows, bricks are positively oriented, the grip moved by strain x grip length, and
-summary.json reports both stiffness measures, within 2 % / 1 % of E A/pitch. Needs h5py (exits 77, skipped, without it).
+summary.json reports both stiffness measures, within 2 % / 1 % of E A/pitch. Needs h5py and numpy (tools/setup.sh installs them): without,
+it fails.
 Usage: check_fe_output.py OUT_DIR [--no-stiffness]"""
 import json
 import sys
@@ -12,9 +13,9 @@ from pathlib import Path
 try:
     import h5py
     import numpy as np
-except ImportError as e:  # ctest counts exit code 77 as skipped
-    print(f"check_fe_output: skipped, {e}")
-    sys.exit(77)
+except ImportError as e:
+    print(f"check_fe_output: FAILED, {e}: install python3-h5py and python3-numpy (tools/setup.sh does)")
+    sys.exit(1)
 
 
 def main(out: Path) -> None:

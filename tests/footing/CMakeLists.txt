@@ -104,11 +104,11 @@ ft_test(footing_resume_window_np1 PROCESSORS 1 REQUIRES footing_window
 
 add_test(NAME footing_plot COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_plot.sh ${FEDEM_H5PY_PYTHON}
                                    ${CMAKE_SOURCE_DIR}/tools ${ft_work}/plots ${ft_work}/np1 ${ft_work}/step_cap)
-set_tests_properties(footing_plot PROPERTIES TIMEOUT 60 SKIP_RETURN_CODE 77
+set_tests_properties(footing_plot PROPERTIES TIMEOUT 60
                      FIXTURES_REQUIRED "footing_np1")
 add_test(NAME footing_mechanism COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_mechanism.sh ${FEDEM_H5PY_PYTHON}
                                         ${CMAKE_SOURCE_DIR}/tools ${ft_work}/np1 ${ft_work}/mechanism)
-set_tests_properties(footing_mechanism PROPERTIES TIMEOUT 60 SKIP_RETURN_CODE 77
+set_tests_properties(footing_mechanism PROPERTIES TIMEOUT 60
                      FIXTURES_REQUIRED "footing_np1")
 
 # Bad footing input: one line, non-zero exit on every rank, nothing written

@@ -3,11 +3,12 @@
 # touching the footing's base moved down with it (between half and 1.1 times its settlement
 # during the increment: they follow the rough base, less the few that slid off its edges), and
 # the figure is written. Snapshots taken for the wrong rows fail it.
-# Skipped (exit 77) when PYTHON has no matplotlib or h5py.
+# Fails when PYTHON has no matplotlib or h5py (dependencies: tools/setup.sh installs them).
 # Usage: check_mechanism.sh PYTHON TOOLS_DIR RUN_DIR WORK_DIR
 set -euo pipefail
 python=$1 tools=$2 run=$3 work=$4
-"$python" -c "import matplotlib, numpy, h5py" 2>/dev/null || { echo "SKIP: $python has no matplotlib/numpy/h5py"; exit 77; }
+"$python" -c "import matplotlib, numpy, h5py" 2>/dev/null ||
+  { echo "FAIL: $python has no matplotlib/numpy/h5py (Debian: python3-matplotlib python3-h5py; tools/setup.sh installs them)"; exit 1; }
 rm -rf "$work" && mkdir -p "$work"
 n=0
 # Not the first increment: its grains' displacements count from the footing's placement and so

@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
-# tools/plot_footing.py reads the fixture's runs and writes its PNG files (skipped, exit 77, when
-# PYTHON has no matplotlib or h5py); the sheet's largest downward displacement it reads from the
+# tools/plot_footing.py reads the fixture's runs and writes its PNG files (fails when PYTHON has
+# no matplotlib or h5py, which tools/setup.sh installs); the sheet's largest downward displacement it reads from the
 # field file of the 20 kPa increment is the one geogrid_profiles.csv recorded for it.
 # Usage: check_plot.sh PYTHON TOOLS_DIR PNG_DIR RUN_DIR...
 set -euo pipefail
 python=$1 tools=$2 png=$3
 shift 3
-"$python" -c "import matplotlib, numpy, h5py" 2>/dev/null || { echo "SKIP: $python has no matplotlib/numpy/h5py"; exit 77; }
+"$python" -c "import matplotlib, numpy, h5py" 2>/dev/null ||
+  { echo "FAIL: $python has no matplotlib/numpy/h5py (Debian: python3-matplotlib python3-h5py; tools/setup.sh installs them)"; exit 1; }
 rm -rf "$png"
 runs=()
 for d in "$@"; do [ -f "$d/load_settlement.csv" ] && runs+=("$d"); done

@@ -18,7 +18,7 @@ set_tests_properties(measure_files_rank_invariance PROPERTIES TIMEOUT 180 PROCES
                      FIXTURES_SETUP measure_output)
 add_test(NAME measure_plots COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_plots.sh ${FEDEM_H5PY_PYTHON}
                                     ${CMAKE_SOURCE_DIR}/tools ${measure_out}/np1)
-set_tests_properties(measure_plots PROPERTIES TIMEOUT 120 FIXTURES_REQUIRED measure_output SKIP_RETURN_CODE 77)
+set_tests_properties(measure_plots PROPERTIES TIMEOUT 120 FIXTURES_REQUIRED measure_output)
 add_test(NAME measure_network_paraview COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_network_paraview.sh
                                                ${CMAKE_SOURCE_DIR}/tools ${measure_out}/np1)
 set_tests_properties(measure_network_paraview PROPERTIES TIMEOUT 180 FIXTURES_REQUIRED measure_output

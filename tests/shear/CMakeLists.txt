@@ -41,10 +41,11 @@ set_tests_properties(shear_small_frictionless PROPERTIES FIXTURES_SETUP shear_f0
 set_tests_properties(shear_frictionless_weaker PROPERTIES TIMEOUT 30 FIXTURES_REQUIRED "shear_068;shear_f0")
 
 # A run interrupted in the shearing and resumed from its checkpoint writes the uninterrupted run's
-# shear.csv, byte for byte, at np 2 and resumed at np 1.
+# shear.csv, byte for byte, at np 2 and resumed at np 1 (1.5 mm of travel, a checkpoint every
+# 6,000 steps: the one resumed is about 10,000 steps before the end).
 add_test(NAME shear_resume
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/resume.sh $<TARGET_FILE:fedem> ${FEDEM_MPIEXEC} ${work}/resume
-                 -- ${deck} ${small} -dem_friction 0.68)
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/resume.sh $<TARGET_FILE:fedem> ${FEDEM_MPIEXEC} ${work}/resume 6000
+                 -- ${deck} ${small} -shear_max_displacement 1.5e-3 -dem_friction 0.68)
 set_tests_properties(shear_resume PROPERTIES TIMEOUT 400 PROCESSORS 2 ENVIRONMENT "${env}"
                      WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 

@@ -1,15 +1,15 @@
 #!/usr/bin/env bash
-# The direct shear interrupted and resumed: a run at np 2 writes a checkpoint every 10,000 steps; the
+# The direct shear interrupted and resumed: a run at np 2 writes a checkpoint every EVERY steps; the
 # last one written in the shear stage is resumed at np 1 and at np 2 into fresh directories. Each
 # resumed run's shear.csv and its summary's angles must be the uninterrupted run's, byte for byte.
-# Usage: resume.sh FEDEM MPIEXEC WORK -- deck options...
+# Usage: resume.sh FEDEM MPIEXEC WORK EVERY -- deck options...
 set -u
-fedem=$1 mpiexec=$2 work=$3
-shift 4
+fedem=$1 mpiexec=$2 work=$3 every=$4
+shift 5
 fail() { echo "FAIL: $*"; exit 1; }
 rm -rf "$work"
 mkdir -p "$work"
-"$mpiexec" --oversubscribe -np 2 "$fedem" "$@" -out_dir "$work/full" -checkpoint_every 10000 -checkpoint_keep 0 \
+"$mpiexec" --oversubscribe -np 2 "$fedem" "$@" -out_dir "$work/full" -checkpoint_every "$every" -checkpoint_keep 0 \
   > "$work/full.log" 2>&1 </dev/null || { tail -5 "$work/full.log"; fail "the uninterrupted run failed"; }
 # The newest checkpoint whose stage is the shear (the log names each checkpoint's stage).
 ckpt=$(grep -E '^\[checkpoint\] step [0-9]+: .*stage [0-9]+ \(shear\)' "$work/full.log" | tail -2 | head -1 |
