@@ -223,3 +223,9 @@ add_subdirectory(measure)
 add_subdirectory(pack)
 add_subdirectory(footing)
 add_subdirectory(shear)
+
+# The deck fuzzer's quick subset (tools/fuzz_decks.py --quick: 11 of its 376 cases, one or two of
+# each kind): every bad run refused within 30 s at np 2 with a "fedem:" line and no output.
+add_test(NAME fuzz_decks_quick
+         COMMAND ${FEDEM_H5PY_PYTHON} ${CMAKE_SOURCE_DIR}/tools/fuzz_decks.py --quick --fedem $<TARGET_FILE:fedem>)
+set_tests_properties(fuzz_decks_quick PROPERTIES TIMEOUT 240 PROCESSORS 2)

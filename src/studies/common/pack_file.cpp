@@ -196,7 +196,14 @@ PackFileInfo read_pack_file(MPI_Comm comm, const std::string &path, DemSystem &d
   s.step = 0;
   s.time = 0;
   s.bodies.clear();  // the loading run's bodies stay as it defined them
-  dem.restore_state(s);
+  try {
+    dem.restore_state(s);
+  } catch (const Error &e) {
+    // Its particles do not fit this run (a packing of another box or study): say which file.
+    throw Error("packing file '" + path + "' does not fit this run: " + e.what() +
+                    " (give -pack_file a packing made with this run's box)",
+                e.collective());
+  }
   return info;
 }
 

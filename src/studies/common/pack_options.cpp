@@ -115,7 +115,8 @@ PackOptions read_pack_options(MPI_Comm comm) {
   e.require(o.shake_frequency > 0, "-pack_shake_frequency must be > 0 (Hz)");
   e.require(o.shake_time >= 0, "-pack_shake_time must be >= 0 (s)");
   e.require(o.settle.unbalanced > 0, "-pack_tolerance must be > 0");
-  e.require(o.layer_tolerance < 0 || o.layer_tolerance >= o.settle.unbalanced,
+  // -1, the default, stands for -pack_tolerance; any other value below it is an error.
+  e.require(o.layer_tolerance == -1 || o.layer_tolerance >= o.settle.unbalanced,
             "-pack_layer_tolerance must be >= -pack_tolerance (the final settling is the strict one)");
   e.require(o.press_speed > 0, "-pack_sheet_press_speed must be > 0 (m/s)");
   e.require(check_every >= 1, "-pack_check_every must be >= 1");

@@ -414,6 +414,13 @@ Packing::Packing(const PackOptions &o, const DemOptions &dem_options, const FeOp
             " - " + std::to_string(o.top_z) + " m) by a particle diameter (-fe_grid_top_z, -fe_grid_spacing)";
   if (bad.empty() && o.top_z + o.sizes.max_diameter() > dem.params().domain.hi.z)
     bad = "-pack_top_z " + std::to_string(o.top_z) + " m leaves no room under the box top (-dem_box)";
+  if (bad.empty() && o.region.size() == 4) {
+    const Box &box = dem.params().domain;
+    if (o.region[0] < box.lo.x || o.region[1] > box.hi.x || o.region[2] < box.lo.y || o.region[3] > box.hi.y)
+      bad = "-pack_region " + std::to_string(o.region[0]) + "," + std::to_string(o.region[1]) + "," +
+            std::to_string(o.region[2]) + "," + std::to_string(o.region[3]) +
+            " reaches outside the box (-dem_box): keep the clouds' region inside it";
+  }
   if (!bad.empty()) throw Error(bad, true);
   if (o.shear_box.size() == 4) {
     double x0, x1, y0, y1;
