@@ -11,11 +11,16 @@
                               for reference;
   shear_envelopes.png         tau_peak (and tau_residual) against sigma_n per friction, with the
                               fitted Mohr-Coulomb lines tau = c + sigma tan(phi) (solid) and
-                              through the origin (dotted).
+                              through the origin (dotted);
+  with --band RUN_DIR:
+  shear_band.png              the run's last particle snapshot in a slice through the middle of the
+                              box (|y - y_mid| < 2 mean diameters): each grain's displacement along x
+                              and its rotation about y since the shearing began (the shear band).
 
 Usage:
   /usr/bin/python3 tools/plot_shear.py RUN_DIR [RUN_DIR ...] [--out FIG_DIR]
   /usr/bin/python3 tools/plot_shear.py --sweep OUT [RUN_DIR ...] [--out FIG_DIR]
+  /usr/bin/python3 tools/plot_shear.py --band RUN_DIR [--out FIG_DIR]
 RUN_DIR holds a run's shear.csv and summary.json. With --sweep and no RUN_DIR the curves are those
 of every run sweep.csv lists. FIG_DIR defaults to OUT with --sweep, else to the first RUN_DIR.
 Needs matplotlib and numpy (Debian's /usr/bin/python3 has them); the Agg backend, no display.
@@ -338,6 +343,44 @@ def plot_envelopes(rows, envelopes, png):
     return png
 
 
+def plot_band(run_dir, png):
+    """The last snapshot's displacement (x) and rotation (about y) fields in a slice at mid-y."""
+    import glob
+    try:
+        import h5py
+    except ImportError as e:
+        raise DataError(f"--band needs h5py (python3-h5py): {e}")
+    plt = _pyplot()
+    import numpy as np
+    snaps = sorted(glob.glob(os.path.join(run_dir, "particles_*.h5")))
+    if not snaps:
+        raise DataError(f"{run_dir}: no particles_*.h5 snapshot")
+    with h5py.File(snaps[-1], "r") as f:
+        if "rotation" not in f:
+            raise DataError(f"{snaps[-1]}: no rotation field (a snapshot of an older fedem)")
+        x, r, u, rot = f["position"][:], f["radius"][:], f["displacement"][:], f["rotation"][:]
+    d = 2 * float(np.mean(r))
+    ymid = 0.5 * (x[:, 1].min() + x[:, 1].max())
+    m = np.abs(x[:, 1] - ymid) < 2 * d
+    travel = read_summary(run_dir)[1].get("shear_displacement_mm")
+    fig, axes = plt.subplots(2, 1, figsize=(9, 6.5), sharex=True)
+    for ax, val, label, cmap in ((axes[0], 1e3 * u[m, 0], "displacement along x (mm)", "viridis"),
+                                 (axes[1], rot[m, 1], "rotation about y (rad)", "coolwarm")):
+        lim = np.percentile(np.abs(val), 98)
+        sc = ax.scatter(1e3 * x[m, 0], 1e3 * x[m, 2], s=(72.0 * 1e3 * r[m] / 3.0) ** 2 / 4, c=val, cmap=cmap,
+                        vmin=-lim if cmap == "coolwarm" else None, vmax=lim, edgecolors="none")
+        ax.set_aspect("equal")
+        ax.set_ylabel("z (mm)")
+        fig.colorbar(sc, ax=ax, label=label, shrink=0.9)
+    axes[1].set_xlabel("x (mm)")
+    axes[0].set_title(f"{os.path.basename(os.path.normpath(run_dir))}: the grains within {1e3 * 2 * d:.0f} mm of "
+                      f"mid-y after {travel:.1f} mm of travel" if travel else os.path.basename(run_dir))
+    fig.tight_layout()
+    fig.savefig(png, dpi=110)
+    plt.close(fig)
+    return png
+
+
 def sweep_run_dirs(sweep_dir, rows):
     return [os.path.join(sweep_dir, r["run"]) for r in rows if r.get("run")]
 
@@ -362,14 +405,19 @@ def main(argv=None):
     p = argparse.ArgumentParser(prog="plot_shear.py", description=__doc__.split("\n\n")[0])
     p.add_argument("runs", nargs="*", metavar="RUN_DIR", help="run folders (shear.csv, summary.json)")
     p.add_argument("--sweep", metavar="OUT", help="a shear_sweep.py folder: its sweep.csv, envelopes.csv")
+    p.add_argument("--band", metavar="RUN_DIR", help="the shear band of one run (shear_band.png)")
     p.add_argument("--out", metavar="FIG_DIR", help="where the PNG files go")
     a = p.parse_args(argv)
-    if not a.runs and not a.sweep:
-        p.error("give RUN_DIR(s) or --sweep OUT")
+    if not a.runs and not a.sweep and not a.band:
+        p.error("give RUN_DIR(s), --sweep OUT or --band RUN_DIR")
     try:
-        fig_dir = a.out or a.sweep or a.runs[0]
+        fig_dir = a.out or a.sweep or (a.runs[0] if a.runs else a.band)
         os.makedirs(fig_dir, exist_ok=True)
         written = []
+        if a.band:
+            if not os.path.isdir(a.band):
+                raise DataError(f"{a.band}: no such folder")
+            written.append(plot_band(a.band, os.path.join(fig_dir, "shear_band.png")))
         if a.sweep:
             written += plot_sweep(a.sweep, fig_dir, curves=not a.runs)
         if a.runs:

@@ -36,6 +36,11 @@ sys.exit(0 if a['peak_friction_angle_deg'] < b['peak_friction_angle_deg'] - 10 e
 add_test(NAME shear_band_fields
          COMMAND ${FEDEM_H5PY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_band.py ${work}/f068 0.012 3e-3 5e-3)
 set_tests_properties(shear_band_fields PROPERTIES TIMEOUT 30 FIXTURES_REQUIRED shear_068)
+# Its figure (tools/plot_shear.py --band): written from the snapshot's fields.
+add_test(NAME shear_band_figure
+         COMMAND ${FEDEM_H5PY_PYTHON} ${CMAKE_SOURCE_DIR}/tools/plot_shear.py --band ${work}/f068 --out ${work}/band)
+set_tests_properties(shear_band_figure PROPERTIES TIMEOUT 60 FIXTURES_REQUIRED shear_068
+                     PASS_REGULAR_EXPRESSION "wrote .*/band/shear_band.png")
 set_tests_properties(shear_small_068 PROPERTIES FIXTURES_SETUP shear_068)
 set_tests_properties(shear_small_frictionless PROPERTIES FIXTURES_SETUP shear_f0)
 set_tests_properties(shear_frictionless_weaker PROPERTIES TIMEOUT 30 FIXTURES_REQUIRED "shear_068;shear_f0")
