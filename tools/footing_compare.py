@@ -9,6 +9,8 @@ Each RUN_DIR is the -out_dir of a `fedem -study footing` run (load_settlement.cs
 summary.json). For every run the pressure q at each settlement ratio s/B is interpolated linearly
 between the increments held in equilibrium (converged = 1), starting from the seated footing
 (s = 0 at -footing_seat_pressure); a ratio beyond the last increment held is "-" (not reached).
+fedem's summary.json reports the same interpolation at 0.02, 0.05, 0.1 and 0.15
+(pressure_at_s_over_B_kPa).
 The ultimate is summary.json's bearing_capacity_kPa. The bearing capacity ratio BCR of each run
 is its q over the reference run's at the same s/B (the reference: --reference, else the run
 with -fe_grid_layers 0, else the first run).

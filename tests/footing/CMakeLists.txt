@@ -8,6 +8,8 @@
 #                                     not meet (the check can fail)
 #   footing_step_cap_stops_loading    an increment that cannot settle within -footing_max_steps
 #                                     is the failure stop: recorded as not held, the run ends
+#   footing_pressure_at_s_over_B      summary.json's pressure at s/B = 0.02 ... 0.15 against a hand
+#                                     interpolation of the np 1 curve and tools/footing_compare.py
 #   footing_curve_rank_invariance     np 1 and np 2: the same curve to the last digit
 #   footing_resume_np1, _np2          the np 2 run resumed from its checkpoints at np 1 and 2: the
 #                                     same curve; also from one rewritten without the curve's step
@@ -61,6 +63,13 @@ ft_test(footing_curve_np1 PROCESSORS 1 SETUP footing_np1 REQUIRES footing_pack E
 # theirs, so some end on a checkpoint step, whose checkpoint is written one step later.
 ft_test(footing_curve_np2 PROCESSORS 2 SETUP footing_np2 REQUIRES footing_pack ENV "CHECK_ARGS=--stop=failure"
         COMMAND ${ft_run} 2 ${ft_work}/np2 ${FEDEM_H5PY_PYTHON} -- ${ft_footing} -checkpoint_every 400)
+
+# summary.json's pressure_at_s_over_B_kPa against a hand interpolation of the np 1 run's curve and
+# against tools/footing_compare.py on it.
+add_test(NAME footing_pressure_at_s_over_B
+         COMMAND ${FEDEM_H5PY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_pressure_at.py ${ft_work}/np1
+                 ${CMAKE_SOURCE_DIR}/tools)
+set_tests_properties(footing_pressure_at_s_over_B PROPERTIES TIMEOUT 30 FIXTURES_REQUIRED footing_np1)
 
 # The check of footing_curve_np2 can fail: the same rows against a tolerance they do not all meet.
 foreach(c "fe_tolerance:0.15:held with the FE residual ratio"

@@ -107,6 +107,8 @@ class FootingStudy : public Study {
   // stages planned when there is none (footing_packing.cpp).
   void open_packing(StudyRun &run);
   void write_curves(StudyRun &run);
+  // The target pressure at settlement ratio s/B on the held curve (Pa); NaN when not reached.
+  double pressure_at(double ratio) const;
   void record_profiles(StudyRun &run, double q);
   void add_curve_steps(std::int64_t next_stage_start);
   void add_footing_body(double base_z);

@@ -1,17 +1,45 @@
 // The footing's results in summary.json, and the closing line.
 #include <cmath>
 #include <cstdio>
+#include <iterator>
+#include <limits>
 
 #include "app/summary.hpp"
 #include "studies/footing/footing_study.hpp"
 
 namespace fedem::footing {
 
+namespace {
+
+// The settlement ratios of summary.json's pressure_at_s_over_B_kPa.
+constexpr double kRatios[] = {0.02, 0.05, 0.1, 0.15};
+constexpr const char *kRatioKeys[] = {"0.02", "0.05", "0.1", "0.15"};
+
+}  // namespace
+
+// q at s/B = ratio on the load-settlement curve: linear between the held states (the rows held,
+// in their order, after the seated footing at s = 0 and the seating pressure); NaN (JSON null)
+// beyond the last one. tools/footing_compare.py interpolates the same way.
+double FootingStudy::pressure_at(double ratio) const {
+  double s0 = 0, q0 = f_.seat_pressure;
+  for (std::size_t k = 0; k + kCurveWidth <= curve_.size(); k += kCurveWidth) {
+    const double *r = &curve_[k];
+    if (r[3] != 1.0) continue;
+    const double s1 = r[2] / f_.width, q1 = r[0];
+    if (s0 <= ratio && ratio <= s1) return s1 == s0 ? q0 : q0 + (q1 - q0) * (ratio - s0) / (s1 - s0);
+    s0 = s1, q0 = q1;
+  }
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
 void FootingStudy::finish(StudyRun &run) {
   const DemCounts c = dem_.counts();
   summary_.set("study", "footing");
   summary_.set("bearing_capacity_kPa", 1e-3 * q_held_);
   summary_.set("failure_reached", failed_);
+  JsonObject at;
+  for (std::size_t k = 0; k < std::size(kRatios); ++k) at.set(kRatioKeys[k], 1e-3 * pressure_at(kRatios[k]));
+  summary_.set("pressure_at_s_over_B_kPa", at);
   summary_.set("footing_width_m", f_.width);
   summary_.set("footing_center_x_m", center_x_);
   summary_.set("footing_area_m2", area());
