@@ -1,4 +1,4 @@
-target_sources(fedem_dem PRIVATE material.cpp particle_store.cpp dem_system.cpp neighbor_list.cpp migration.cpp
+target_sources(fedem_dem PRIVATE material.cpp particle_store.cpp dem_system.cpp bodies.cpp neighbor_list.cpp migration.cpp
                                 force_loop.cpp dem_measurements.cpp particle_io.cpp particle_cloud.cpp
                                 dem_options.cpp particle_snapshot.cpp)
 # Measurements (docs/model.md section 4).

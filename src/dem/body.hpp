@@ -52,10 +52,11 @@ struct BodyLoad {
 
 struct Body {
   std::string name;
-  std::vector<int> faces;  // indices into the DEM's walls
-  Vec3 reference;          // the point moments are taken about, where the body was defined (m)
-  Vec3 displacement;       // of the body since it was defined (m)
-  Vec3 velocity;           // m/s, the faces' contact velocity
+  std::vector<int> faces;        // indices into the DEM's walls
+  std::vector<int> servo_faces;  // the faces whose load a servo sees (a subset of faces)
+  Vec3 reference;                // the point moments are taken about, where the body was defined (m)
+  Vec3 displacement;             // of the body since it was defined (m)
+  Vec3 velocity;                 // m/s, the faces' contact velocity
   BodyMotion motion;
   double motion_t0 = 0;        // s: when the motion law was set
   Vec3 motion_x0;              // displacement then (m)

@@ -13,7 +13,7 @@
 // summed over the same partners in the same order at any np, and ghosts carry the owner's bits.
 //
 // Sources: dem_system.cpp (set-up, state export and restore, rebuild, step, integration),
-// neighbor_list.cpp (cell grid, sort, lists), migration.cpp (packing, migration, load balance,
+// bodies.cpp (rigid bodies: faces, materials, motion, loads), neighbor_list.cpp (cell grid, sort, lists), migration.cpp (packing, migration, load balance,
 // ghosts, domain check), force_loop.cpp (pair, wall and external forces; contact_batch.hpp),
 // dem_measurements.cpp (counts, energy, weight, unbalanced force, wall forces, contacts, memory).
 #pragma once
@@ -169,6 +169,11 @@ class DemSystem {
   // about `reference`. Returns its index. The next step rebuilds the lists.
   int add_body(const std::string &name, const std::vector<Wall> &faces, const Material &material,
                Vec3 reference);
+  // The same with one material per face (`materials[k]` for faces[k]), and the faces whose loads
+  // a servo sees (`servo_faces`: indices into `faces`; empty: all of them). body_load() reports
+  // either.
+  int add_body(const std::string &name, const std::vector<Wall> &faces,
+               const std::vector<Material> &materials, Vec3 reference, const std::vector<int> &servo_faces);
   // Collective: the body moves by `motion` from now on (its time and displacement now are the
   // law's start).
   void set_body_motion(int body, const BodyMotion &motion);
@@ -180,8 +185,8 @@ class DemSystem {
   int body_count() const { return static_cast<int>(bodies_.size()); }
   const Body &body(int k) const { return bodies_[k]; }
   // Collective: what the particles exerted on body k in the last step (exact sums: the same bits
-  // at any rank count).
-  BodyLoad body_load(int k) const;
+  // at any rank count): on all its faces, or (`servo_faces`) on the faces its servo sees.
+  BodyLoad body_load(int k, bool servo_faces = false) const;
 
   // This rank's share of the state (its owned particles, in storage order, with the records of
   // their current contact histories: pairs in list order, then walls, then the ExternalInteraction's
@@ -326,16 +331,16 @@ class DemSystem {
   // The rebuild after the records were collected and the ghosts dropped: domain check, migration,
   // ghosts, lists.
   void finish_rebuild();
-  // Bodies: faces placed at origin + displacement; prescribed motion before the forces, servos
-  // after the integration; the rebuild trigger of a body's motion.
-  void place_faces(int body, Vec3 displacement);
-  void move_prescribed_bodies();
-  void move_servo_bodies();
-  void set_wall_pairs();
   void collect_records(ContactRecords &out, std::vector<ExternalHistory> &ext_scratch) const;
   void build_records();
   void hand_histories_to_external();
   void integrate();
+  // bodies.cpp: faces placed at origin + displacement; prescribed motion before the forces, servos
+  // after the integration; the per-face contact parameters and force sums.
+  void place_faces(int body, Vec3 displacement);
+  void move_prescribed_bodies();
+  void move_servo_bodies();
+  void set_wall_pairs();
   // neighbor_list.cpp
   std::int64_t cell_key(Vec3 x, int &ix, int &iy, int &iz) const;
   void sort_and_build_lists(bool at_build);

@@ -168,7 +168,8 @@ void DemSystem::sort_and_build_lists(bool at_build) {
   check_collective(comm_, deep);
 
   // 5. Wall candidates of the owned particles: the faces within the particle's radius plus the
-  // skin (bodies move less than half the skin between rebuilds, particles too).
+  // skin (bodies move less than half the skin between rebuilds, particles too); both parts of a
+  // split cuboid, whichever side of the split the centre is on (it may cross it).
   wl_i_.clear();
   wl_w_.clear();
   wl_ft_.clear();
@@ -176,7 +177,7 @@ void DemSystem::sort_and_build_lists(bool at_build) {
     if (frozen_[i]) continue;
     for (std::size_t w = 0; w < walls_.size(); ++w) {
       if (!walls_[w].active || !bodies_[walls_[w].body].active) continue;
-      const double gap = face_gap(walls_[w], pos[i]).distance;
+      const double gap = face_reach(walls_[w], pos[i]).distance;
       if (!(gap < ps_.r[i] + skin)) continue;
       wl_i_.push_back(static_cast<std::uint32_t>(i));
       wl_w_.push_back(static_cast<std::uint32_t>(w));

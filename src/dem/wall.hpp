@@ -12,6 +12,12 @@
 namespace fedem {
 
 enum class FaceShape : int { plane = 0, rectangle = 1, cuboid = 2 };
+// Which part of a cuboid a face is (the footing as a plate: its base rough, the rest smooth, each
+// its own face with its own material and its own force sums): `whole`, or split by the centre's
+// height against the bottom plane: `base` (centres below it: the bottom face with its edges and
+// corners) and `above_base` (the sides and the top). The two parts of one cuboid never both touch a
+// particle.
+enum class CuboidPart : int { whole = 0, base = 1, above_base = 2 };
 
 struct Wall {
   std::string name;  // e.g. "z0" for the floor of the box, "footing"
@@ -29,17 +35,31 @@ struct Wall {
   Vec3 half;
   int body = -1;  // the body it belongs to
   bool active = true;
+  CuboidPart part = CuboidPart::whole;  // cuboid: the part this face is
 };
 
 // The face's surface as a particle centre sees it: `distance` from the centre to the closest
 // point of the surface (negative inside a cuboid) and `n`, the unit normal from the centre towards
-// that point. A centre behind a one-sided rectangle is at infinite distance.
+// that point. A centre behind a one-sided rectangle is at infinite distance, and so is a centre
+// in the other part of a split cuboid (face_reach ignores the split: the neighbour list's
+// candidates, which must hold a particle that crosses from one part to the other).
 struct FaceGap {
   double distance;
   Vec3 n;
 };
 
+inline FaceGap face_reach(const Wall &w, Vec3 x);
+
 inline FaceGap face_gap(const Wall &w, Vec3 x) {
+  if (w.shape == FaceShape::cuboid && w.part != CuboidPart::whole) {
+    const bool below = x.z - w.point.z < -w.half.z;
+    if (below != (w.part == CuboidPart::base))
+      return {std::numeric_limits<double>::infinity(), Vec3{0, 0, 1}};
+  }
+  return face_reach(w, x);
+}
+
+inline FaceGap face_reach(const Wall &w, Vec3 x) {
   const Vec3 d = x - w.point;
   if (w.shape == FaceShape::plane) return {dot(d, w.normal), -w.normal};
   if (w.shape == FaceShape::rectangle) {

@@ -45,6 +45,17 @@ void expect_vec(Vec3 a, Vec3 b, double tol) {
   EXPECT_NEAR(a.z, b.z, tol);
 }
 
+// Grains sliding on a body's face: no damping, no rolling resistance, a fixed step.
+DemParams sliding_params(const Box &box, double dt) {
+  DemParams p;
+  p.dt = dt;
+  p.damping = 0;
+  p.domain = box;
+  p.domain_margin = 0.1;
+  p.rolling = false;
+  return p;
+}
+
 int rank_of(MPI_Comm comm) {
   int r = 0;
   MPI_Comm_rank(comm, &r);
@@ -88,18 +99,79 @@ TEST(FaceGeometry, CuboidFacesEdgesCornersInside) {
   expect_vec(g.n, {0, -1, 0}, 0);
 }
 
+// A cuboid split at its bottom plane (the footing as a plate): a centre below that plane (under
+// the bottom face, beyond its edge, beyond its corner) touches only the base part, any other only
+// the rest, each with the whole cuboid's distance; the neighbour list's reach sees both parts.
+TEST(FaceGeometry, SplitCuboidPartsTouchOnce) {
+  Wall base = cuboid({1, 2, 3}, {0.1, 0.2, 0.3}), rest = base;
+  base.part = CuboidPart::base;
+  rest.part = CuboidPart::above_base;
+  const Wall whole = cuboid({1, 2, 3}, {0.1, 0.2, 0.3});
+  const Vec3 below[] = {
+      {1.05, 2.1, 2.7 - 0.004}, {0.9 - 0.003, 2.0, 2.7 - 0.004}, {1.1 + 0.002, 2.2 + 0.002, 2.7 - 0.001}};
+  const Vec3 above[] = {{0.9 - 0.003, 2.0, 2.7 + 0.004}, {1.05, 2.1, 3.3 + 0.004}, {1.0, 2.19, 3.0}};
+  for (const Vec3 &x : below) {
+    EXPECT_EQ(face_gap(base, x).distance, face_gap(whole, x).distance);
+    EXPECT_TRUE(std::isinf(face_gap(rest, x).distance));
+    EXPECT_EQ(face_reach(rest, x).distance, face_gap(whole, x).distance);
+  }
+  for (const Vec3 &x : above) {
+    EXPECT_EQ(face_gap(rest, x).distance, face_gap(whole, x).distance);
+    EXPECT_TRUE(std::isinf(face_gap(base, x).distance));
+    EXPECT_EQ(face_reach(base, x).distance, face_gap(whole, x).distance);
+  }
+}
+
+// The footing as a plate (one body of the two parts, each its own material, the servo on the
+// base): a grain pressed against the base and moving along it is braked by the base's friction
+// 1.0 FN, a grain against the smooth side by nothing; the base's load is the first grain's alone,
+// the body's both grains'.
+TEST(BodyMaterial, SplitFootingRoughBaseSmoothSides) {
+  MPI_Comm comm = PETSC_COMM_WORLD;
+  const Box box{{0, 0, 0}, {1.0, 0.1, 0.5}};
+  DemParams p = sliding_params(box, 1e-6);
+  p.gravity = {0, 0, 0};
+  Material sand, wall = sand;
+  wall.friction = 0;
+  DemSystem dem(comm, p, MaterialTable({sand}), {wall}, test::box_walls(box));
+  const double r = 0.005, dn = 1e-4;
+  // The footing: x in [0.4, 0.6], z in [0.2, 0.3], across the width.
+  Wall face = cuboid({0.5, 0.05, 0.25}, {0.1, 0.05, 0.05}), base = face, sides = face;
+  base.part = CuboidPart::base;
+  sides.part = CuboidPart::above_base;
+  Material rough = sand, smooth = sand;
+  rough.friction = 1.0;
+  smooth.friction = 0;
+  std::vector<ParticleInit> two(2);
+  two[0].gid = 1, two[0].r = r, two[0].x = {0.5, 0.05, 0.2 - r + dn},
+  two[0].v = {10, 0, 0};  // under the base
+  two[1].gid = 2, two[1].r = r, two[1].x = {0.6 + r - dn, 0.05, 0.25}, two[1].v = {0, 0, 10};  // beside it
+  if (rank_of(comm) != 0) two.clear();
+  const int k = dem.add_body("footing", {base, sides}, {rough, smooth}, face.point, {0});
+  dem.set_particles(two);
+  dem.run(60);  // the springs reach the Coulomb cap within about 40 steps
+  const BodyLoad on_base = dem.body_load(k, true), on_all = dem.body_load(k);
+  const double fn = normal_stiffness(rough.young, r, rough.young, r) * dn;
+  std::printf("split footing: base load (%.6g, %.6g, %.6g) N, body (%.6g, %.6g, %.6g) N, kn dn = %.6g N\n",
+              on_base.force.x, on_base.force.y, on_base.force.z, on_all.force.x, on_all.force.y,
+              on_all.force.z, fn);
+  // The base: pushed up by about kn dn (the grain moves off a little), dragged along +x by 1.0 of it.
+  EXPECT_NEAR(on_base.force.z, fn, 0.3 * fn);
+  EXPECT_NEAR(on_base.force.x / on_base.force.z, 1.0, 1e-9);
+  EXPECT_EQ(on_base.contacts, 1);
+  // The side: pushed along -x, no drag along z (smooth).
+  EXPECT_EQ(on_all.contacts, 2);
+  EXPECT_NEAR(on_all.force.x - on_base.force.x, -fn, 0.3 * fn);
+  EXPECT_EQ(on_all.force.z, on_base.force.z);
+}
+
 // A body states its contacts' friction: a sphere sliding on a floor of friction 1.0 is braked by
 // exactly |FT| = 1.0 FN, not by the particles' 0.68 (the old min rule): while it slides (until
 // 2 v0 / (7 mu g), when it starts to roll) it decelerates at mu g = 1.0 g.
 TEST(BodyMaterial, FloorFrictionIsUsedAsGiven) {
   MPI_Comm comm = PETSC_COMM_WORLD;
   const Box box{{0, 0, 0}, {1.0, 0.1, 0.1}};
-  DemParams p;
-  p.dt = 2e-6;
-  p.damping = 0;
-  p.domain = box;
-  p.domain_margin = 0.1;
-  p.rolling = false;
+  const DemParams p = sliding_params(box, 2e-6);
   Material particle;  // Table 1: friction 0.68
   Material floor = particle;
   floor.friction = 1.0;

@@ -18,7 +18,8 @@ line and deck):
   - each row's step is the previous row's plus its steps, and names the increment's
     snapshots (particles_<step>.h5, geogrid_<step>.h5);
   - geogrid_profiles.csv has one row per sheet for each increment held; summary.json names the
-    geogrid file of the increment held at -footing_field_pressure.
+    geogrid file of the increment held at -footing_field_pressure, and reports K0 at release
+    under and beside the footing.
 The printed values carry 4 to 6 significant digits, so each bound is compared with a relative
 slack of 1e-4 (a measure printed as 5.0000e-02 may be 4.99996e-02 < 5e-2).
 
@@ -193,6 +194,10 @@ def main():
     check(results.get("geogrid_fields_at_field_pressure") == want_field,
           f"summary: geogrid_fields_at_field_pressure {results.get('geogrid_fields_at_field_pressure')!r}, "
           f"expected {want_field!r}")
+    # The stress state at release: K0 under and beside the footing, positive and finite.
+    k0 = results.get("k0_at_release")
+    check(isinstance(k0, dict) and all(isinstance(k0.get(k), float) and 0 < k0[k] < 10 for k in ("under", "beside")),
+          f"summary: k0_at_release {k0!r} has no finite positive K0 under and beside the footing")
     if sheets > 0:
         _, profiles = read_csv(os.path.join(a.out_dir, "geogrid_profiles.csv"))
         want = [(r["pressure_kPa"], n) for r in held for n in range(sheets)]

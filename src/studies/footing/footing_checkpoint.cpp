@@ -27,6 +27,7 @@ std::string FootingStudy::save(CheckpointWriter &w) {
   s.scalars["curve_width"] = kCurveWidth;
   s.series["curve"] = curve_;
   s.series["profiles"] = profiles_;
+  s.series["k0"] = k0_;
   s.write(w, "footing");
   return note;
 }

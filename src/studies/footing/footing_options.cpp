@@ -19,8 +19,11 @@ PetscErrorCode read_all(MPI_Comm comm, FootingOptions &f, long long &check_every
   PetscCall(opt_real(PetscOptionsObject, "-footing_height", "Footing thickness (m)", &f.height));
   PetscCall(opt_real(PetscOptionsObject, "-footing_center_x",
                      "Footing centre along x (m); < 0: the box's centre", &f.center_x));
-  PetscCall(opt_real(PetscOptionsObject, "-footing_friction", "Friction of the footing's faces (-): rough",
+  PetscCall(opt_real(PetscOptionsObject, "-footing_friction", "Friction of the footing's base (-): rough",
                      &f.friction));
+  PetscCall(opt_real(PetscOptionsObject, "-footing_side_friction",
+                     "Friction of the footing's sides and top (-); 0: smooth, the edges of a plate",
+                     &f.side_friction));
   PetscCall(opt_real(PetscOptionsObject, "-footing_u", "Depth of the top geogrid below the footing base (m)",
                      &f.u));
   PetscCall(opt_real(PetscOptionsObject, "-footing_h", "Vertical spacing of the geogrids (m)", &f.h));
@@ -78,6 +81,7 @@ FootingOptions read_footing_options(MPI_Comm comm) {
   e.require(f.length >= 0, "-footing_length must be >= 0 (m)");
   e.require(f.height > 0, "-footing_height must be > 0 (m)");
   e.require(f.friction >= 0, "-footing_friction must be >= 0");
+  e.require(f.side_friction >= 0, "-footing_side_friction must be >= 0");
   e.require(f.u > 0 && f.h > 0, "-footing_u and -footing_h must be > 0 (m)");
   e.require(f.seat_pressure >= 0, "-footing_seat_pressure must be >= 0 (Pa)");
   e.require(f.increment > 0, "-footing_increment must be > 0 (Pa)");

@@ -11,7 +11,8 @@ struct FootingOptions {
   double length = 0;            // along y (m); 0: the box's width
   double height = 0.05;         // thickness of the footing block (m)
   double center_x = -1;         // m; < 0: the box's centre
-  double friction = 1.0;        // rough footing (the paper's)
+  double friction = 1.0;        // the base: rough (the paper's)
+  double side_friction = 0.0;   // the sides and the top: smooth (a plate's edges)
   double u = 0.025, h = 0.025;  // depth of the top sheet below the base, spacing of the sheets (m)
   double seat_pressure = 1e3;   // Pa
   double increment = 10e3, min_increment = 1.25e3;  // Pa

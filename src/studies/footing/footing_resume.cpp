@@ -25,6 +25,7 @@ StudyPosition FootingStudy::resume(StudyRun &run) {
   failed_ = s.get("failed") != 0;
   curve_ = s.list("curve");
   profiles_ = s.list("profiles");
+  k0_ = s.list("k0");
   // The rows are stored flat: a checkpoint from a fedem with other columns cannot be read as ours,
   // except the rows before the step column, whose steps follow from the stage in progress.
   const int width = static_cast<int>(s.get("curve_width", 9));

@@ -26,7 +26,7 @@ StageStatus FootingStage::after_step(StudyRun &run) {
   if (!watch_.due(steps)) return StageStatus::running;
   DemSystem &dem = run.dem();
   const FootingOptions &f = study_.f();
-  const BodyLoad load = dem.body_load(study_.footing());
+  const BodyLoad load = dem.body_load(study_.footing(), true);  // the base's
   sigma_ = dem.body(study_.footing()).servo_pressure(load);
   const double s = study_.settlement();
   speed_ = std::fabs(s - s_check_) / (static_cast<double>(watch_.rule().check_every) * dem.dt());

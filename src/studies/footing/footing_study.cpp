@@ -113,15 +113,24 @@ void FootingStudy::use_run_materials() {
   dem_.set_damping(o_.params.damping);
 }
 
+// The footing as a plate: one solid cuboid split at its bottom plane into two faces (wall.hpp,
+// CuboidPart): the base (the grains whose centres lie below the bottom plane: the bottom face with
+// its edges and corners), rough, whose load the servo holds and the curve reports; and the sides
+// and top, smooth, which carry no vertical load but the little of grains heaped on the top.
 void FootingStudy::add_footing_body(double base_z) {
   Wall face;
-  face.name = "footing";
   face.shape = FaceShape::cuboid;
   face.point = {center_x_, center_y_, base_z + 0.5 * f_.height};
   face.half = {0.5 * f_.width, 0.5 * width_y_, 0.5 * f_.height};
-  Material m = o_.materials.at(0);
-  m.friction = f_.friction;
-  footing_ = dem_.add_body("footing", {face}, m, face.point);
+  Wall base = face, sides = face;
+  base.name = "footing base";
+  base.part = CuboidPart::base;
+  sides.name = "footing sides";
+  sides.part = CuboidPart::above_base;
+  Material rough = o_.materials.at(0), smooth = rough;
+  rough.friction = f_.friction;
+  smooth.friction = f_.side_friction;
+  footing_ = dem_.add_body("footing", {base, sides}, {rough, smooth}, face.point, {0});
 }
 
 void FootingStudy::place_footing(StudyRun &run) {
@@ -168,6 +177,7 @@ bool FootingStudy::stage_finished(StudyRun &run, int index, Stage &stage, StageS
   auto &fs = static_cast<FootingStage &>(stage);
   if (fs.release()) {
     seated_dz_ = dem_.body(footing_).displacement.z;
+    measure_k0(run);
     dq_ = f_.increment;
     q_next_ = std::min(f_.increment, f_.max_pressure);
     write_curves(run);

@@ -7,6 +7,7 @@
 //   footing_resume.cpp    a run resumed from a checkpoint
 //   footing_profiles.cpp  the geogrid maxima per sheet at each held increment
 //   footing_curves.cpp    load_settlement.csv and geogrid_profiles.csv
+//   footing_k0.cpp        the stress state beside and under the footing at the end of the release
 //   footing_checkpoint.cpp  the study's checkpoint section (group "footing")
 //   footing_summary.cpp   the results in summary.json
 //
@@ -110,6 +111,10 @@ class FootingStudy : public Study {
   // The target pressure at settlement ratio s/B on the held curve (Pa); NaN when not reached.
   double pressure_at(double ratio) const;
   void record_profiles(StudyRun &run, double q);
+  // Collective, at the end of the release: the Love-Weber stress in the boxes beside and under the
+  // footing (footing_k0.cpp), for summary.json's k0_at_release.
+  void measure_k0(StudyRun &run);
+  void report_k0();
   void add_curve_steps(std::int64_t next_stage_start);
   void add_footing_body(double base_z);
   // Table 1 for the loading: the run's particle and wall materials and damping (-dem_*).
@@ -136,6 +141,9 @@ class FootingStudy : public Study {
   double q_next_ = 0, dq_ = 0, q_held_ = 0;
   bool released_ = false, finished_ = false, failed_ = false;
   std::vector<double> curve_, profiles_;
+  // At the end of the release (series "k0"): the box height (m), then per box group (under, upper
+  // and lower; beside, upper and lower) sigma_xx, sigma_yy, sigma_zz (Pa); empty if not measured.
+  std::vector<double> k0_;
   std::int64_t rebuilds_at_start_ = 0;
 };
 

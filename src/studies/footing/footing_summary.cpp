@@ -40,6 +40,7 @@ void FootingStudy::finish(StudyRun &run) {
   JsonObject at;
   for (std::size_t k = 0; k < std::size(kRatios); ++k) at.set(kRatioKeys[k], 1e-3 * pressure_at(kRatios[k]));
   summary_.set("pressure_at_s_over_B_kPa", at);
+  report_k0();
   summary_.set("footing_width_m", f_.width);
   summary_.set("footing_center_x_m", center_x_);
   summary_.set("footing_area_m2", area());
