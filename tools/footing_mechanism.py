@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """The failure mechanism of a strip footing run (fedem -study footing): how the grains moved during
-one load increment, from the particle snapshots of that increment and the one before it.
+one load increment, from the particle snapshots of that increment and of the state it started from
+(the increment held before it).
 
 For the increment (default: the run's last row, the failing one when the run failed) it prints
   - ds, the footing's settlement during the increment, and how far the grains touching its base
@@ -42,9 +43,10 @@ def read_particles(path):
 
 
 def snapshot_pair(out_dir, curve, pressure):
-    """The row index k of the increment and the snapshot files at its end and at the end of the row
-    before it (or of the seated footing's stage for the first row: None, displacement since
-    placement is then the increment's)."""
+    """The row index k of the increment, the snapshot files at its end and at the start of the
+    increment, and the row it started from: the row held before it (the start_step column names
+    it; without it, the row before), or for the first increment the seated footing (None, None:
+    the displacement since placement is then the increment's)."""
     if "step" not in curve:
         raise SystemExit(f"{out_dir}/load_settlement.csv has no step column (a run of an older fedem): "
                          "the increments' snapshots cannot be told apart")
@@ -57,10 +59,15 @@ def snapshot_pair(out_dir, curve, pressure):
             raise SystemExit(f"{out_dir}: no increment at {pressure:g} kPa (rows: {', '.join(f'{v:g}' for v in q)})")
         k = int(hit[0])
     names = [os.path.join(out_dir, f"particles_{int(s):09d}.h5") for s in curve["step"]]
-    for n in names[max(k - 1, 0):k + 1]:
+    if "start_step" in curve:  # a failed increment's successor starts from the held state again
+        before = np.flatnonzero(curve["step"] == curve["start_step"][k])
+        j = int(before[0]) if before.size else None
+    else:
+        j = k - 1 if k > 0 else None
+    for n in [names[k]] + ([names[j]] if j is not None else []):
         if not os.path.exists(n):
             raise SystemExit(f"{n} is missing: the increment's snapshot is needed")
-    return k, names[k], names[k - 1] if k > 0 else None
+    return k, names[k], names[j] if j is not None else None, j
 
 
 def main():
@@ -73,14 +80,14 @@ def main():
     with open(os.path.join(a.out_dir, "summary.json")) as f:
         results = json.load(f)["results"]
     B, xc = results["footing_width_m"], results["footing_center_x_m"]
-    k, end, start = snapshot_pair(a.out_dir, curve, a.pressure)
+    k, end, start, j = snapshot_pair(a.out_dir, curve, a.pressure)
     ids, x, r, u1 = read_particles(end)
     if start is not None:
         ids0, _, _, u0 = read_particles(start)
         if not np.array_equal(ids, ids0):
             raise SystemExit(f"{start} and {end} hold different particles")
         du = u1 - u0
-        ds = 1e-3 * (curve["settlement_mm"][k] - curve["settlement_mm"][k - 1])
+        ds = 1e-3 * (curve["settlement_mm"][k] - curve["settlement_mm"][j])
     else:
         du, ds = u1, 1e-3 * curve["settlement_mm"][k]
     if ds <= 0:

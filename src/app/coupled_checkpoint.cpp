@@ -10,10 +10,6 @@ namespace fedem {
 
 namespace {
 
-// Per FE node: id, u (3), v (3), the coupling's start, velocity, distributed force (9), its exact
-// sums (6), the relaxation's previous internal force (3), its averaged load and internal force (6).
-constexpr int kWidth = 31;
-
 void put3(std::vector<double> &row, Vec3 a) {
   row.push_back(a.x);
   row.push_back(a.y);
@@ -26,8 +22,7 @@ Vec3 get3(const double *p) {
 
 }  // namespace
 
-std::string write_coupled_checkpoint(CheckpointWriter &w, FeModel &model, const DynamicRelaxation &dr,
-                                     Coupling &coupling) {
+CoupledState capture_coupled_state(FeModel &model, const DynamicRelaxation &dr, Coupling &coupling) {
   const Coupling::State s = coupling.state();
   const FeMesh &mesh = model.mesh();
   // FE displacement and velocity of the owned nodes, by the state's node order.
@@ -46,8 +41,9 @@ std::string write_coupled_checkpoint(CheckpointWriter &w, FeModel &model, const 
   FEDEM_PETSC(VecGetArrayRead(dr.previous_force(), &fp));
   FEDEM_PETSC(VecGetArrayRead(dr.average_load(), &pa));
   FEDEM_PETSC(VecGetArrayRead(dr.average_internal_force(), &fa));
-  std::vector<double> rows;
-  rows.reserve(s.node.size() * kWidth);
+  CoupledState out;
+  std::vector<double> &rows = out.rows;
+  rows.reserve(s.node.size() * kCoupledRowWidth);
   for (std::size_t k = 0; k < s.node.size(); ++k) {
     const PetscInt d = dof_of[k].second;
     rows.push_back(bits_as_double(s.node[k]));
@@ -69,19 +65,32 @@ std::string write_coupled_checkpoint(CheckpointWriter &w, FeModel &model, const 
   FEDEM_PETSC(VecRestoreArrayRead(dr.previous_force(), &fp));
   FEDEM_PETSC(VecRestoreArrayRead(dr.average_load(), &pa));
   FEDEM_PETSC(VecRestoreArrayRead(dr.average_internal_force(), &fa));
+  out.fe_steps = s.fe_steps;
+  out.steps_in_interval = s.steps_in_interval;
+  out.held = s.held;
+  out.last_interval_force = s.last_interval_force;
+  out.mass_scale = model.mass_scale();
+  out.dr = dr.state();
+  out.nodes = static_cast<std::int64_t>(s.node.size());
+  MPI_Allreduce(MPI_IN_PLACE, &out.nodes, 1, MPI_INT64_T, MPI_SUM, model.comm());
+  return out;
+}
+
+std::string write_coupled_state(CheckpointWriter &w, const CoupledState &s, const std::string &group) {
   // Everything to rank 0, in node id order.
   int rank = 0, size = 1;
   MPI_Comm_rank(w.comm(), &rank);
   MPI_Comm_size(w.comm(), &size);
-  int n = static_cast<int>(rows.size());
+  int n = static_cast<int>(s.rows.size());
   std::vector<int> counts(size), disp(size);
   MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, w.comm());
   int total = 0;
   for (int k = 0; k < size; ++k) disp[k] = total, total += counts[k];
   std::vector<double> all(rank == 0 ? static_cast<std::size_t>(total) : 0);
-  MPI_Gatherv(rows.data(), n, MPI_DOUBLE, all.data(), counts.data(), disp.data(), MPI_DOUBLE, 0, w.comm());
+  MPI_Gatherv(s.rows.data(), n, MPI_DOUBLE, all.data(), counts.data(), disp.data(), MPI_DOUBLE, 0, w.comm());
   std::vector<double> sorted;
   if (rank == 0) {
+    constexpr int kWidth = kCoupledRowWidth;
     const std::size_t nn = all.size() / kWidth;
     std::vector<std::size_t> order(nn);
     for (std::size_t k = 0; k < nn; ++k) order[k] = k;
@@ -91,56 +100,74 @@ std::string write_coupled_checkpoint(CheckpointWriter &w, FeModel &model, const 
     sorted.reserve(all.size());
     for (std::size_t k : order) sorted.insert(sorted.end(), &all[k * kWidth], &all[k * kWidth] + kWidth);
   }
-  std::int64_t nodes = static_cast<std::int64_t>(s.node.size());
-  MPI_Allreduce(MPI_IN_PLACE, &nodes, 1, MPI_INT64_T, MPI_SUM, w.comm());
-  w.group("coupled");
-  w.attribute("coupled", "fe_steps", s.fe_steps);
-  w.attribute("coupled", "steps_in_interval", static_cast<std::int64_t>(s.steps_in_interval));
-  w.attribute("coupled", "held", static_cast<std::int64_t>(s.held));
-  w.attribute("coupled", "mass_scale", model.mass_scale());
-  w.attribute("coupled", "nodes", nodes);
-  const DynamicRelaxation::State ds = dr.state();
-  w.attribute("coupled", "dr_steps", ds.steps);
-  w.attribute("coupled", "dr_damping", ds.damping);
-  w.attribute("coupled", "dr_last_ratio", ds.last_ratio);
-  w.attribute("coupled", "dr_have_previous", static_cast<std::int64_t>(ds.have_previous));
-  w.attribute("coupled", "dr_averaged", ds.averaged);
-  w.write("coupled/last_interval_force",
-          rank == 0
-              ? std::vector<double>{s.last_interval_force.x, s.last_interval_force.y, s.last_interval_force.z}
-              : std::vector<double>{},
-          3);
-  w.write("coupled/state", sorted, kWidth);
-  return std::to_string(nodes) + " FE nodes, step " + std::to_string(s.steps_in_interval) +
+  w.group(group);
+  w.attribute(group, "fe_steps", s.fe_steps);
+  w.attribute(group, "steps_in_interval", s.steps_in_interval);
+  w.attribute(group, "held", static_cast<std::int64_t>(s.held));
+  w.attribute(group, "mass_scale", s.mass_scale);
+  w.attribute(group, "nodes", s.nodes);
+  w.attribute(group, "dr_steps", s.dr.steps);
+  w.attribute(group, "dr_damping", s.dr.damping);
+  w.attribute(group, "dr_last_ratio", s.dr.last_ratio);
+  w.attribute(group, "dr_have_previous", static_cast<std::int64_t>(s.dr.have_previous));
+  w.attribute(group, "dr_averaged", s.dr.averaged);
+  const Vec3 &f = s.last_interval_force;
+  w.write(group + "/last_interval_force",
+          rank == 0 ? std::vector<double>{f.x, f.y, f.z} : std::vector<double>{}, 3);
+  w.write(group + "/state", sorted, kCoupledRowWidth);
+  return std::to_string(s.nodes) + " FE nodes, step " + std::to_string(s.steps_in_interval) +
          " of an FE interval";
 }
 
-void read_coupled_checkpoint(const CheckpointReader &r, FeModel &model, DynamicRelaxation &dr,
-                             Coupling &coupling) {
-  r.check(r.has("coupled")
-              ? ""
-              : "has no coupled (FE and coupling) section: it was written by a DEM-only run (-study "
-                "dem)");
-  const std::int64_t nodes = r.int_attribute("coupled", "nodes");
-  r.check(nodes != model.mesh().global_nodes()
-              ? "holds " + std::to_string(nodes) + " FE nodes, this run's mesh has " +
+std::string write_coupled_checkpoint(CheckpointWriter &w, FeModel &model, const DynamicRelaxation &dr,
+                                     Coupling &coupling) {
+  return write_coupled_state(w, capture_coupled_state(model, dr, coupling), "coupled");
+}
+
+CoupledState read_coupled_state(const CheckpointReader &r, const std::string &group, const FeModel &model) {
+  r.check(r.has(group) ? ""
+                       : "has no coupled (FE and coupling) section: it was written by a DEM-only run (-study "
+                         "dem)");
+  CoupledState s;
+  s.nodes = r.int_attribute(group, "nodes");
+  r.check(s.nodes != model.mesh().global_nodes()
+              ? "holds " + std::to_string(s.nodes) + " FE nodes, this run's mesh has " +
                     std::to_string(model.mesh().global_nodes()) + " (a different mesh)"
               : "");
-  const double scale = r.real_attribute("coupled", "mass_scale");
-  r.check(scale != model.mass_scale() ? "was written with FE mass scale " + std::to_string(scale) +
-                                            ", this run's setup gives " + std::to_string(model.mass_scale())
-                                      : "");
-  std::vector<double> rows, lif;
-  r.read("coupled/state", 0, nodes, kWidth, rows);
-  r.read("coupled/last_interval_force", 0, 1, 3, lif);
-  Coupling::State s;
-  s.fe_steps = r.int_attribute("coupled", "fe_steps");
-  s.steps_in_interval = static_cast<int>(r.int_attribute("coupled", "steps_in_interval"));
-  s.held = r.int_attribute("coupled", "held") != 0;
+  s.mass_scale = r.real_attribute(group, "mass_scale");
+  r.check(s.mass_scale != model.mass_scale()
+              ? "was written with FE mass scale " + std::to_string(s.mass_scale) +
+                    ", this run's setup gives " + std::to_string(model.mass_scale())
+              : "");
+  std::vector<double> lif;
+  r.read(group + "/state", 0, s.nodes, kCoupledRowWidth, s.rows);
+  r.read(group + "/last_interval_force", 0, 1, 3, lif);
   s.last_interval_force = get3(lif.data());
+  s.fe_steps = r.int_attribute(group, "fe_steps");
+  s.steps_in_interval = r.int_attribute(group, "steps_in_interval");
+  s.held = r.int_attribute(group, "held") != 0;
+  s.dr.steps = r.int_attribute(group, "dr_steps");
+  s.dr.damping = r.real_attribute(group, "dr_damping");
+  s.dr.last_ratio = r.real_attribute(group, "dr_last_ratio");
+  s.dr.have_previous = r.int_attribute(group, "dr_have_previous") != 0;
+  s.dr.averaged = r.int_attribute(group, "dr_averaged");
+  return s;
+}
+
+namespace {
+
+// The FE state of this rank's owned nodes from the rows; "" or what is missing.
+std::string apply_rows(const CoupledState &cs, FeModel &model, DynamicRelaxation &dr, Coupling::State &s) {
+  constexpr int kWidth = kCoupledRowWidth;
+  const std::size_t nodes = cs.rows.size() / kWidth;
+  s.fe_steps = cs.fe_steps;
+  s.steps_in_interval = static_cast<int>(cs.steps_in_interval);
+  s.held = cs.held;
+  s.last_interval_force = cs.last_interval_force;
   std::vector<std::pair<std::int64_t, std::size_t>> row_of;
-  for (std::int64_t k = 0; k < nodes; ++k) {
-    const double *p = &rows[static_cast<std::size_t>(k) * kWidth];
+  row_of.reserve(nodes);
+  for (std::size_t k = 0; k < nodes; ++k) {
+    const double *p = &cs.rows[k * kWidth];
     s.node.push_back(bits_as_int64(p[0]));
     s.start.push_back(get3(p + 7));
     s.velocity.push_back(get3(p + 10));
@@ -151,9 +178,8 @@ void read_coupled_checkpoint(const CheckpointReader &r, FeModel &model, DynamicR
       e.lo = bits_as_int64(p[17 + 2 * c]);
       s.sums.push_back(e);
     }
-    row_of.push_back({s.node.back(), static_cast<std::size_t>(k)});
+    row_of.push_back({s.node.back(), k});
   }
-  // The FE state of this rank's owned nodes.
   const FeMesh &mesh = model.mesh();
   std::string bad;
   PetscScalar *u, *vel, *fp, *pa, *fa;
@@ -170,7 +196,7 @@ void read_coupled_checkpoint(const CheckpointReader &r, FeModel &model, DynamicR
       bad = "has no state for FE node " + std::to_string(mesh.node_id(v));
       break;
     }
-    const double *p = &rows[it->second * kWidth];
+    const double *p = &cs.rows[it->second * kWidth];
     const PetscInt d = mesh.owned_dof(v);
     for (int c = 0; c < 3; ++c) {
       u[d + c] = p[1 + c], vel[d + c] = p[4 + c], fp[d + c] = p[22 + c];
@@ -182,16 +208,32 @@ void read_coupled_checkpoint(const CheckpointReader &r, FeModel &model, DynamicR
   FEDEM_PETSC(VecRestoreArray(dr.previous_force(), &fp));
   FEDEM_PETSC(VecRestoreArray(dr.average_load(), &pa));
   FEDEM_PETSC(VecRestoreArray(dr.average_internal_force(), &fa));
-  r.check(bad);
-  DynamicRelaxation::State ds;
-  ds.steps = r.int_attribute("coupled", "dr_steps");
-  ds.damping = r.real_attribute("coupled", "dr_damping");
-  ds.last_ratio = r.real_attribute("coupled", "dr_last_ratio");
-  ds.have_previous = r.int_attribute("coupled", "dr_have_previous") != 0;
-  ds.averaged = r.int_attribute("coupled", "dr_averaged");
-  dr.restore(ds);
+  return bad;
+}
+
+void finish_apply(const CoupledState &cs, FeModel &model, DynamicRelaxation &dr, Coupling &coupling,
+                  const Coupling::State &s) {
+  dr.restore(cs.dr);
   model.refresh_local();
   coupling.restore(s);
+}
+
+}  // namespace
+
+void apply_coupled_state(const CoupledState &cs, FeModel &model, DynamicRelaxation &dr, Coupling &coupling) {
+  Coupling::State s;
+  const std::string bad = apply_rows(cs, model, dr, s);
+  check_collective(model.comm(),
+                   bad.empty() ? "" : "the FE state held in memory " + bad + " (internal error)");
+  finish_apply(cs, model, dr, coupling, s);
+}
+
+void read_coupled_checkpoint(const CheckpointReader &r, FeModel &model, DynamicRelaxation &dr,
+                             Coupling &coupling) {
+  const CoupledState cs = read_coupled_state(r, "coupled", model);
+  Coupling::State s;
+  r.check(apply_rows(cs, model, dr, s));
+  finish_apply(cs, model, dr, coupling, s);
 }
 
 }  // namespace fedem

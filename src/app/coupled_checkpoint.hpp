@@ -14,7 +14,9 @@
 // the adaptive damping estimate and the check schedule come from the file, so a run with
 // -fe_damping adaptive resumes bitwise too.
 #pragma once
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include "coupling/coupling.hpp"
 #include "io/checkpoint.hpp"
@@ -28,5 +30,29 @@ std::string write_coupled_checkpoint(CheckpointWriter &w, FeModel &model, const 
 // (call after read_dem_checkpoint, on a Coupling constructed with attach = false).
 void read_coupled_checkpoint(const CheckpointReader &r, FeModel &model, DynamicRelaxation &dr,
                              Coupling &coupling);
+
+// The section's content held as data (a HeldState's): the cycle's and the relaxation's scalars,
+// and per FE node one row of kCoupledRowWidth doubles: id (raw bits), u, v, the interval's start
+// positions and velocity, the facet distribution positions, the reaction sums (6 int64 words, raw
+// bits), the relaxation's previous internal force, averaged load and internal force. A capture
+// holds this rank's owned nodes, a read all of them; either by ascending node id.
+constexpr int kCoupledRowWidth = 31;
+struct CoupledState {
+  std::int64_t fe_steps = 0, steps_in_interval = 0, nodes = 0;
+  bool held = false;
+  double mass_scale = 0;
+  Vec3 last_interval_force;
+  DynamicRelaxation::State dr;
+  std::vector<double> rows;
+};
+// Collective: the run's state now (changes nothing: the run goes on bitwise as if it had not).
+CoupledState capture_coupled_state(FeModel &model, const DynamicRelaxation &dr, Coupling &coupling);
+// Collective: into group `group` (its parents made already); returns the log note.
+std::string write_coupled_state(CheckpointWriter &w, const CoupledState &s, const std::string &group);
+// Collective: group `group` of a checkpoint, checked against this run's mesh and mass scale.
+CoupledState read_coupled_state(const CheckpointReader &r, const std::string &group, const FeModel &model);
+// Collective: the FE state and the cycle back, attached to the DEM as it is (after its
+// restore_state(); the coupling detached from it before that, as a restart's is).
+void apply_coupled_state(const CoupledState &s, FeModel &model, DynamicRelaxation &dr, Coupling &coupling);
 
 }  // namespace fedem

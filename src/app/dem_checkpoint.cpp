@@ -61,35 +61,39 @@ Body body_from_row(const double *p) {
 }  // namespace
 
 std::string write_dem_checkpoint(CheckpointWriter &w, const DemSystem &dem) {
+  DemState s;
+  dem.export_state(s);
+  return write_dem_state(w, std::move(s), "dem");
+}
+
+std::string write_dem_state(CheckpointWriter &w, DemState s, const std::string &group) {
   MPI_Comm comm = w.comm();
   int rank = 0, size = 1;
   MPI_Comm_rank(comm, &rank);
   MPI_Comm_size(comm, &size);
-  DemState s;
-  dem.export_state(s);
   std::int64_t local[2] = {static_cast<std::int64_t>(s.size()),
                            static_cast<std::int64_t>(s.records.partner.size())},
                total[2] = {0, 0};
   MPI_Allreduce(local, total, 2, MPI_INT64_T, MPI_SUM, comm);
-  w.group("dem");
-  w.attribute("dem", "step", s.step);
-  w.attribute("dem", "time", s.time);
-  w.attribute("dem", "dt", s.dt);
-  w.attribute("dem", "skin", s.skin);
-  w.attribute("dem", "max_radius", s.max_radius);
-  w.attribute("dem", "rebuilds", s.rebuilds);
-  w.attribute("dem", "last_rebuild_step", s.last_rebuild_step);
-  w.attribute("dem", "need_rebuild", static_cast<std::int64_t>(s.need_rebuild));
-  w.attribute("dem", "max_imbalance", s.max_imbalance);
-  w.attribute("dem", "freeze_level", s.freeze_level);
-  w.attribute("dem", "ranks", static_cast<std::int64_t>(size));
-  w.attribute("dem", "particles", total[0]);
-  w.attribute("dem", "records", total[1]);
-  w.write("dem/slab_bounds", rank == 0 ? s.slab_bounds : std::vector<double>());
+  w.group(group);
+  w.attribute(group, "step", s.step);
+  w.attribute(group, "time", s.time);
+  w.attribute(group, "dt", s.dt);
+  w.attribute(group, "skin", s.skin);
+  w.attribute(group, "max_radius", s.max_radius);
+  w.attribute(group, "rebuilds", s.rebuilds);
+  w.attribute(group, "last_rebuild_step", s.last_rebuild_step);
+  w.attribute(group, "need_rebuild", static_cast<std::int64_t>(s.need_rebuild));
+  w.attribute(group, "max_imbalance", s.max_imbalance);
+  w.attribute(group, "freeze_level", s.freeze_level);
+  w.attribute(group, "ranks", static_cast<std::int64_t>(size));
+  w.attribute(group, "particles", total[0]);
+  w.attribute(group, "records", total[1]);
+  w.write(group + "/slab_bounds", rank == 0 ? s.slab_bounds : std::vector<double>());
   std::vector<double> bodies;
   if (rank == 0)
     for (const Body &b : s.bodies) body_row(b, bodies);
-  w.write("dem/bodies", bodies, kBodyWidth);
+  w.write(group + "/bodies", bodies, kBodyWidth);
   const std::string note = "dem: " + std::to_string(total[0]) + " particles, " + std::to_string(total[1]) +
                            " contact records, lists of step " + std::to_string(s.last_rebuild_step) +
                            ", rebuild pending: " + (s.need_rebuild ? "yes" : "no");
@@ -137,14 +141,14 @@ std::string write_dem_checkpoint(CheckpointWriter &w, const DemSystem &dem) {
     ids[k] = s.id[order[k]];
     mat[k] = s.mat[order[k]];
   }
-  w.write("dem/id", ids);
-  w.write("dem/material", mat);
-  w.write("dem/radius", scalars(s.r));
-  w.write("dem/x", vectors(s.x), 3);
-  w.write("dem/v", vectors(s.v), 3);
-  w.write("dem/w", vectors(s.w), 3);
-  w.write("dem/x_ref", vectors(s.x_ref), 3);
-  w.write("dem/x_build", vectors(s.x_build), 3);
+  w.write(group + "/id", ids);
+  w.write(group + "/material", mat);
+  w.write(group + "/radius", scalars(s.r));
+  w.write(group + "/x", vectors(s.x), 3);
+  w.write(group + "/v", vectors(s.v), 3);
+  w.write(group + "/w", vectors(s.w), 3);
+  w.write(group + "/x_ref", vectors(s.x_ref), 3);
+  w.write(group + "/x_build", vectors(s.x_build), 3);
   // Each particle's records by partner: their order in memory follows the rank's list.
   partner.reserve(s.records.partner.size());
   col.clear();
@@ -163,38 +167,38 @@ std::string write_dem_checkpoint(CheckpointWriter &w, const DemSystem &dem) {
       col.insert(col.end(), {h.ft.x, h.ft.y, h.ft.z, h.roll.x, h.roll.y, h.roll.z});
     }
   }
-  w.write("dem/record_count", nrec);
-  w.write("dem/record_partner", partner);
-  w.write("dem/record_history", col, 6);
+  w.write(group + "/record_count", nrec);
+  w.write(group + "/record_partner", partner);
+  w.write(group + "/record_history", col, 6);
   return note;
 }
 
 void read_dem_checkpoint(const CheckpointReader &r, DemSystem &dem) {
-  dem.restore_state(read_dem_state(r));
+  dem.restore_state(read_dem_state(r, "dem"));
 }
 
-DemState read_dem_state(const CheckpointReader &r) {
+DemState read_dem_state(const CheckpointReader &r, const std::string &group) {
   MPI_Comm comm = r.comm();
   DemState s;
-  s.step = r.int_attribute("dem", "step");
-  s.time = r.real_attribute("dem", "time");
-  s.dt = r.real_attribute("dem", "dt");
-  s.skin = r.real_attribute("dem", "skin");
-  s.max_radius = r.real_attribute("dem", "max_radius");
-  s.rebuilds = r.int_attribute("dem", "rebuilds");
-  s.last_rebuild_step = r.int_attribute("dem", "last_rebuild_step");
-  s.need_rebuild = r.int_attribute("dem", "need_rebuild") != 0;
-  s.max_imbalance = r.real_attribute("dem", "max_imbalance");
-  s.freeze_level = r.real_attribute("dem", "freeze_level");
-  const std::int64_t particles = r.int_attribute("dem", "particles");
-  const std::int64_t records = r.int_attribute("dem", "records");
-  r.read("dem/slab_bounds", 0, r.rows("dem/slab_bounds", 1), 1, s.slab_bounds);
+  s.step = r.int_attribute(group, "step");
+  s.time = r.real_attribute(group, "time");
+  s.dt = r.real_attribute(group, "dt");
+  s.skin = r.real_attribute(group, "skin");
+  s.max_radius = r.real_attribute(group, "max_radius");
+  s.rebuilds = r.int_attribute(group, "rebuilds");
+  s.last_rebuild_step = r.int_attribute(group, "last_rebuild_step");
+  s.need_rebuild = r.int_attribute(group, "need_rebuild") != 0;
+  s.max_imbalance = r.real_attribute(group, "max_imbalance");
+  s.freeze_level = r.real_attribute(group, "freeze_level");
+  const std::int64_t particles = r.int_attribute(group, "particles");
+  const std::int64_t records = r.int_attribute(group, "records");
+  r.read(group + "/slab_bounds", 0, r.rows(group + "/slab_bounds", 1), 1, s.slab_bounds);
   std::vector<double> bodies;
-  r.read("dem/bodies", 0, r.rows("dem/bodies", kBodyWidth), kBodyWidth, bodies);
+  r.read(group + "/bodies", 0, r.rows(group + "/bodies", kBodyWidth), kBodyWidth, bodies);
   for (std::size_t k = 0; k + kBodyWidth <= bodies.size(); k += kBodyWidth)
     s.bodies.push_back(body_from_row(&bodies[k]));
-  r.check(r.rows("dem/id", 1) != particles || r.rows("dem/record_partner", 1) != records
-              ? "is corrupt: its 'dem' datasets disagree with its particle and record counts"
+  r.check(r.rows(group + "/id", 1) != particles || r.rows(group + "/record_partner", 1) != records
+              ? "is corrupt: its '" + group + "' datasets disagree with its particle and record counts"
               : "");
 
   std::int64_t first = 0, count = 0;
@@ -204,18 +208,18 @@ DemState read_dem_state(const CheckpointReader &r) {
                 "Vec3 and ContactHistory are plain doubles");
   const auto n = static_cast<std::size_t>(count);
   std::vector<int> nrec;
-  r.read("dem/id", first, count, 1, s.id);
-  r.read("dem/material", first, count, 1, s.mat);
-  r.read("dem/radius", first, count, 1, s.r);
-  for (auto [name, col] : {std::pair{"dem/x", &s.x},
-                           {"dem/v", &s.v},
-                           {"dem/w", &s.w},
-                           {"dem/x_ref", &s.x_ref},
-                           {"dem/x_build", &s.x_build}}) {
+  r.read(group + "/id", first, count, 1, s.id);
+  r.read(group + "/material", first, count, 1, s.mat);
+  r.read(group + "/radius", first, count, 1, s.r);
+  for (auto [name, col] : {std::pair{group + "/x", &s.x},
+                           {group + "/v", &s.v},
+                           {group + "/w", &s.w},
+                           {group + "/x_ref", &s.x_ref},
+                           {group + "/x_build", &s.x_build}}) {
     col->resize(n);
     r.read(name, first, count, 3, reinterpret_cast<double *>(col->data()));
   }
-  r.read("dem/record_count", first, count, 1, nrec);
+  r.read(group + "/record_count", first, count, 1, nrec);
   // This rank's records follow those of the particles before its share.
   std::int64_t mine = 0, before = 0, total = 0;
   std::string bad;
@@ -229,9 +233,9 @@ DemState read_dem_state(const CheckpointReader &r) {
   if (rank == 0) before = 0;
   MPI_Allreduce(&mine, &total, 1, MPI_INT64_T, MPI_SUM, comm);
   r.check(!bad.empty() ? bad : (total != records ? "is corrupt: its record counts do not add up" : ""));
-  r.read("dem/record_partner", before, mine, 1, s.records.partner);
+  r.read(group + "/record_partner", before, mine, 1, s.records.partner);
   s.records.hist.resize(static_cast<std::size_t>(mine));
-  r.read("dem/record_history", before, mine, 6, reinterpret_cast<double *>(s.records.hist.data()));
+  r.read(group + "/record_history", before, mine, 6, reinterpret_cast<double *>(s.records.hist.data()));
   s.records.offset.assign(1, 0);
   s.records.offset.reserve(n + 1);
   for (int c : nrec) s.records.offset.push_back(s.records.offset.back() + static_cast<std::size_t>(c));

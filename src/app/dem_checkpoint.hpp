@@ -20,10 +20,14 @@ namespace fedem {
 //              records in turn, sorted by partner (contact_records.hpp: ids, walls, external keys)
 // so the file does not depend on the rank count.
 std::string write_dem_checkpoint(CheckpointWriter &w, const DemSystem &dem);
+// Collective: the same section for a state held as data (each rank its share, any split: a
+// HeldState's), into group `group` (its parent groups made already).
+std::string write_dem_state(CheckpointWriter &w, DemState s, const std::string &group);
 // Collective: each rank reads an even share of the particles and restore_state() sends them to
 // their owners. `dem` is constructed with the run's options and has no particles yet.
 void read_dem_checkpoint(const CheckpointReader &r, DemSystem &dem);
-// Collective: this rank's even share of the state in the file (what read_dem_checkpoint restores).
-DemState read_dem_state(const CheckpointReader &r);
+// Collective: this rank's even share of the state in group `group` of the file (what
+// read_dem_checkpoint restores from "dem").
+DemState read_dem_state(const CheckpointReader &r, const std::string &group = "dem");
 
 }  // namespace fedem

@@ -396,6 +396,13 @@ void DemSystem::restore_state(const DemState &mine) {
   restoring_ = false;
 }
 
+void DemSystem::set_clock(std::int64_t step, double time) {
+  for (Body &b : bodies_) b.motion_t0 += time - time_;
+  last_rebuild_step_ += step - step_;
+  step_ = step;
+  time_ = time;
+}
+
 void DemSystem::rebuild() {
   PhaseScope s(t_migrate_);
   check_collective(comm_, deep_overlap_);

@@ -13,9 +13,10 @@
 // summed over the same partners in the same order at any np, and ghosts carry the owner's bits.
 //
 // Sources: dem_system.cpp (set-up, state export and restore, rebuild, step, integration),
-// bodies.cpp (rigid bodies: faces, materials, motion, loads), neighbor_list.cpp (cell grid, sort, lists), migration.cpp (packing, migration, load balance,
-// ghosts, domain check), force_loop.cpp (pair, wall and external forces; contact_batch.hpp),
-// dem_measurements.cpp (counts, energy, weight, unbalanced force, wall forces, contacts, memory).
+// bodies.cpp (rigid bodies: faces, materials, motion, loads), neighbor_list.cpp (cell grid, sort, lists),
+// migration.cpp (packing, migration, load balance, ghosts, domain check), force_loop.cpp (pair, wall and
+// external forces; contact_batch.hpp), dem_measurements.cpp (counts, energy, weight, unbalanced force, wall
+// forces, contacts, memory).
 #pragma once
 #include <mpi.h>
 
@@ -207,6 +208,11 @@ class DemSystem {
   // by its pairs in them), and so is the rebuild counter (the load-balance schedule). The time step is
   // -dem_dt if set (DemParams::dt > 0), else the state's; the skin and maximum radius are the state's.
   void restore_state(const DemState &mine);
+  // The clock (step count, simulated time) set to these values, the state left as it is: a state
+  // restored within a run (app/held_state.hpp) keeps the run's clock, so that the step numbers of
+  // snapshots and checkpoints go on rising. A prescribed motion keeps its phase (its start time
+  // moves with the clock); nothing else depends on the clock. Every rank the same values.
+  void set_clock(std::int64_t step, double time);
 
   void step();
   // Collective: copies the owners' current positions and velocities into the ghosts (a step

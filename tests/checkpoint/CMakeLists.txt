@@ -3,6 +3,9 @@
 fedem_add_mpi_test(NAME checkpoint_file SOURCES test_checkpoint_file.cpp NP 1 2 3 TIMEOUT 60)
 fedem_add_mpi_test(NAME checkpoint_dem_restore SOURCES test_dem_restore.cpp NP 1 2 3 TIMEOUT 120)
 target_compile_definitions(checkpoint_dem_restore PRIVATE FEDEM_TEST_DATA="${CMAKE_SOURCE_DIR}/tests/data")
+# A coupled run's whole state held in memory (app/held_state.hpp), put back later in the same run
+# and read back from a checkpoint's group: the run goes on bitwise from it.
+fedem_add_mpi_test(NAME held_state_restore SOURCES test_held_state.cpp NP 1 2 3 TIMEOUT 120)
 
 # The real program on the 4,000-particle bed (the deck of dem_bed_rank_invariance): the
 # reference runs at np = 1 and 2 are fixtures; restarts at np = 1, 2, 3, a SIGKILL while

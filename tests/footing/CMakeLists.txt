@@ -10,6 +10,10 @@
 #                                     is the failure stop: recorded as not held, the run ends
 #   footing_pressure_at_s_over_B      summary.json's pressure at s/B = 0.02 ... 0.15 against a hand
 #                                     interpolation of the np 1 curve and tools/footing_compare.py
+#   footing_bracket_resolved          the np 1 run's failure bracketed to -footing_resolution by going
+#                                     back to the held state and halving the failed increment
+#   footing_curve_increment_10,       the same fixture in 10 kPa increments: a bracket that agrees
+#   footing_bracket_increment_size    with the 20 kPa run's (the failure rule is per kPa)
 #   footing_curve_rank_invariance     np 1 and np 2: the same curve to the last digit
 #   footing_resume_np1, _np2          the np 2 run resumed from its checkpoints at np 1 and 2: the
 #                                     same curve; also from one rewritten without the curve's step
@@ -26,7 +30,9 @@ set(ft_work ${CMAKE_CURRENT_BINARY_DIR}/work)
 set(ft_deck ${CMAKE_CURRENT_SOURCE_DIR}/fixture.opts)
 set(ft_pack ${ft_work}/pack-N1.h5)
 # The loading: increments of 20 kPa, halved (down to 10 kPa) after one other than the first that
-# settled more than 0.8 mm; failure when an increment settles 1.6 mm (0.04 B) without equilibrium. The tolerances are
+# settled more than 0.8 mm; failure when an increment settles more than 5 times the initial
+# tangent's settlement per kPa without equilibrium (the first two: 1.6 mm, 0.04 B), bracketed to
+# 2.5 kPa (the defaults). The tolerances are
 # loose (the FE residual of this sheet under a 40 mm footing settles near 0.15-0.2), but they are
 # what the check holds the recorded rows to. The sheet's fields are named at the first increment
 # (-footing_field_pressure 20 kPa), which the resumed runs must name too.
@@ -86,8 +92,24 @@ endforeach()
 
 # A step cap the first increment cannot settle within (the release needs about 4,400 steps, the
 # first increment about 8,200): the failure stop, a row not held, bearing capacity 0.
+# Without the bracket's bisection (-footing_resolution 0): a capped increment ends the loading.
 ft_test(footing_step_cap_stops_loading PROCESSORS 2 REQUIRES footing_pack ENV "CHECK_ARGS=--min-held=0 --stop=cap"
-        COMMAND ${ft_run} 2 ${ft_work}/step_cap ${FEDEM_H5PY_PYTHON} -- ${ft_footing} -footing_max_steps 6000)
+        COMMAND ${ft_run} 2 ${ft_work}/step_cap ${FEDEM_H5PY_PYTHON} -- ${ft_footing} -footing_max_steps 6000
+                -footing_resolution 0)
+
+# The bearing capacity bracketed: the np 1 run fails, goes back to the held state and halves the
+# failed increment until the bracket [held, failed] is 2.5 kPa wide (-footing_resolution). The
+# failure rule does not depend on the increment's size: the same fixture loaded in 10 kPa
+# increments (footing_curve_increment_10) closes a bracket that agrees with the 20 kPa run's.
+ft_test(footing_curve_increment_10 PROCESSORS 1 SETUP footing_inc10 REQUIRES footing_pack
+        ENV "CHECK_ARGS=--stop=failure"
+        COMMAND ${ft_run} 1 ${ft_work}/inc10 ${FEDEM_H5PY_PYTHON} -- ${ft_footing} -footing_increment 10e3)
+add_test(NAME footing_bracket_resolved
+         COMMAND ${FEDEM_H5PY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_bracket.py ${ft_work}/np1)
+set_tests_properties(footing_bracket_resolved PROPERTIES TIMEOUT 30 FIXTURES_REQUIRED footing_np1)
+add_test(NAME footing_bracket_increment_size
+         COMMAND ${FEDEM_H5PY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_bracket.py ${ft_work}/np1 ${ft_work}/inc10)
+set_tests_properties(footing_bracket_increment_size PROPERTIES TIMEOUT 30 FIXTURES_REQUIRED "footing_np1;footing_inc10")
 
 ft_test(footing_curve_rank_invariance PROCESSORS 1 REQUIRES "footing_np1;footing_np2" TIMEOUT 30
         COMMAND ${FEDEM_H5PY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/same_curve.py ${ft_work}/np1 ${ft_work}/np2
@@ -140,6 +162,13 @@ fedem_add_error_test(NAME footing_gain NP 1 REGEX "^fedem: -footing_gain must be
                      ARGS ${ft_footing} -footing_gain 0)
 fedem_add_error_test(NAME footing_check_every NP 1 REGEX "^fedem: -footing_check_every must be >= 1$"
                      ARGS ${ft_footing} -footing_check_every 0)
+fedem_add_error_test(NAME footing_failure_rule NP 1
+                     REGEX "^fedem: option -footing_failure_rule: 'speedy' is not one of tangent, settlement$"
+                     ARGS ${ft_footing} -footing_failure_rule speedy)
+fedem_add_error_test(NAME footing_resolution NP 2 REGEX "^fedem: -footing_resolution must be >= 0 \\(Pa\\)$"
+                     ARGS ${ft_footing} -footing_resolution -1)
+fedem_add_error_test(NAME footing_failure_compliance NP 1 REGEX "^fedem: -footing_failure_compliance must be > 1$"
+                     ARGS ${ft_footing} -footing_failure_compliance 0.5)
 fedem_add_error_test(NAME footing_misspelled NP 2 REGEX "unknown option -footing_incremnt 5e3 \\(did you mean -footing_increment\\?\\)"
                      ARGS ${ft_footing} -footing_incremnt 5e3)
 # The footing study places the sheets by -footing_u/-footing_h: a different -fe_grid_top_z is refused.

@@ -8,13 +8,17 @@ line and deck):
     within -footing_pressure_tolerance x max(q, -footing_increment) of the target, on an
     equilibrium check (steps a multiple of -footing_check_every, at most -footing_max_steps);
   - the pressures are the targets the schedule gives (the first increment, halved after an
-    increment other than the first that settled more than -footing_refine_settlement x B, never below
-    -footing_min_increment, stopping at -footing_field_pressure and -footing_max_pressure), so
-    they increase; the settlement never decreases;
-  - a row without equilibrium (converged = 0) is the last one, and it is explained: it settled
-    more than -footing_failure_settlement x B or ran -footing_max_steps; then the summary reports
-    the failure and the bearing capacity is the last pressure held; without one the loading
-    stopped at a limit;
+    increment other than the first held that settled more than -footing_refine_settlement x B,
+    never below -footing_min_increment, stopping at -footing_field_pressure and
+    -footing_max_pressure; after a failed row the middle of the bracket [held, failed], from the
+    state held, until the bracket is no wider than -footing_resolution), and each row started
+    from the state of the last row held (its start_step), no held row below its settlement;
+  - a row without equilibrium (converged = 0) is explained: it settled more than the failure
+    rule's limit (-footing_failure_rule tangent: -footing_failure_compliance times the initial
+    tangent's settlement per Pa of the increment, the tangent that of the second row held; before
+    it, and under rule settlement, -footing_failure_settlement x B) or ran -footing_max_steps; the
+    summary reports the failure, the bearing capacity (the last pressure held), the bracket
+    [held, failed] and the go-backs; without a failure the loading stopped at a limit;
   - each row's step is the previous row's plus its steps, and names the increment's
     snapshots (particles_<step>.h5, geogrid_<step>.h5);
   - geogrid_profiles.csv has one row per sheet for each increment held; summary.json names the
@@ -27,7 +31,8 @@ Usage: check_curve.py OUT_DIR [--set=OPTION=VALUE ...] [--min-held=N] [--stop=fa
                       [--expect-failure=TEXT]
   --set replaces an option's value for the check only;
   --min-held: at least N increments held (default 2: a curve);
-  --stop: how the loading must have ended (the failure settlement, the step cap, a limit);
+  --stop: how the loading must have ended (the failure rule's limit, last of all or closing the
+    bracket; the step cap; a limit);
   --expect-failure: the check must fail, with a failure that contains TEXT (the tests that show
     the check can fail run it on good rows with a tolerance those rows do not meet).
 Exit 0: all checks pass (with --expect-failure: the expected failure was found); 1 otherwise.
@@ -45,6 +50,7 @@ DEFAULTS = {  # footing_options.hpp's defaults, for options the run did not give
     "-footing_rest_speed": 1e-4, "-footing_pressure_tolerance": 0.02, "-footing_tolerance": 1e-2,
     "-footing_fe_tolerance": 1e-3, "-footing_check_every": 500, "-footing_max_steps": 200000,
     "-footing_field_pressure": 125e3, "-footing_width": 0.076, "-fe_grid_layers": 1,
+    "-footing_failure_compliance": 5, "-footing_resolution": 2.5e3, "-footing_seat_pressure": 1e3,
 }
 
 
@@ -119,20 +125,33 @@ def main():
     check_every, max_steps = opt("-footing_check_every"), opt("-footing_max_steps")
     refine, fail_s = opt("-footing_refine_settlement"), opt("-footing_failure_settlement")
     max_p, field_p = opt("-footing_max_pressure"), opt("-footing_field_pressure")
-    q_expected, dq, s_before = min(inc, max_p), inc, 0.0
+    rule, k_tan = given.get("-footing_failure_rule", "tangent"), opt("-footing_failure_compliance")
+    res, seat = opt("-footing_resolution"), opt("-footing_seat_pressure")
+    q_expected, dq = min(inc, max_p), inc
+    # The state each increment starts from (the seated footing, then the last increment held), the
+    # initial tangent (settlement per Pa of the second increment held), the lowest failed target.
+    from_q, from_s, from_row = seat, 0.0, None
+    n_held, tangent, q_failed, ended, go_backs, stop = 0, 0.0, None, False, 0, "limit"
     for k, r in enumerate(rows):
         q, s = 1e3 * r["pressure_kPa"], 1e-3 * r["settlement_mm"]
         print(f"{r['pressure_kPa']:7.4g} {r['settlement_mm']:8.4f} {int(r['steps']):6d} "
               f"{r['unbalanced_force_ratio']:10.3e} {r['fe_residual_ratio']:9.3e} {r['footing_speed_m_s']:10.3e} "
               f"{r['measured_pressure_kPa']:8.4g}  {int(r['converged'])}")
         where = f"row {k + 1} (q = {r['pressure_kPa']:g} kPa)"
+        check(not ended, f"{where}: the loading should have ended with the row before")
         check(abs(q - q_expected) <= 1e-6 * q_expected + 1e-3,
               f"{where}: the schedule's target is {q_expected / 1e3:g} kPa")
-        check(s >= s_before, f"{where}: the settlement {s * 1e3:g} mm is below the previous {s_before * 1e3:g} mm")
         check(int(r["steps"]) % int(check_every) == 0 and r["steps"] <= max_steps,
               f"{where}: {int(r['steps'])} steps is not an equilibrium check (every {check_every:g}, at most "
               f"{max_steps:g})")
+        # It started from the held state: its step (the seated footing's for the first rows).
+        want_start = from_row["step"] if from_row is not None else rows[0]["step"] - rows[0]["steps"]
+        if "start_step" in r:
+            check(r["start_step"] == want_start,
+                  f"{where}: started from step {int(r['start_step'])}, not the held state's {int(want_start)}")
+        ds = s - from_s
         if r["converged"] == 1:
+            check(ds >= 0, f"{where}: the settlement {s * 1e3:g} mm is below the held state's {from_s * 1e3:g} mm")
             check(below(r["unbalanced_force_ratio"], tol) and r["unbalanced_force_ratio"] >= 0,
                   f"{where}: held with the unbalanced-force ratio {r['unbalanced_force_ratio']:g}, not < {tol:g}")
             if sheets > 0 and fe_tol > 0:
@@ -144,41 +163,62 @@ def main():
             check(abs(1e3 * r["measured_pressure_kPa"] - q) <= allowed * (1 + SLACK) + 1e-3 * q * SLACK,
                   f"{where}: held at a measured {r['measured_pressure_kPa']:g} kPa, more than "
                   f"{allowed / 1e3:g} kPa from the target")
-            # The study's schedule (footing_study.cpp, stage_finished).
-            if k > 0 and s - s_before > refine * B:
+            # The study's schedule (footing_bracket.cpp).
+            first = n_held == 0
+            n_held += 1
+            if n_held == 2 and q > from_q:
+                tangent = ds / (q - from_q)
+            if not first and ds > refine * B:
                 dq = max(0.5 * dq, min_inc)
-            q_next = q + dq
-            if q < field_p < q_next:
-                q_next = field_p
-            q_expected = min(q_next, max_p)
+            if q_failed is not None:  # bisecting: the bracket's middle, until it is narrow enough
+                if q_failed - q <= res * (1 + 1e-9):
+                    ended, stop = True, "failure"
+                q_next = q + 0.5 * (q_failed - q)
+            else:
+                q_next = q + dq
+                if q < field_p < q_next:
+                    q_next = field_p
+                q_next = min(q_next, max_p)
+            q_expected = q_next
+            from_q, from_s, from_row = q, s, r
         else:
-            check(k == len(rows) - 1, f"{where}: an increment without equilibrium is not the last row")
-            settled = s - s_before
-            by_failure, by_cap = settled > fail_s * B * (1 - SLACK), r["steps"] >= max_steps
+            limit = k_tan * tangent * (q - from_q) if rule == "tangent" and tangent > 0 else fail_s * B
+            by_failure, by_cap = ds > limit * (1 - 1e-3), r["steps"] >= max_steps
             check(by_failure or by_cap,
-                  f"{where}: not held, yet it settled only {settled * 1e3:g} mm (failure at "
-                  f"{fail_s * B * 1e3:g} mm) in {int(r['steps'])} of {max_steps:g} steps")
+                  f"{where}: not held, yet it settled only {ds * 1e3:g} mm (failure at {limit * 1e3:.4g} mm) in "
+                  f"{int(r['steps'])} of {max_steps:g} steps")
             stop = "failure" if by_failure else "cap"
-            print(f"{where}: not held: settled {settled * 1e3:.4g} mm in {int(r['steps'])} steps "
-                  f"(failure at {fail_s * B * 1e3:.4g} mm, cap {max_steps:g} steps): the {stop} stop")
-        s_before = s
-    if not rows or rows[-1]["converged"] == 1:
-        stop = "limit"
+            print(f"{where}: not held: settled {ds * 1e3:.4g} mm in {int(r['steps'])} steps "
+                  f"(failure at {limit * 1e3:.4g} mm, cap {max_steps:g} steps): the {stop} stop")
+            q_failed = q if q_failed is None else min(q_failed, q)
+            if res > 0 and q_failed - from_q > res * (1 + 1e-9):
+                q_expected = from_q + 0.5 * (q_failed - from_q)
+                go_backs += 1
+            else:
+                ended = True
     check(a.stop is None or a.stop == stop, f"the loading ended by the {stop} stop, expected the {a.stop} stop")
 
     results = summary["results"]
-    failed = bool(rows) and rows[-1]["converged"] == 0
+    failed = q_failed is not None
     check(results["failure_reached"] == failed, f"summary: failure_reached {results['failure_reached']}, rows say {failed}")
     check(results["increments"] == len(rows), f"summary: {results['increments']} increments, {len(rows)} rows")
     last_held = held[-1]["pressure_kPa"] if held else 0.0
     check(abs(results["bearing_capacity_kPa"] - last_held) <= 1e-6 * max(last_held, 1),
           f"summary: bearing capacity {results['bearing_capacity_kPa']:g} kPa, the last pressure held is {last_held:g}")
+    want_bracket = [last_held, 1e-3 * q_failed if failed else None]
+    got_bracket = results.get("bearing_capacity_bracket_kPa")
+    check(isinstance(got_bracket, list) and len(got_bracket) == 2 and abs(got_bracket[0] - want_bracket[0]) < 1e-9
+          and (got_bracket[1] is None if not failed else abs(got_bracket[1] - want_bracket[1]) < 1e-9),
+          f"summary: bracket {got_bracket}, the rows say {want_bracket}")
+    check(results.get("go_backs") == go_backs, f"summary: {results.get('go_backs')} go-backs, the rows say {go_backs}")
+    check(isinstance(results.get("bearing_capacity_definition"), str), "summary: no bearing_capacity_definition")
     if not failed and held:
         check(1e3 * held[-1]["pressure_kPa"] >= max_p * (1 - 1e-9) or 1e-3 * held[-1]["settlement_mm"] >= opt(
             "-footing_max_settlement") * B * (1 - SLACK), "no failure, yet neither limit was reached")
 
     # Each row's step: the previous row's plus this increment's steps (the next stage begins on
-    # the step a row is recorded), and naming the increment's snapshot files.
+    # the step a row is recorded, whichever state it starts from), and naming the increment's
+    # snapshot files.
     for k, r in enumerate(rows):
         where = f"row {k + 1} (q = {r['pressure_kPa']:g} kPa)"
         if k > 0:

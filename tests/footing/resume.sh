@@ -5,8 +5,11 @@
 #     the checkpoint, the servo, the stage's state and the FE sheet from the file), and
 #   - the checkpoint at the end of a stage (the run loop writes it one step after the stage's
 #     last step: a checkpoint at that step itself would resume the ended stage),
+#   - a checkpoint inside an increment after REF's first failed one, once it went back to the
+#     held state (the bracket's bisection: the held state from the file's group),
 # each into its own directory; the curves must be REF's (same_curve.py). The loading's last
-# checkpoint is also resumed as an earlier fedem wrote it (rows without the step column).
+# checkpoint before the first failure is also resumed as an earlier fedem wrote it (rows without
+# the step columns).
 # Usage: resume.sh FEDEM MPIEXEC REF NP WORK PYTHON -- the fixture's fedem options...
 set -u
 here=$(cd "$(dirname "$0")" && pwd)
@@ -34,6 +37,14 @@ print(' '.join(str(v['steps']) for k, v in sorted(s.items(), key=lambda kv: int(
 all=$(sed -nE 's/^\[checkpoint\] step ([0-9]+): ([^,]+), .*/\1 \2/p' "$ref.log")
 echo "stage lengths: $ends"
 cases="$mid_step $mid_file"
+# The first failed row's increment is its stage (the loading's stages follow the release, stage 0).
+first_failed=$(awk -F, '!/^#/ && $1 != "pressure_kPa" && $5 == 0 {print $10; exit}' "$ref/load_settlement.csv")
+if [ -n "$first_failed" ]; then
+  read -r bis_step bis_file _ < <(awk -v f="$first_failed" '$3 > f' <<<"$lines" | awk 'NR == 2') || true
+  [ -n "${bis_step:-}" ] || fail "no checkpoint inside an increment after the first failed one (stage $first_failed)"
+  cases="$cases
+$bis_step $bis_file"
+fi
 at=0
 boundary=""
 for n in $ends; do
@@ -63,11 +74,12 @@ while read -r step file; do
   grep -E '^\[footing\] stage [0-9]+: .*\(resumed\)$' "$out.log"
   "$python" "$here/same_curve.py" "$ref" "$out" "checkpoint of step $step resumed at np $np" || status=1
 done <<<"$cases"
-# The last checkpoint of the loading (two rows or more recorded) rewritten as an earlier fedem
-# wrote it, without the curve's step column (old_curve_checkpoint.py): the restored rows' steps
-# are rebuilt from the stage in progress, and the curve, step column included, is REF's.
-read -r old_step old_file _ < <(awk '$3 >= 3' <<<"$lines" | tail -1) || true
-[ -n "${old_step:-}" ] || fail "no checkpoint inside the third increment or later"
+# The last checkpoint of the loading before its first failure (two rows or more recorded)
+# rewritten as an earlier fedem wrote its curve, without the step columns (old_curve_checkpoint.py):
+# the restored rows' steps are rebuilt from the stage in progress, and the curve, step columns
+# included, is REF's.
+read -r old_step old_file _ < <(awk -v f="${first_failed:-1000000}" '$3 >= 3 && $3 <= f' <<<"$lines" | tail -1) || true
+[ -n "${old_step:-}" ] || fail "no checkpoint inside the third increment or later, before the first failure"
 out=$work/old_curve
 rm -rf "$out"
 "$python" "$here/old_curve_checkpoint.py" "$old_file" "$work/old_curve.h5" || fail "could not rewrite $old_file"

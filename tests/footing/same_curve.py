@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """Two footing runs gave the same curve: load_settlement.csv and geogrid_profiles.csv are the same
 text, every column but wall_seconds (the wall-clock time of an increment, which no two runs
-share), and summary.json agrees on the bearing capacity, the final settlement (full precision),
-the number of increments and the field file of -footing_field_pressure. The engine is rank-count independent and its checkpoints restore
+share), and summary.json agrees on the bearing capacity and its bracket, the go-backs, the final
+settlement (full precision), the number of increments, the field file of -footing_field_pressure,
+the pressures at fixed s/B and K0 at release. The engine is rank-count independent and its checkpoints restore
 the state bitwise, so the runs compared here (np 1 against np 2, interrupted and resumed against
 uninterrupted) must agree to the last printed digit.
 
@@ -48,8 +49,9 @@ def main():
         sa = json.load(f)["results"]
     with open(os.path.join(other, "summary.json")) as f:
         sb = json.load(f)["results"]
-    for key in ("bearing_capacity_kPa", "final_settlement_mm", "increments", "failure_reached", "particles",
-                "geogrid_fields_at_field_pressure"):
+    for key in ("bearing_capacity_kPa", "bearing_capacity_bracket_kPa", "go_backs", "final_settlement_mm",
+                "increments", "failure_reached", "particles", "geogrid_fields_at_field_pressure",
+                "pressure_at_s_over_B_kPa", "k0_at_release"):
         if sa.get(key) != sb.get(key):
             status = 1
             print(f"FAIL: {what}: summary {key}: {sa.get(key)!r} against {sb.get(key)!r}")

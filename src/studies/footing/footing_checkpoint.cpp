@@ -1,5 +1,6 @@
 // The footing's checkpoint: the engine's sections and the study's own state (group "footing":
-// the footing body, the increment schedule, the curve and profile rows); footing_resume.cpp reads it.
+// the footing body, the increment schedule and the bracket, the curve and profile rows, and in
+// "footing/held" the state a failed increment goes back to); footing_resume.cpp reads it.
 #include "app/coupled_checkpoint.hpp"
 #include "app/dem_checkpoint.hpp"
 #include "studies/footing/footing_study.hpp"
@@ -25,10 +26,16 @@ std::string FootingStudy::save(CheckpointWriter &w) {
   s.scalars["fe"] = b != nullptr;
   s.scalars["sheet_lift"] = !released_ && packing_ ? packing_->sheet_lift() : 0.0;
   s.scalars["curve_width"] = kCurveWidth;
+  s.scalars["held_increments"] = held_increments_;
+  s.scalars["q_failed"] = q_failed_;
+  s.scalars["tangent"] = tangent_;
+  s.scalars["go_backs"] = static_cast<double>(go_backs_);
   s.series["curve"] = curve_;
   s.series["profiles"] = profiles_;
   s.series["k0"] = k0_;
   s.write(w, "footing");
+  // The state a failed increment goes back to (the loading's; empty before it).
+  held_.write(w, "footing/held");
   return note;
 }
 

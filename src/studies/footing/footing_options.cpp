@@ -36,9 +36,25 @@ PetscErrorCode read_all(MPI_Comm comm, FootingOptions &f, long long &check_every
   PetscCall(opt_real(PetscOptionsObject, "-footing_refine_settlement",
                      "An increment settling more than this x B halves the next increments (-; not the first)",
                      &f.refine_settlement));
+  PetscCall(
+      opt_choice(PetscOptionsObject, "-footing_failure_rule",
+                 "When an increment has failed: tangent (it settled more than -footing_failure_compliance "
+                 "times the initial tangent's settlement per kPa of the increment) or settlement (more "
+                 "than -footing_failure_settlement x B), without equilibrium",
+                 {"tangent", "settlement"}, &f.failure_rule));
+  PetscCall(
+      opt_real(PetscOptionsObject, "-footing_failure_compliance",
+               "Failure (rule tangent): the increment's settlement per kPa above this times the initial "
+               "tangent's, that of the first increment held after the first (-)",
+               &f.failure_compliance));
   PetscCall(opt_real(PetscOptionsObject, "-footing_failure_settlement",
-                     "Failure: one increment settles on by more than this x B without equilibrium (-)",
+                     "Failure (rule settlement, and the first two increments under tangent): one increment "
+                     "settles on by more than this x B without equilibrium (-)",
                      &f.failure_settlement));
+  PetscCall(opt_real(PetscOptionsObject, "-footing_resolution",
+                     "A failed increment goes back to the last state held and tries half of it, until the "
+                     "bracket [held, failed] is no wider than this (Pa); 0: the first failure ends the run",
+                     &f.resolution));
   PetscCall(opt_real(PetscOptionsObject, "-footing_max_settlement", "Stop at this settlement / B (-)",
                      &f.max_settlement));
   PetscCall(opt_real(PetscOptionsObject, "-footing_max_pressure",
@@ -89,6 +105,8 @@ FootingOptions read_footing_options(MPI_Comm comm) {
             "-footing_min_increment must be in (0, -footing_increment]");
   e.require(f.refine_settlement > 0, "-footing_refine_settlement must be > 0");
   e.require(f.failure_settlement > 0, "-footing_failure_settlement must be > 0");
+  e.require(f.failure_compliance > 1, "-footing_failure_compliance must be > 1");
+  e.require(f.resolution >= 0, "-footing_resolution must be >= 0 (Pa)");
   e.require(f.max_settlement > 0, "-footing_max_settlement must be > 0");
   e.require(f.max_pressure > 0, "-footing_max_pressure must be > 0 (Pa)");
   e.require(f.gain > 0 && f.gain <= 1, "-footing_gain must be in (0, 1]");

@@ -2,6 +2,8 @@
 #pragma once
 #include <mpi.h>
 
+#include <string>
+
 #include "app/equilibrium.hpp"
 
 namespace fedem {
@@ -17,13 +19,18 @@ struct FootingOptions {
   double seat_pressure = 1e3;   // Pa
   double increment = 10e3, min_increment = 1.25e3;  // Pa
   double refine_settlement = 0.01;                  // of B, per increment
-  double failure_settlement = 0.05;                 // of B, within one increment
-  double max_settlement = 0.25;                     // of B
-  double max_pressure = 2e6;                        // Pa
-  double gain = 0.5;                                // servo gain (-)
-  double max_speed = 0.01;                          // m/s
-  double rest_speed = 1e-4;                         // m/s
-  double pressure_tolerance = 0.02;                 // -
+  double failure_settlement = 0.05;                 // of B, within one increment (rule "settlement")
+  // Failure rule: "tangent" (an increment settles more than failure_compliance x the initial
+  // tangent's settlement per Pa of the increment) or "settlement" (more than failure_settlement B).
+  std::string failure_rule = "tangent";
+  double failure_compliance = 5;     // -
+  double resolution = 2.5e3;         // Pa: bisect a failed increment until the bracket is this narrow; 0: no
+  double max_settlement = 0.25;      // of B
+  double max_pressure = 2e6;         // Pa
+  double gain = 0.5;                 // servo gain (-)
+  double max_speed = 0.01;           // m/s
+  double rest_speed = 1e-4;          // m/s
+  double pressure_tolerance = 0.02;  // -
   EquilibriumRule rule{1e-2, 1e-3, 500, 0, 200000};
   double field_pressure = 125e3;  // Pa
   bool make_packing = false;      // a missing -pack_file is made by the run (else an error)

@@ -26,16 +26,25 @@ StudyPosition FootingStudy::resume(StudyRun &run) {
   curve_ = s.list("curve");
   profiles_ = s.list("profiles");
   k0_ = s.list("k0");
+  q_failed_ = s.get("q_failed");
+  tangent_ = s.get("tangent");
+  go_backs_ = static_cast<std::int64_t>(s.get("go_backs"));
   // The rows are stored flat: a checkpoint from a fedem with other columns cannot be read as ours,
-  // except the rows before the step column, whose steps follow from the stage in progress.
-  const int width = static_cast<int>(s.get("curve_width", 9));
+  // except the rows before the step columns, whose steps follow from the stage in progress.
+  const int width = static_cast<int>(s.get("curve_width", 10));
   const StudyPosition p = read_study_position(r);
-  if (width == kCurveWidth - 1 && curve_.size() % width == 0) add_curve_steps(p.stage_start_step);
-  if (curve_.size() % kCurveWidth != 0 || (width != kCurveWidth && width != kCurveWidth - 1))
+  const bool older = width == kCurveWidth - 2 || width == kCurveWidth - 1;
+  if (older && curve_.size() % width == 0) add_curve_steps(width, p.stage_start_step);
+  if (curve_.size() % kCurveWidth != 0 || (width != kCurveWidth && !older))
     throw Error("checkpoint '" + r.path() + "' holds load-settlement rows of " + std::to_string(width) +
                     " numbers; this fedem keeps " + std::to_string(kCurveWidth) +
                     " (resume it with the fedem that wrote it)",
                 true);
+  held_increments_ = static_cast<int>(s.get("held_increments", -1));
+  if (held_increments_ < 0) {  // an earlier fedem's: every held row was held from the one before
+    held_increments_ = 0;
+    for (std::size_t k = 3; k < curve_.size(); k += kCurveWidth) held_increments_ += curve_[k] == 1.0;
+  }
   if (pack_stages_ > 0) packing_ = std::make_unique<Packing>(po_, o_, fe_, cp_, dem_);
   if (footing_ >= 0) add_footing_body(base_z_);
   // The materials before the state: setting them asks for a neighbour rebuild, which the
@@ -57,6 +66,14 @@ StudyPosition FootingStudy::resume(StudyRun &run) {
     read_coupled_checkpoint(r, b.model(), b.relaxation(), b.coupling());
     run.attach(&b.coupling(), &b.model(), &b.relaxation());
   }
+  // The state a failed increment goes back to, with the FE side just built.
+  if (r.has("footing/held"))
+    held_.read(r, "footing/held", released_ && fe_bodies_ ? &fe_bodies_->model() : nullptr);
+  else if (released_ && run.rank() == 0)
+    std::printf(
+        "[checkpoint] warning: '%s' holds no state to go back to (an earlier fedem's): a failed "
+        "increment ends the loading\n",
+        r.path().c_str());
   const std::string label = r.string_attribute("study", "stage_label");  // collective
   if (run.rank() == 0)
     std::printf(
@@ -67,20 +84,23 @@ StudyPosition FootingStudy::resume(StudyRun &run) {
   return p;
 }
 
-// The rows of a checkpoint written before the curve kept each row's DE step: the stage in
-// progress began on the step the last row was recorded, and each row's step is the next row's
-// less the next row's own steps.
-void FootingStudy::add_curve_steps(std::int64_t next_stage_start) {
-  constexpr int w = kCurveWidth - 1;
-  const std::size_t n = curve_.size() / w;
+// The rows of a checkpoint written before the curve kept each row's DE step (`width` 10) or the
+// step it started from (11); such a run never went back to a held state, so every increment began
+// on the step the row before was recorded: the stage in progress began on the step the last row was
+// recorded, and each row's step is the next row's less the next row's own steps.
+void FootingStudy::add_curve_steps(int width, std::int64_t next_stage_start) {
+  const std::size_t n = curve_.size() / static_cast<std::size_t>(width);
+  constexpr int kStep = 10, kStart = 11;  // the columns
   std::vector<double> rows(n * kCurveWidth);
   double step = static_cast<double>(next_stage_start);
   for (std::size_t k = n; k-- > 0;) {
-    std::copy(curve_.begin() + static_cast<std::ptrdiff_t>(k * w),
-              curve_.begin() + static_cast<std::ptrdiff_t>((k + 1) * w),
+    const auto from = curve_.begin() + static_cast<std::ptrdiff_t>(k * static_cast<std::size_t>(width));
+    std::copy(from, from + std::min(width, kStep + 1),
               rows.begin() + static_cast<std::ptrdiff_t>(k * kCurveWidth));
-    rows[k * kCurveWidth + w] = step;
-    step -= curve_[k * w + 4];  // the row's steps
+    double *r = &rows[k * kCurveWidth];
+    if (width <= kStep) r[kStep] = step;
+    r[kStart] = r[kStep] - r[4];  // less the row's steps
+    step = r[kStart];
   }
   curve_.swap(rows);
 }

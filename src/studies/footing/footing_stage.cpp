@@ -19,6 +19,7 @@ void FootingStage::begin(StudyRun &run) {
   }
   run.dem().set_body_motion(study_.footing(), study_.servo(target_));
   s_start_ = s_check_ = study_.settlement();
+  failure_limit_ = study_.failure_limit(target_);
 }
 
 StageStatus FootingStage::after_step(StudyRun &run) {
@@ -35,13 +36,8 @@ StageStatus FootingStage::after_step(StudyRun &run) {
   const double scale = std::max(target_, f.increment);
   const bool held = std::fabs(sigma_ - target_) <= f.pressure_tolerance * scale;
   if (equilibrium && held && speed_ < f.rest_speed) return StageStatus::done;
-  if (!release_ && s - s_start_ > f.failure_settlement * f.width) {
-    char b[256];
-    std::snprintf(
-        b, sizeof b,
-        "%s: the footing settled %.2f mm (%.3f B) without reaching equilibrium: the soil has failed",
-        label().c_str(), 1e3 * (s - s_start_), (s - s_start_) / f.width);
-    failure_ = b;
+  if (!release_ && s - s_start_ > failure_limit_) {
+    failure_ = label() + ": " + study_.failure_words(s - s_start_, target_) + ": the soil has failed";
     return StageStatus::failed;
   }
   if (watch_.capped(steps)) {
@@ -85,6 +81,7 @@ void FootingStage::load(const SavedState &s) {
   s_check_ = s.get("s_check");
   sigma_ = s.get("sigma");
   speed_ = s.get("speed");
+  failure_limit_ = study_.failure_limit(target_);
 }
 
 }  // namespace fedem::footing

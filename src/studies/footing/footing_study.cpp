@@ -7,16 +7,21 @@
 //   release       the run's materials (Table 1: friction on), the sheets released (free to deform),
 //                 the rigid rough footing placed on the surface under the servo at the seating
 //                 pressure, until both domains and the footing are at rest;
-//   q = X kPa     the servo's target raised by the increment; held until the DE unbalanced-force
-//                 ratio and the FE residual are below their tolerances, the footing has stopped and
-//                 the servo holds the target; then (q, s) is recorded and the next increment starts.
-// The loading ends at failure (an increment under which the footing settles on by more than
-// -footing_failure_settlement x B without reaching equilibrium, or does not settle within its
-// step cap), or at the settlement or pressure limit. The increment halves (down to
-// -footing_min_increment) after an increment other than the first that settled more than
+//   q = X kPa     the servo's target raised by the increment, from the last state held; held when
+//                 the DE unbalanced-force ratio and the FE residual are below their tolerances, the
+//                 footing has stopped and the servo holds the target; then (q, s) is recorded, the
+//                 state kept to go back to, and the next increment starts.
+// An increment fails when the footing settles on without reaching equilibrium: more than
+// -footing_failure_compliance times the initial tangent's settlement per kPa of the increment
+// (-footing_failure_rule tangent, the default; the first two increments, before there is a tangent,
+// more than -footing_failure_settlement x B, which is the whole rule under "settlement"), or not
+// within its step cap. A failed increment goes back to the last state held (held in memory,
+// app/held_state.hpp, bit for bit) and tries half of it, until the bracket [held, failed] is no
+// wider than -footing_resolution: the bearing capacity is its held end (footing_bracket.cpp). The
+// loading also ends at the settlement or pressure limit. The increment halves (down to
+// -footing_min_increment) after an increment other than the first held that settled more than
 // -footing_refine_settlement x B, so the curve is finer near failure (the first increment also
-// beds the footing in). The bearing capacity is the largest pressure held in
-// equilibrium.
+// beds the footing in).
 //
 // The footing is a DEM body (a solid cuboid, dem/body.hpp), not FE: it is rigid, so a body is exact
 // and costs one face test per nearby particle, where FE bricks would need facets, an FE solve and a
@@ -180,43 +185,11 @@ bool FootingStudy::stage_finished(StudyRun &run, int index, Stage &stage, StageS
     measure_k0(run);
     dq_ = f_.increment;
     q_next_ = std::min(f_.increment, f_.max_pressure);
+    hold_state();
     write_curves(run);
     return true;
   }
-  const double s = settlement(), q = fs.target();
-  const bool done = status == StageStatus::done;
-  const double row[kCurveWidth] = {q,
-                                   fs.sigma(),
-                                   s,
-                                   done ? 1.0 : 0.0,
-                                   static_cast<double>(run.stage_steps()),
-                                   fs.watch().unbalanced(),
-                                   fs.watch().fe_residual(),
-                                   run.stage_wall_seconds(),
-                                   static_cast<double>(index - pack_stages_),
-                                   fs.speed(),
-                                   static_cast<double>(dem_.step_count())};
-  curve_.insert(curve_.end(), row, row + kCurveWidth);
-  run.snapshot();
-  if (done) {
-    q_held_ = q;
-    record_profiles(run, q);
-    // The first increment also beds the footing into the loose grains of the surface: its
-    // settlement is no sign of failure, and halving on it would halve every increment after.
-    const bool first = index == pack_stages_ + 1;
-    if (!first && s - fs.start_settlement() > f_.refine_settlement * f_.width)
-      dq_ = std::max(0.5 * dq_, f_.min_increment);
-    q_next_ = q + dq_;
-    if (q < f_.field_pressure && q_next_ > f_.field_pressure) q_next_ = f_.field_pressure;
-    // The last increment ends on the cap: no pressure beyond -footing_max_pressure is applied.
-    q_next_ = std::min(q_next_, f_.max_pressure);
-    finished_ = s >= f_.max_settlement * f_.width || q >= f_.max_pressure;
-  } else {
-    failed_ = finished_ = true;
-    if (run.rank() == 0) std::printf("[footing] %s\n", fs.failure().c_str());
-  }
-  write_curves(run);
-  return !finished_;
+  return increment_finished(run, index, fs, status);
 }
 
 }  // namespace fedem::footing

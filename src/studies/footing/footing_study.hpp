@@ -6,6 +6,8 @@
 //   footing_packing.cpp   the saved packing looked up and checked, or the packing stages planned
 //   footing_resume.cpp    a run resumed from a checkpoint
 //   footing_profiles.cpp  the geogrid maxima per sheet at each held increment
+//   footing_bracket.cpp   the end of an increment: the failure rule, the state held and gone back to,
+//                         the bisection of the bracket [held, failed]
 //   footing_curves.cpp    load_settlement.csv and geogrid_profiles.csv
 //   footing_k0.cpp        the stress state beside and under the footing at the end of the release
 //   footing_checkpoint.cpp  the study's checkpoint section (group "footing")
@@ -19,6 +21,7 @@
 #include <vector>
 
 #include "app/equilibrium.hpp"
+#include "app/held_state.hpp"
 #include "app/stage.hpp"
 #include "app/study_run.hpp"
 #include "coupling/coupling_options.hpp"
@@ -37,8 +40,9 @@ namespace fedem::footing {
 
 // One row of the load-settlement curve, kept flat in the study's state (series "curve"): q, sigma,
 // s, converged, steps, unbalanced, fe residual, wall s, increment, footing speed, the DE step of
-// the record (the snapshot files of the increment carry it in their names).
-constexpr int kCurveWidth = 11;
+// the record (the snapshot files of the increment carry it in their names), the DE step of the
+// state it started from (the previous held row's, or the seated footing's).
+constexpr int kCurveWidth = 12;
 // One row of geogrid_profiles.csv (series "profiles").
 constexpr int kProfileWidth = 5;  // q, sheet, max downward displacement, max Sxx, min Sxx
 
@@ -70,6 +74,7 @@ class FootingStage : public Stage {
   bool release_;
   EquilibriumWatch watch_;
   double s_start_ = 0, s_check_ = 0, sigma_ = 0, speed_ = 0;
+  double failure_limit_ = 0;  // settlement within the increment that is failure (m)
   std::string failure_;
 };
 
@@ -99,6 +104,13 @@ class FootingStudy : public Study {
   void place_footing(StudyRun &run);
   void release_sheets(StudyRun &run);
   BodyMotion servo(double target) const;
+  // The pressure of the state an increment starts from: the last increment held, or the seated
+  // footing's seating pressure.
+  double q_from() const { return held_increments_ > 0 ? q_held_ : f_.seat_pressure; }
+  // The settlement within an increment to `target` beyond which it has failed (m; the failure
+  // rule, footing_bracket.cpp), and the rule's verdict in words.
+  double failure_limit(double target) const;
+  std::string failure_words(double settled, double target) const;
 
  private:
   // Collective: the study's state and the engine's back from the -restart checkpoint
@@ -107,6 +119,14 @@ class FootingStudy : public Study {
   // Collective: the saved packing read and checked against this run's sheets, or the packing
   // stages planned when there is none (footing_packing.cpp).
   void open_packing(StudyRun &run);
+  // The end of a load increment, held or failed: its row, the held state kept or gone back to,
+  // the next target (footing_bracket.cpp). Returns whether the loading goes on.
+  bool increment_finished(StudyRun &run, int index, FootingStage &stage, StageStatus status);
+  // Collective: the run's state becomes the one to go back to (after the release and each
+  // increment held), or the run goes back to it.
+  void hold_state();
+  void go_back(StudyRun &run);
+  void report_bracket();
   void write_curves(StudyRun &run);
   // The target pressure at settlement ratio s/B on the held curve (Pa); NaN when not reached.
   double pressure_at(double ratio) const;
@@ -115,7 +135,7 @@ class FootingStudy : public Study {
   // footing (footing_k0.cpp), for summary.json's k0_at_release.
   void measure_k0(StudyRun &run);
   void report_k0();
-  void add_curve_steps(std::int64_t next_stage_start);
+  void add_curve_steps(int width, std::int64_t next_stage_start);
   void add_footing_body(double base_z);
   // Table 1 for the loading: the run's particle and wall materials and damping (-dem_*).
   void use_run_materials();
@@ -140,6 +160,13 @@ class FootingStudy : public Study {
   double seated_dz_ = 0;  // its vertical displacement when seated (m)
   double q_next_ = 0, dq_ = 0, q_held_ = 0;
   bool released_ = false, finished_ = false, failed_ = false;
+  // The bracket: increments held; the lowest target that failed from the held states (0: none);
+  // the initial tangent (settlement per Pa of the first increment held after the first; 0: not
+  // yet); how often the run went back; the state it goes back to (checkpointed in "footing/held").
+  int held_increments_ = 0;
+  double q_failed_ = 0, tangent_ = 0;
+  std::int64_t go_backs_ = 0;
+  HeldState held_;
   std::vector<double> curve_, profiles_;
   // At the end of the release (series "k0"): the box height (m), then per box group (under, upper
   // and lower; beside, upper and lower) sigma_xx, sigma_yy, sigma_zz (Pa); empty if not measured.

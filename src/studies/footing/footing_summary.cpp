@@ -35,7 +35,7 @@ double FootingStudy::pressure_at(double ratio) const {
 void FootingStudy::finish(StudyRun &run) {
   const DemCounts c = dem_.counts();
   summary_.set("study", "footing");
-  summary_.set("bearing_capacity_kPa", 1e-3 * q_held_);
+  report_bracket();
   summary_.set("failure_reached", failed_);
   JsonObject at;
   for (std::size_t k = 0; k < std::size(kRatios); ++k) at.set(kRatioKeys[k], 1e-3 * pressure_at(kRatios[k]));
@@ -72,8 +72,10 @@ void FootingStudy::finish(StudyRun &run) {
   }
   if (run.rank() == 0) {
     if (failed_)
-      std::printf("[footing] done: bearing capacity %.4g kPa (the last pressure held; %s)\n", 1e-3 * q_held_,
-                  "the next increment failed");
+      std::printf(
+          "[footing] done: bearing capacity %.4g kPa, bracket [%.4g, %.4g] kPa (held, failed; %lld "
+          "go-back(s))\n",
+          1e-3 * q_held_, 1e-3 * q_held_, 1e-3 * q_failed_, static_cast<long long>(go_backs_));
     else
       std::printf("[footing] done: no failure up to %.4g kPa and s = %.2f mm (the limits)\n", 1e-3 * q_held_,
                   footing_ >= 0 ? 1e3 * settlement() : 0.0);

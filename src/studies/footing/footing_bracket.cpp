@@ -1,0 +1,162 @@
+// The end of a load increment: its row of the curve, the failure rule, the state held after the
+// release and after every increment held, and the bracket [held, failed] of the bearing capacity,
+// narrowed by going back to the held state and trying half of the failed increment.
+//
+// The failure rule does not depend on the increment's size (-footing_failure_rule tangent): an
+// increment from q0 to q fails when the footing settles within it, still moving, by more than
+// k (q - q0) c0, where c0 is the initial tangent, the settlement per Pa of the first increment held
+// after the first (which also beds the footing into the loose surface grains) and k is
+// -footing_failure_compliance: the tangent of the curve has fallen below 1/k of the initial
+// stiffness, or the footing does not stop. Until there is a tangent (the first two increments), and
+// under -footing_failure_rule settlement, the limit is -footing_failure_settlement x B.
+#include <algorithm>
+#include <cstdio>
+#include <limits>
+#include <vector>
+
+#include "app/summary.hpp"
+#include "studies/footing/footing_study.hpp"
+
+namespace fedem::footing {
+
+namespace {
+
+bool tangent_rule(const FootingOptions &f, double tangent) {
+  return f.failure_rule == "tangent" && tangent > 0;
+}
+
+}  // namespace
+
+double FootingStudy::failure_limit(double target) const {
+  if (tangent_rule(f_, tangent_)) return f_.failure_compliance * tangent_ * (target - q_from());
+  return f_.failure_settlement * f_.width;
+}
+
+std::string FootingStudy::failure_words(double settled, double target) const {
+  char b[256];
+  if (tangent_rule(f_, tangent_))
+    std::snprintf(b, sizeof b,
+                  "the footing settled %.2f mm (%.3f B) without reaching equilibrium, %.3g mm per kPa of the "
+                  "increment: more than %.3g times the initial tangent's %.3g mm per kPa",
+                  1e3 * settled, settled / f_.width, 1e6 * settled / (target - q_from()),
+                  f_.failure_compliance, 1e6 * tangent_);
+  else
+    std::snprintf(b, sizeof b, "the footing settled %.2f mm (%.3f B) without reaching equilibrium",
+                  1e3 * settled, settled / f_.width);
+  return b;
+}
+
+void FootingStudy::hold_state() {
+  if (fe_bodies_)
+    held_.capture(dem_, &fe_bodies_->model(), &fe_bodies_->relaxation(), &fe_bodies_->coupling());
+  else
+    held_.capture(dem_, nullptr, nullptr, nullptr);
+}
+
+void FootingStudy::go_back(StudyRun &run) {
+  if (fe_bodies_)
+    held_.restore(dem_, &fe_bodies_->model(), &fe_bodies_->relaxation(), &fe_bodies_->coupling());
+  else
+    held_.restore(dem_, nullptr, nullptr, nullptr);
+  ++go_backs_;
+}
+
+bool FootingStudy::increment_finished(StudyRun &run, int index, FootingStage &fs, StageStatus status) {
+  const double s = settlement(), q = fs.target(), q0 = q_from();
+  const bool done = status == StageStatus::done;
+  // The step of the state it started from: the held state's (the seated footing's for the first).
+  const std::int64_t start = held_.empty() ? dem_.step_count() - run.stage_steps() : held_.step();
+  const double row[kCurveWidth] = {q,
+                                   fs.sigma(),
+                                   s,
+                                   done ? 1.0 : 0.0,
+                                   static_cast<double>(run.stage_steps()),
+                                   fs.watch().unbalanced(),
+                                   fs.watch().fe_residual(),
+                                   run.stage_wall_seconds(),
+                                   static_cast<double>(index - pack_stages_),
+                                   fs.speed(),
+                                   static_cast<double>(dem_.step_count()),
+                                   static_cast<double>(start)};
+  curve_.insert(curve_.end(), row, row + kCurveWidth);
+  run.snapshot();
+  if (done) {
+    const double ds = s - fs.start_settlement();
+    const bool first = held_increments_ == 0;
+    ++held_increments_;
+    // The initial tangent: the first increment held after the one that bedded the footing in.
+    if (held_increments_ == 2 && q > q0) tangent_ = ds / (q - q0);
+    q_held_ = q;
+    record_profiles(run, q);
+    // The first increment also beds the footing into the loose grains of the surface: its
+    // settlement is no sign of failure, and halving on it would halve every increment after.
+    if (!first && ds > f_.refine_settlement * f_.width) dq_ = std::max(0.5 * dq_, f_.min_increment);
+    finished_ = s >= f_.max_settlement * f_.width || q >= f_.max_pressure;
+    if (q_failed_ > 0) {  // inside the bracket: its middle next, unless it is narrow enough
+      finished_ = finished_ || q_failed_ - q <= f_.resolution;
+      q_next_ = q + 0.5 * (q_failed_ - q);
+    } else {
+      q_next_ = q + dq_;
+      if (q < f_.field_pressure && q_next_ > f_.field_pressure) q_next_ = f_.field_pressure;
+      // The last increment ends on the cap: no pressure beyond -footing_max_pressure is applied.
+      q_next_ = std::min(q_next_, f_.max_pressure);
+    }
+    if (!finished_) hold_state();
+  } else {
+    failed_ = true;
+    q_failed_ = q_failed_ > 0 ? std::min(q_failed_, q) : q;
+    if (run.rank() == 0) std::printf("[footing] %s\n", fs.failure().c_str());
+    const bool wide = q_failed_ - q0 > f_.resolution;
+    if (f_.resolution > 0 && wide && !held_.empty()) {
+      go_back(run);
+      q_next_ = q0 + 0.5 * (q_failed_ - q0);
+      if (run.rank() == 0)
+        std::printf(
+            "[footing] back to the state held at %.4g kPa (step %lld); bracket [%.4g, %.4g] kPa, next %.4g "
+            "kPa\n",
+            1e-3 * q0, static_cast<long long>(held_.step()), 1e-3 * q_held_, 1e-3 * q_failed_,
+            1e-3 * q_next_);
+    } else {
+      finished_ = true;
+      if (f_.resolution > 0 && wide && run.rank() == 0)
+        std::printf(
+            "[footing] no state held to go back to (resumed from a checkpoint without one): the "
+            "bracket stays [%.4g, %.4g] kPa\n",
+            1e-3 * q_held_, 1e-3 * q_failed_);
+    }
+  }
+  write_curves(run);
+  return !finished_;
+}
+
+void FootingStudy::report_bracket() {
+  summary_.set("bearing_capacity_kPa", 1e-3 * q_held_);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  summary_.set("bearing_capacity_bracket_kPa",
+               std::vector<double>{1e-3 * q_held_, q_failed_ > 0 ? 1e-3 * q_failed_ : nan});
+  summary_.set("bearing_capacity_resolved",
+               q_failed_ > 0 && q_failed_ - q_held_ <= f_.resolution * (1 + 1e-12));
+  summary_.set("go_backs", go_backs_);
+  char b[512];
+  if (f_.failure_rule == "tangent")
+    std::snprintf(
+        b, sizeof b,
+        "the largest pressure held in equilibrium under load control (servo-held increments); an "
+        "increment fails when the footing settles on by more than %g times the initial tangent's "
+        "settlement per kPa of the increment (the first two increments: %g B), or not within %lld "
+        "steps; a failed increment goes back to the last state held and tries half of it, until the "
+        "bracket [held, failed] is no wider than %g kPa",
+        f_.failure_compliance, f_.failure_settlement, static_cast<long long>(f_.rule.max_steps),
+        1e-3 * f_.resolution);
+  else
+    std::snprintf(
+        b, sizeof b,
+        "the largest pressure held in equilibrium under load control (servo-held increments); an "
+        "increment fails when the footing settles on by more than %g B within it, or not within %lld "
+        "steps; a failed increment goes back to the last state held and tries half of it, until the "
+        "bracket [held, failed] is no wider than %g kPa",
+        f_.failure_settlement, static_cast<long long>(f_.rule.max_steps), 1e-3 * f_.resolution);
+  summary_.set("bearing_capacity_definition", std::string(b));
+}
+
+}  // namespace fedem::footing
