@@ -145,6 +145,7 @@ void DemSystem::move_servo_bodies() {
     l.stiffness = sums[s * kWallSums + 6].value();
     // dz = gain (target - sigma) A / K along the axis, at most max_step; with no contact, max_step.
     const double sigma = b.servo_pressure(l);
+    b.servo_sigma = sigma;
     double dz = l.stiffness > 0 ? m.gain * (m.target - sigma) * m.area / l.stiffness : m.max_step;
     dz = std::max(-m.max_step, std::min(m.max_step, dz));
     b.velocity = (dz / dt_) * m.axis;

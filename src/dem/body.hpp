@@ -62,6 +62,7 @@ struct Body {
   Vec3 motion_x0;              // displacement then (m)
   Vec3 displacement_at_build;  // at the last neighbour rebuild (the rebuild trigger)
   bool active = true;
+  double servo_sigma = 0;  // servo: the pressure it saw in the last step (Pa; no reduction to read)
   // The pressure the servo sees (Pa), from the last step's load (0 for other laws).
   double servo_pressure(const BodyLoad &l) const {
     return motion.area > 0 ? -dot(l.force, motion.axis) / motion.area : 0.0;

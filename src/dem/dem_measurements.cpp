@@ -53,6 +53,16 @@ double DemSystem::weight() const {
 }
 
 double DemSystem::unbalanced_force_ratio() {
+  return unbalanced_ratio([](Vec3) { return true; }, true);
+}
+
+double DemSystem::unbalanced_force_ratio_near(double x, double z, double radius) {
+  const double r2 = radius * radius;
+  return unbalanced_ratio([=](Vec3 p) { return (p.x - x) * (p.x - x) + (p.z - z) * (p.z - z) <= r2; }, false);
+}
+
+template <class Within>
+double DemSystem::unbalanced_ratio(Within within, bool with_external) {
   ensure_ghosts_current();
   // Reproducible at any rank count (it decides when a stage is in equilibrium): every term goes
   // into a fixed-point sum against a bound agreed by all ranks.
@@ -61,21 +71,22 @@ double DemSystem::unbalanced_force_ratio() {
   std::vector<double> net, fn;
   if (acc2_.size() == ps_.n_owned)
     for (std::size_t i = 0; i < ps_.n_owned; ++i)
-      if (!frozen_[i]) net.push_back(std::sqrt(acc2_[i]) / ps_.inv_mass[i]);
+      if (!frozen_[i] && within(ps_.x[i])) net.push_back(std::sqrt(acc2_[i]) / ps_.inv_mass[i]);
   for (std::size_t k = 0; k < pairs_.size(); ++k) {
     const std::uint32_t a = pairs_.a[k], b = pairs_.b[k];
     if (a >= ps_.n_owned) continue;  // each pair once: on the rank owning A
     const double dn = ps_.r[a] + ps_.r[b] - norm(ps_.x[b] - ps_.x[a]);
-    if (dn > 0) fn.push_back(pairs_.kn[k] * dn);
+    if (dn > 0 && within(0.5 * (ps_.x[a] + ps_.x[b]))) fn.push_back(pairs_.kn[k] * dn);
   }
   for (std::size_t m = 0; m < wl_i_.size(); ++m) {
     const std::uint32_t i = wl_i_[m];
     const Wall &wall = walls_[wl_w_[m]];
     const double dn = ps_.r[i] - face_gap(wall, ps_.x[i]).distance;
     const PairMaterial &pm = wall_pair_[wl_w_[m] * mats_.count() + ps_.mat[i]];
-    if (dn > 0) fn.push_back(normal_stiffness(pm.young_a, ps_.r[i], pm.young_b, ps_.r[i]) * dn);
+    if (dn > 0 && within(ps_.x[i]))
+      fn.push_back(normal_stiffness(pm.young_a, ps_.r[i], pm.young_b, ps_.r[i]) * dn);
   }
-  if (external_ != nullptr) external_->normal_forces(fn);
+  if (with_external && external_ != nullptr) external_->normal_forces(fn);
   double mx_local = 0;
   for (double v : net) mx_local = std::max(mx_local, v);
   for (double v : fn) mx_local = std::max(mx_local, v);

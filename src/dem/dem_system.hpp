@@ -272,6 +272,11 @@ class DemSystem {
   // Mean |net force| over particles / mean normal contact force (particle and wall contacts;
   // YADE's unbalanced-force idea). Bitwise the same at any rank count.
   double unbalanced_force_ratio();
+  // The same over the particles whose centres lie within `radius` of the line along y through
+  // (x, z) (a strip footing's mechanism), and the particle and wall contacts there (pairs by the
+  // midpoint of their centres; the interface facets' contacts are left out: they have no place in
+  // ExternalInteraction::normal_forces). Collective; bitwise the same at any rank count.
+  double unbalanced_force_ratio_near(double x, double z, double radius);
   // Total force exerted by the particles on wall k during the last step, N (collective; exact).
   Vec3 wall_force(int k) const;
   std::int64_t rebuild_count() const { return rebuilds_; }
@@ -341,6 +346,9 @@ class DemSystem {
   void build_records();
   void hand_histories_to_external();
   void integrate();
+  // dem_measurements.cpp: the unbalanced-force ratio of the particles at positions `within` accepts.
+  template <class Within>
+  double unbalanced_ratio(Within within, bool with_external);
   // bodies.cpp: faces placed at origin + displacement; prescribed motion before the forces, servos
   // after the integration; the per-face contact parameters and force sums.
   void place_faces(int body, Vec3 displacement);

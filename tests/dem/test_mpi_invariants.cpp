@@ -140,7 +140,13 @@ TEST(DemMpi, SettledPackingIsBitwiseIdenticalAtAnyRankCount) {
     dem.set_particles(init_all(c));
     dem.run(3000);  // settle
     dem.run(2000);  // the compared run
-    return std::make_tuple(gather_particles(dem), dem.unbalanced_force_ratio(), dem.kinetic_energy());
+    // The ratio of a region (a footing's mechanism: within 0.03 m of the line along y through
+    // x = 0.15, z = 0.05), and of a region holding every particle, which is the global ratio but
+    // for the walls' and none of the facets' contacts (there are none here): the same bits.
+    const double near = dem.unbalanced_force_ratio_near(0.15, 0.05, 0.03);
+    const double all = dem.unbalanced_force_ratio_near(0.15, 0.05, 10.0);
+    return std::make_tuple(gather_particles(dem), dem.unbalanced_force_ratio(), dem.kinetic_energy(), near,
+                           all);
   };
   const auto par_run = run(PETSC_COMM_WORLD);
   if (world_rank() == 0) {
@@ -149,6 +155,10 @@ TEST(DemMpi, SettledPackingIsBitwiseIdenticalAtAnyRankCount) {
     // The global measures (the one that decides equilibrium, the energy) are reproducible too.
     EXPECT_EQ(std::get<1>(par_run), std::get<1>(ser_run)) << "unbalanced force ratio";
     EXPECT_EQ(std::get<2>(par_run), std::get<2>(ser_run)) << "kinetic energy";
+    EXPECT_EQ(std::get<3>(par_run), std::get<3>(ser_run)) << "unbalanced force ratio of a region";
+    EXPECT_EQ(std::get<4>(par_run), std::get<1>(par_run)) << "a region holding everything: the global ratio";
+    EXPECT_GT(std::get<3>(par_run), 0.0);
+    EXPECT_NE(std::get<3>(par_run), std::get<1>(par_run));
     EXPECT_GT(std::get<2>(ser_run), 0.0);
     ASSERT_EQ(par.size(), ser.size());
     double max_dx = 0, max_dv = 0;

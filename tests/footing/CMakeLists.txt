@@ -10,6 +10,7 @@
 #                                     is the failure stop: recorded as not held, the run ends
 #   footing_pressure_at_s_over_B      summary.json's pressure at s/B = 0.02 ... 0.15 against a hand
 #                                     interpolation of the np 1 curve and tools/footing_compare.py
+#   footing_hold_rejects_creep        a check that passed, the next not: the increment not held there
 #   footing_bracket_resolved          the np 1 run's failure bracketed to -footing_resolution by going
 #                                     back to the held state and halving the failed increment
 #   footing_curve_increment_10,       the same fixture in 10 kPa increments: a bracket that agrees
@@ -40,7 +41,8 @@ set(ft_footing ${ft_deck} -study footing -pack_file ${ft_work}/pack-N{N}.h5
     -footing_width 0.04 -footing_friction 1.0 -footing_u 0.025 -footing_h 0.025 -footing_seat_pressure 1e3
     -footing_increment 20e3 -footing_min_increment 10e3 -footing_refine_settlement 0.02
     -footing_failure_settlement 0.04 -footing_max_settlement 0.3 -footing_max_steps 25000
-    -footing_tolerance 2e-2 -footing_fe_tolerance 0.2 -footing_rest_speed 1e-3 -footing_pressure_tolerance 0.02
+    -footing_tolerance 2e-2 -footing_fe_tolerance 0.2 -footing_rest_speed 1e-3 -footing_sheet_rest_speed 1e-3
+    -footing_pressure_tolerance 0.02
     -footing_check_every 200 -footing_gain 0.5 -footing_max_speed 0.01 -footing_field_pressure 20e3)
 set(ft_run ${CMAKE_CURRENT_SOURCE_DIR}/run.sh $<TARGET_FILE:fedem> ${FEDEM_MPIEXEC})
 
@@ -104,6 +106,11 @@ ft_test(footing_step_cap_stops_loading PROCESSORS 2 REQUIRES footing_pack ENV "C
 ft_test(footing_curve_increment_10 PROCESSORS 1 SETUP footing_inc10 REQUIRES footing_pack
         ENV "CHECK_ARGS=--stop=failure"
         COMMAND ${ft_run} 1 ${ft_work}/inc10 ${FEDEM_H5PY_PYTHON} -- ${ft_footing} -footing_increment 10e3)
+# Held only at rest (-footing_hold_checks 3): in the np 1 run a check passes and the next does not
+# (the footing stalled for a window, then crept on), and the increment is not held there.
+add_test(NAME footing_hold_rejects_creep COMMAND ${FEDEM_H5PY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_creep.py
+                                                 ${ft_work}/np1)
+set_tests_properties(footing_hold_rejects_creep PROPERTIES TIMEOUT 30 FIXTURES_REQUIRED footing_np1)
 add_test(NAME footing_bracket_resolved
          COMMAND ${FEDEM_H5PY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_bracket.py ${ft_work}/np1)
 set_tests_properties(footing_bracket_resolved PROPERTIES TIMEOUT 30 FIXTURES_REQUIRED footing_np1)
@@ -163,12 +170,14 @@ fedem_add_error_test(NAME footing_gain NP 1 REGEX "^fedem: -footing_gain must be
 fedem_add_error_test(NAME footing_check_every NP 1 REGEX "^fedem: -footing_check_every must be >= 1$"
                      ARGS ${ft_footing} -footing_check_every 0)
 fedem_add_error_test(NAME footing_failure_rule NP 1
-                     REGEX "^fedem: option -footing_failure_rule: 'speedy' is not one of tangent, settlement$"
+                     REGEX "^fedem: option -footing_failure_rule: 'speedy' is not one of secant, settlement$"
                      ARGS ${ft_footing} -footing_failure_rule speedy)
 fedem_add_error_test(NAME footing_resolution NP 2 REGEX "^fedem: -footing_resolution must be >= 0 \\(Pa\\)$"
                      ARGS ${ft_footing} -footing_resolution -1)
 fedem_add_error_test(NAME footing_failure_compliance NP 1 REGEX "^fedem: -footing_failure_compliance must be > 1$"
                      ARGS ${ft_footing} -footing_failure_compliance 0.5)
+fedem_add_error_test(NAME footing_hold_checks NP 2 REGEX "^fedem: -footing_hold_checks must be >= 1$"
+                     ARGS ${ft_footing} -footing_hold_checks 0)
 fedem_add_error_test(NAME footing_misspelled NP 2 REGEX "unknown option -footing_incremnt 5e3 \\(did you mean -footing_increment\\?\\)"
                      ARGS ${ft_footing} -footing_incremnt 5e3)
 # The footing study places the sheets by -footing_u/-footing_h: a different -fe_grid_top_z is refused.
@@ -199,9 +208,12 @@ endforeach()
 # the tolerance is the 6 printed digits' rounding). Any change of rounding moves N = 1's: the
 # condensed-stiffness evaluation of the sheet's bricks took it from 0.743676 (README, Sensitivity).
 # N = 1's packing was remade with its sheet pressed into place (-pack_sheet_placement press, the
-# default): 1.035174 mm, against 0.760688 mm from the cut packing shipped before.
-set(demo_s0 0.589861)
-set(demo_s1 1.035174)
+# default): 1.035174 mm, against 0.760688 mm from the cut packing shipped before. Holding a stage
+# only after three checks in a row at rest (the mechanism's unbalanced-force ratio and the sheets'
+# speed among them, the servo's pressure averaged over the window) ends the release and the first
+# increment later: 0.586309 mm for N = 0 (0.589861 before), 1.038716 mm for N = 1 (1.035174).
+set(demo_s0 0.586309)
+set(demo_s1 1.038716)
 foreach(n 0 1)
   set(demo_out ${CMAKE_CURRENT_BINARY_DIR}/work/demo_deck_N${n})
   fedem_add_cli_test(NAME footing_demo_deck_N${n} NP 2 TIMEOUT 300

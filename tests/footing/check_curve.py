@@ -3,10 +3,12 @@
 the options the run was given (summary.json's "options": the -footing_* values of its command
 line and deck):
   - every row held in equilibrium (converged = 1) was recorded with its measures within the
-    tolerances: unbalanced-force ratio < -footing_tolerance, FE residual ratio <
-    -footing_fe_tolerance (with a geogrid), footing speed < -footing_rest_speed, measured pressure
-    within -footing_pressure_tolerance x max(q, -footing_increment) of the target, on an
-    equilibrium check (steps a multiple of -footing_check_every, at most -footing_max_steps);
+    tolerances: unbalanced-force ratio < -footing_tolerance over all particles and over the
+    mechanism's, FE residual ratio < -footing_fe_tolerance (with a geogrid, when asked), footing
+    speed < -footing_rest_speed, sheets' speed < -footing_sheet_rest_speed, the pressure over the
+    check window within -footing_pressure_tolerance x max(q, -footing_increment) of the target, on
+    an equilibrium check (steps a multiple of -footing_check_every, at least
+    -footing_hold_checks of them, at most -footing_max_steps);
   - the pressures are the targets the schedule gives (the first increment, halved after an
     increment other than the first held that settled more than -footing_refine_settlement x B,
     never below -footing_min_increment, stopping at -footing_field_pressure and
@@ -14,9 +16,10 @@ line and deck):
     state held, until the bracket is no wider than -footing_resolution), and each row started
     from the state of the last row held (its start_step), no held row below its settlement;
   - a row without equilibrium (converged = 0) is explained: it settled more than the failure
-    rule's limit (-footing_failure_rule tangent: -footing_failure_compliance times the initial
-    tangent's settlement per Pa of the increment, the tangent that of the second row held; before
-    it, and under rule settlement, -footing_failure_settlement x B) or ran -footing_max_steps; the
+    rule's limit (-footing_failure_rule secant: -footing_failure_compliance times the curve's secant
+    at the held state, its settlement per Pa from the seated footing, per Pa of the increment; for
+    the first increment, and under rule settlement, -footing_failure_settlement x B) or ran
+    -footing_max_steps; the
     summary reports the failure, the bearing capacity (the last pressure held), the bracket
     [held, failed] and the go-backs; without a failure the loading stopped at a limit;
   - each row's step is the previous row's plus its steps, and names the increment's
@@ -31,8 +34,8 @@ Usage: check_curve.py OUT_DIR [--set=OPTION=VALUE ...] [--min-held=N] [--stop=fa
                       [--expect-failure=TEXT]
   --set replaces an option's value for the check only;
   --min-held: at least N increments held (default 2: a curve);
-  --stop: how the loading must have ended (the failure rule's limit, last of all or closing the
-    bracket; the step cap; a limit);
+  --stop: how the loading must have ended (failure: the failure rule's limit, or the bracket
+    closed, by a held or a failed row; cap: the step cap, without a bracket; a limit);
   --expect-failure: the check must fail, with a failure that contains TEXT (the tests that show
     the check can fail run it on good rows with a tolerance those rows do not meet).
 Exit 0: all checks pass (with --expect-failure: the expected failure was found); 1 otherwise.
@@ -48,9 +51,10 @@ DEFAULTS = {  # footing_options.hpp's defaults, for options the run did not give
     "-footing_increment": 10e3, "-footing_min_increment": 1.25e3, "-footing_refine_settlement": 0.01,
     "-footing_failure_settlement": 0.05, "-footing_max_settlement": 0.25, "-footing_max_pressure": 2e6,
     "-footing_rest_speed": 1e-4, "-footing_pressure_tolerance": 0.02, "-footing_tolerance": 1e-2,
-    "-footing_fe_tolerance": 1e-3, "-footing_check_every": 500, "-footing_max_steps": 200000,
+    "-footing_fe_tolerance": 0, "-footing_check_every": 500, "-footing_max_steps": 200000,
     "-footing_field_pressure": 125e3, "-footing_width": 0.076, "-fe_grid_layers": 1,
     "-footing_failure_compliance": 5, "-footing_resolution": 2.5e3, "-footing_seat_pressure": 1e3,
+    "-footing_hold_checks": 3, "-footing_sheet_rest_speed": 1e-4,
 }
 
 
@@ -125,13 +129,15 @@ def main():
     check_every, max_steps = opt("-footing_check_every"), opt("-footing_max_steps")
     refine, fail_s = opt("-footing_refine_settlement"), opt("-footing_failure_settlement")
     max_p, field_p = opt("-footing_max_pressure"), opt("-footing_field_pressure")
-    rule, k_tan = given.get("-footing_failure_rule", "tangent"), opt("-footing_failure_compliance")
+    rule, k_sec = given.get("-footing_failure_rule", "secant"), opt("-footing_failure_compliance")
+    hold, mech_tol = int(opt("-footing_hold_checks")), tol
+    sheet_rest = opt("-footing_sheet_rest_speed")
     res, seat = opt("-footing_resolution"), opt("-footing_seat_pressure")
     q_expected, dq = min(inc, max_p), inc
-    # The state each increment starts from (the seated footing, then the last increment held), the
-    # initial tangent (settlement per Pa of the second increment held), the lowest failed target.
+    # The state each increment starts from (the seated footing, then the last increment held) and
+    # the lowest failed target.
     from_q, from_s, from_row = seat, 0.0, None
-    n_held, tangent, q_failed, ended, go_backs, stop = 0, 0.0, None, False, 0, "limit"
+    n_held, q_failed, ended, go_backs, stop = 0, None, False, 0, "limit"
     for k, r in enumerate(rows):
         q, s = 1e3 * r["pressure_kPa"], 1e-3 * r["settlement_mm"]
         print(f"{r['pressure_kPa']:7.4g} {r['settlement_mm']:8.4f} {int(r['steps']):6d} "
@@ -160,14 +166,22 @@ def main():
             check(below(r["footing_speed_m_s"], rest),
                   f"{where}: held with the footing at {r['footing_speed_m_s']:g} m/s, not < {rest:g}")
             allowed = p_tol * max(q, inc)
-            check(abs(1e3 * r["measured_pressure_kPa"] - q) <= allowed * (1 + SLACK) + 1e-3 * q * SLACK,
-                  f"{where}: held at a measured {r['measured_pressure_kPa']:g} kPa, more than "
+            pressure = r.get("window_pressure_kPa", r["measured_pressure_kPa"])
+            check(abs(1e3 * pressure - q) <= allowed * (1 + SLACK) + 1e-3 * q * SLACK,
+                  f"{where}: held at a pressure of {pressure:g} kPa over the window, more than "
                   f"{allowed / 1e3:g} kPa from the target")
+            if "mechanism_unbalanced_ratio" in r:
+                check(below(r["mechanism_unbalanced_ratio"], mech_tol) and r["mechanism_unbalanced_ratio"] >= 0,
+                      f"{where}: held with the mechanism's unbalanced-force ratio "
+                      f"{r['mechanism_unbalanced_ratio']:g}, not < {mech_tol:g}")
+                if sheets > 0:
+                    check(below(r["sheet_speed_m_s"], sheet_rest),
+                          f"{where}: held with the sheets at {r['sheet_speed_m_s']:g} m/s, not < {sheet_rest:g}")
+                check(r["steps"] >= hold * check_every,
+                      f"{where}: held after {int(r['steps'])} steps, fewer than {hold} checks in a row")
             # The study's schedule (footing_bracket.cpp).
             first = n_held == 0
             n_held += 1
-            if n_held == 2 and q > from_q:
-                tangent = ds / (q - from_q)
             if not first and ds > refine * B:
                 dq = max(0.5 * dq, min_inc)
             if q_failed is not None:  # bisecting: the bracket's middle, until it is narrow enough
@@ -182,7 +196,8 @@ def main():
             q_expected = q_next
             from_q, from_s, from_row = q, s, r
         else:
-            limit = k_tan * tangent * (q - from_q) if rule == "tangent" and tangent > 0 else fail_s * B
+            secant = from_s / (from_q - seat) if n_held > 0 and from_q > seat else 0.0
+            limit = k_sec * secant * (q - from_q) if rule == "secant" and n_held > 0 else fail_s * B
             by_failure, by_cap = ds > limit * (1 - 1e-3), r["steps"] >= max_steps
             check(by_failure or by_cap,
                   f"{where}: not held, yet it settled only {ds * 1e3:g} mm (failure at {limit * 1e3:.4g} mm) in "
@@ -196,6 +211,9 @@ def main():
                 go_backs += 1
             else:
                 ended = True
+                # With a bracket, the loading ends when it is closed, whichever way its row failed.
+                if res > 0:
+                    stop = "failure"
     check(a.stop is None or a.stop == stop, f"the loading ended by the {stop} stop, expected the {a.stop} stop")
 
     results = summary["results"]

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Rewrites a footing checkpoint's curve as a fedem before the curve's step columns wrote it: each
-row of the study's "curve" series loses its last two numbers (the step, the step it started
-from) and curve_width becomes 10. (Such a fedem never went back to a held state: give a
+row of the study's "curve" series loses its last six numbers (the step, the step it started from,
+the held rule's measures) and curve_width becomes 10. (Such a fedem never went back to a held state: give a
 checkpoint from before the run's first failed increment.) The
 datasets' checksums are recomputed as io/checkpoint.cpp computes them (a sum over rows of a
 splitmix64 chain of the row index and the row's 8-byte words).
@@ -49,8 +49,8 @@ def main():
         names = g.attrs["scalars"].decode().split() if isinstance(g.attrs["scalars"], bytes) else g.attrs["scalars"].split()
         scalars = g["scalar_values"][:].copy()
         k = names.index("curve_width")
-        assert scalars[k] == 12, f"curve_width {scalars[k]}, expected 12"
-        curve = g["curve"][:].reshape(-1, 12)
+        assert scalars[k] == 16, f"curve_width {scalars[k]}, expected 16"
+        curve = g["curve"][:].reshape(-1, 16)
         scalars[k] = 10
         rewrite(f, "footing/curve", curve[:, :10].ravel())
         rewrite(f, "footing/scalar_values", scalars)

@@ -88,5 +88,6 @@ rm -rf "$out"
   fail "the run resumed from the rewritten checkpoint of step $old_step exited non-zero"
 }
 grep "^\[checkpoint\] resuming $work/old_curve.h5 at step $old_step " "$out.log" || fail "did not resume at step $old_step"
-"$python" "$here/same_curve.py" "$ref" "$out" "step $old_step without the step column, resumed at np $np" || status=1
+"$python" "$here/same_curve.py" "$ref" "$out" "step $old_step without the step column, resumed at np $np" \
+  mechanism_unbalanced_ratio,sheet_speed_m_s,window_pressure_kPa,rejected_holds || status=1
 exit $status

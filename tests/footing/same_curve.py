@@ -7,19 +7,21 @@ the pressures at fixed s/B and K0 at release. The engine is rank-count independe
 the state bitwise, so the runs compared here (np 1 against np 2, interrupted and resumed against
 uninterrupted) must agree to the last printed digit.
 
-Usage: same_curve.py REFERENCE_DIR OTHER_DIR WHAT
+Usage: same_curve.py REFERENCE_DIR OTHER_DIR WHAT [COLUMNS]
+  COLUMNS: load_settlement.csv columns not compared besides wall_seconds (comma-separated: those
+  an earlier fedem's checkpoint did not keep, for a run resumed from one)
 """
 import json
 import os
 import sys
 
 
-def lines(path, drop=None):
+def lines(path, drop=()):
     out = []
     with open(path) as f:
         text = [l.rstrip("\n") for l in f if not l.startswith("#")]
     header = text[0].split(",")
-    keep = [k for k, name in enumerate(header) if name != drop]
+    keep = [k for k, name in enumerate(header) if name not in drop]
     for l in text:
         cells = l.split(",")
         out.append(",".join(cells[k] for k in keep))
@@ -28,14 +30,16 @@ def lines(path, drop=None):
 
 def main():
     ref, other, what = sys.argv[1:4]
+    # Columns an earlier fedem's checkpoint did not keep (its rows carry -1 there when resumed).
+    unkept = tuple(sys.argv[4].split(",")) if len(sys.argv) > 4 else ()
     status = 0
-    for name, drop in (("load_settlement.csv", "wall_seconds"), ("geogrid_profiles.csv", None)):
+    for name, drop in (("load_settlement.csv", ("wall_seconds",) + unkept), ("geogrid_profiles.csv", ())):
         a, b = os.path.join(ref, name), os.path.join(other, name)
         if not os.path.exists(a) and not os.path.exists(b):
             continue
         la, lb = lines(a, drop), lines(b, drop)
         if la == lb:
-            print(f"ok: {what}: {name}: {len(la) - 1} rows identical" + (f" (but {drop})" if drop else ""))
+            print(f"ok: {what}: {name}: {len(la) - 1} rows identical" + (f" (but {', '.join(drop)})" if drop else ""))
             continue
         status = 1
         print(f"FAIL: {what}: {name} differs ({len(la) - 1} rows against {len(lb) - 1})")

@@ -2,13 +2,15 @@
 // release and after every increment held, and the bracket [held, failed] of the bearing capacity,
 // narrowed by going back to the held state and trying half of the failed increment.
 //
-// The failure rule does not depend on the increment's size (-footing_failure_rule tangent): an
-// increment from q0 to q fails when the footing settles within it, still moving, by more than
-// k (q - q0) c0, where c0 is the initial tangent, the settlement per Pa of the first increment held
-// after the first (which also beds the footing into the loose surface grains) and k is
-// -footing_failure_compliance: the tangent of the curve has fallen below 1/k of the initial
-// stiffness, or the footing does not stop. Until there is a tangent (the first two increments), and
-// under -footing_failure_rule settlement, the limit is -footing_failure_settlement x B.
+// The failure rule does not depend on the increment's size (-footing_failure_rule secant): an
+// increment from the held state (q0, s0) to q fails when the footing settles within it, still
+// moving, by more than k (q - q0) s0 / (q0 - q_seat), k = -footing_failure_compliance: the curve's
+// tangent has become more than k times as soft as its secant at the held state (the settlement per
+// Pa from the seated footing), or the footing does not stop. Both are properties of the curve at
+// q0, not of the loading schedule (an "initial tangent" measured as the first increments' slope
+// would be: they include the bedding-in and, on a curve bent from the start, their size). The first
+// increment, from the seated footing, has no secant: it, and every increment under
+// -footing_failure_rule settlement, fails beyond -footing_failure_settlement x B.
 #include <algorithm>
 #include <cstdio>
 #include <limits>
@@ -21,25 +23,29 @@ namespace fedem::footing {
 
 namespace {
 
-bool tangent_rule(const FootingOptions &f, double tangent) {
-  return f.failure_rule == "tangent" && tangent > 0;
+bool secant_rule(const FootingOptions &f, int held_increments) {
+  return f.failure_rule == "secant" && held_increments > 0;
 }
 
 }  // namespace
 
+double FootingStudy::secant() const {
+  return q_held_ > f_.seat_pressure ? s_held_ / (q_held_ - f_.seat_pressure) : 0.0;
+}
+
 double FootingStudy::failure_limit(double target) const {
-  if (tangent_rule(f_, tangent_)) return f_.failure_compliance * tangent_ * (target - q_from());
+  if (secant_rule(f_, held_increments_)) return f_.failure_compliance * secant() * (target - q_from());
   return f_.failure_settlement * f_.width;
 }
 
 std::string FootingStudy::failure_words(double settled, double target) const {
   char b[256];
-  if (tangent_rule(f_, tangent_))
+  if (secant_rule(f_, held_increments_))
     std::snprintf(b, sizeof b,
                   "the footing settled %.2f mm (%.3f B) without reaching equilibrium, %.3g mm per kPa of the "
-                  "increment: more than %.3g times the initial tangent's %.3g mm per kPa",
+                  "increment: more than %.3g times the curve's secant at %.4g kPa, %.3g mm per kPa",
                   1e3 * settled, settled / f_.width, 1e6 * settled / (target - q_from()),
-                  f_.failure_compliance, 1e6 * tangent_);
+                  f_.failure_compliance, 1e-3 * q_held_, 1e6 * secant());
   else
     std::snprintf(b, sizeof b, "the footing settled %.2f mm (%.3f B) without reaching equilibrium",
                   1e3 * settled, settled / f_.width);
@@ -77,16 +83,19 @@ bool FootingStudy::increment_finished(StudyRun &run, int index, FootingStage &fs
                                    static_cast<double>(index - pack_stages_),
                                    fs.speed(),
                                    static_cast<double>(dem_.step_count()),
-                                   static_cast<double>(start)};
+                                   static_cast<double>(start),
+                                   fs.mechanism(),
+                                   fs.sheet_speed(),
+                                   fs.sigma_mean(),
+                                   static_cast<double>(fs.rejected())};
   curve_.insert(curve_.end(), row, row + kCurveWidth);
   run.snapshot();
   if (done) {
     const double ds = s - fs.start_settlement();
     const bool first = held_increments_ == 0;
     ++held_increments_;
-    // The initial tangent: the first increment held after the one that bedded the footing in.
-    if (held_increments_ == 2 && q > q0) tangent_ = ds / (q - q0);
     q_held_ = q;
+    s_held_ = s;
     record_profiles(run, q);
     // The first increment also beds the footing into the loose grains of the surface: its
     // settlement is no sign of failure, and halving on it would halve every increment after.
@@ -137,25 +146,27 @@ void FootingStudy::report_bracket() {
   summary_.set("bearing_capacity_resolved",
                q_failed_ > 0 && q_failed_ - q_held_ <= f_.resolution * (1 + 1e-12));
   summary_.set("go_backs", go_backs_);
-  char b[512];
-  if (f_.failure_rule == "tangent")
+  char b[640];
+  if (f_.failure_rule == "secant")
     std::snprintf(
         b, sizeof b,
-        "the largest pressure held in equilibrium under load control (servo-held increments); an "
-        "increment fails when the footing settles on by more than %g times the initial tangent's "
-        "settlement per kPa of the increment (the first two increments: %g B), or not within %lld "
-        "steps; a failed increment goes back to the last state held and tries half of it, until the "
-        "bracket [held, failed] is no wider than %g kPa",
-        f_.failure_compliance, f_.failure_settlement, static_cast<long long>(f_.rule.max_steps),
-        1e-3 * f_.resolution);
+        "the largest pressure held in equilibrium under load control (servo-held increments, %lld checks "
+        "in a row at rest); an increment fails when the footing settles on by more than %g times the "
+        "curve's secant (settlement per kPa from the seated footing to the state held) per kPa of the "
+        "increment (the first increment: %g B), or not within %lld steps; a failed increment goes back "
+        "to the last state held and tries half of it, until the bracket [held, failed] is no wider "
+        "than %g kPa",
+        f_.hold_checks, f_.failure_compliance, f_.failure_settlement,
+        static_cast<long long>(f_.rule.max_steps), 1e-3 * f_.resolution);
   else
     std::snprintf(
         b, sizeof b,
-        "the largest pressure held in equilibrium under load control (servo-held increments); an "
-        "increment fails when the footing settles on by more than %g B within it, or not within %lld "
-        "steps; a failed increment goes back to the last state held and tries half of it, until the "
-        "bracket [held, failed] is no wider than %g kPa",
-        f_.failure_settlement, static_cast<long long>(f_.rule.max_steps), 1e-3 * f_.resolution);
+        "the largest pressure held in equilibrium under load control (servo-held increments, %lld checks "
+        "in a row at rest); an increment fails when the footing settles on by more than %g B within "
+        "it, or not within %lld steps; a failed increment goes back to the last state held and tries "
+        "half of it, until the bracket [held, failed] is no wider than %g kPa",
+        f_.hold_checks, f_.failure_settlement, static_cast<long long>(f_.rule.max_steps),
+        1e-3 * f_.resolution);
   summary_.set("bearing_capacity_definition", std::string(b));
 }
 

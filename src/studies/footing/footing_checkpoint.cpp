@@ -28,7 +28,7 @@ std::string FootingStudy::save(CheckpointWriter &w) {
   s.scalars["curve_width"] = kCurveWidth;
   s.scalars["held_increments"] = held_increments_;
   s.scalars["q_failed"] = q_failed_;
-  s.scalars["tangent"] = tangent_;
+  s.scalars["s_held"] = s_held_;
   s.scalars["go_backs"] = static_cast<double>(go_backs_);
   s.series["curve"] = curve_;
   s.series["profiles"] = profiles_;

@@ -14,14 +14,17 @@ void FootingStudy::write_curves(StudyRun &run) {
       " m; settlement from the seated footing; converged = 1 for an increment held in equilibrium; each "
       "increment starts from the state of step start_step (the last one held)\n"
       "pressure_kPa,settlement_mm,s_over_B,measured_pressure_kPa,converged,steps,unbalanced_force_ratio,"
-      "fe_residual_ratio,wall_seconds,increment,footing_speed_m_s,step,start_step\n";
-  char b[320];
+      "fe_residual_ratio,wall_seconds,increment,footing_speed_m_s,step,start_step,mechanism_unbalanced_ratio,"
+      "sheet_speed_m_s,window_pressure_kPa,rejected_holds\n";
+  char b[400];
   for (std::size_t k = 0; k + kCurveWidth <= curve_.size(); k += kCurveWidth) {
     const double *r = &curve_[k];
-    std::snprintf(b, sizeof b, "%.6g,%.6g,%.6g,%.6g,%d,%lld,%.4e,%.4e,%.2f,%d,%.4e,%lld,%lld\n", 1e-3 * r[0],
-                  1e3 * r[2], r[2] / f_.width, 1e-3 * r[1], static_cast<int>(r[3]),
+    std::snprintf(b, sizeof b,
+                  "%.6g,%.6g,%.6g,%.6g,%d,%lld,%.4e,%.4e,%.2f,%d,%.4e,%lld,%lld,%.4e,%.4e,%.6g,%d\n",
+                  1e-3 * r[0], 1e3 * r[2], r[2] / f_.width, 1e-3 * r[1], static_cast<int>(r[3]),
                   static_cast<long long>(r[4]), r[5], r[6], r[7], static_cast<int>(r[8]), r[9],
-                  static_cast<long long>(r[10]), static_cast<long long>(r[11]));
+                  static_cast<long long>(r[10]), static_cast<long long>(r[11]), r[12], r[13], 1e-3 * r[14],
+                  static_cast<int>(r[15]));
     t += b;
   }
   write_file_atomic(run.out_dir() + "/load_settlement.csv", t);

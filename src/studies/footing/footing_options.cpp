@@ -38,18 +38,18 @@ PetscErrorCode read_all(MPI_Comm comm, FootingOptions &f, long long &check_every
                      &f.refine_settlement));
   PetscCall(
       opt_choice(PetscOptionsObject, "-footing_failure_rule",
-                 "When an increment has failed: tangent (it settled more than -footing_failure_compliance "
-                 "times the initial tangent's settlement per kPa of the increment) or settlement (more "
-                 "than -footing_failure_settlement x B), without equilibrium",
-                 {"tangent", "settlement"}, &f.failure_rule));
+                 "When an increment has failed: secant (it settled more than -footing_failure_compliance "
+                 "times the curve's secant at the state held, per kPa of the increment) or settlement "
+                 "(more than -footing_failure_settlement x B), without equilibrium",
+                 {"secant", "settlement"}, &f.failure_rule));
   PetscCall(
       opt_real(PetscOptionsObject, "-footing_failure_compliance",
-               "Failure (rule tangent): the increment's settlement per kPa above this times the initial "
-               "tangent's, that of the first increment held after the first (-)",
+               "Failure (rule secant): the increment's settlement per kPa above this times the secant's, "
+               "the settlement per kPa from the seated footing to the state held (-)",
                &f.failure_compliance));
   PetscCall(opt_real(PetscOptionsObject, "-footing_failure_settlement",
-                     "Failure (rule settlement, and the first two increments under tangent): one increment "
-                     "settles on by more than this x B without equilibrium (-)",
+                     "Failure (rule settlement, and the first increment under secant): one increment settles "
+                     "on by more than this x B without equilibrium (-)",
                      &f.failure_settlement));
   PetscCall(opt_real(PetscOptionsObject, "-footing_resolution",
                      "A failed increment goes back to the last state held and tries half of it, until the "
@@ -62,15 +62,34 @@ PetscErrorCode read_all(MPI_Comm comm, FootingOptions &f, long long &check_every
   PetscCall(opt_real(PetscOptionsObject, "-footing_gain", "Servo gain (-), in (0, 1]", &f.gain));
   PetscCall(opt_real(PetscOptionsObject, "-footing_max_speed",
                      "Fastest footing motion the servo may ask for (m/s)", &f.max_speed));
-  PetscCall(opt_real(PetscOptionsObject, "-footing_tolerance",
-                     "Equilibrium: DE unbalanced-force ratio below this (-)", &f.rule.unbalanced));
-  PetscCall(opt_real(PetscOptionsObject, "-footing_fe_tolerance",
-                     "Equilibrium: FE residual ratio below this (-); 0: not checked", &f.rule.fe_residual));
+  PetscCall(
+      opt_real(PetscOptionsObject, "-footing_tolerance",
+               "Equilibrium: the DE unbalanced-force ratio below this, over all particles and over those "
+               "within -footing_mechanism_radius of the footing (-)",
+               &f.rule.unbalanced));
+  PetscCall(
+      opt_real(PetscOptionsObject, "-footing_mechanism_radius",
+               "Equilibrium: the mechanism's particles lie within this x B of the footing's base centre "
+               "line (-)",
+               &f.mechanism_radius));
+  PetscCall(
+      opt_real(PetscOptionsObject, "-footing_fe_tolerance",
+               "Equilibrium: FE residual ratio below this (-; it scales with the FE mass scale); 0: not "
+               "checked",
+               &f.rule.fe_residual));
   PetscCall(opt_real(PetscOptionsObject, "-footing_rest_speed",
-                     "Equilibrium: the footing moves slower than this (m/s)", &f.rest_speed));
+                     "Equilibrium: the footing moves slower than this over the check window (m/s)",
+                     &f.rest_speed));
+  PetscCall(
+      opt_real(PetscOptionsObject, "-footing_sheet_rest_speed",
+               "Equilibrium: each sheet's largest sag changes slower than this over the check window (m/s)",
+               &f.sheet_rest_speed));
   PetscCall(opt_real(PetscOptionsObject, "-footing_pressure_tolerance",
-                     "Equilibrium: the measured pressure within this fraction of the target (-)",
+                     "Equilibrium: the pressure averaged over the check window within this fraction of the "
+                     "target (-)",
                      &f.pressure_tolerance));
+  PetscCall(opt_int(PetscOptionsObject, "-footing_hold_checks",
+                    "Equilibrium: an increment is held when this many checks in a row pass", &f.hold_checks));
   PetscCall(opt_int(PetscOptionsObject, "-footing_check_every", "DE steps between equilibrium checks",
                     &check_every));
   PetscCall(opt_int(PetscOptionsObject, "-footing_max_steps",
@@ -114,6 +133,9 @@ FootingOptions read_footing_options(MPI_Comm comm) {
   e.require(f.rule.unbalanced > 0, "-footing_tolerance must be > 0");
   e.require(f.rule.fe_residual >= 0, "-footing_fe_tolerance must be >= 0");
   e.require(f.rest_speed > 0, "-footing_rest_speed must be > 0 (m/s)");
+  e.require(f.sheet_rest_speed > 0, "-footing_sheet_rest_speed must be > 0 (m/s)");
+  e.require(f.mechanism_radius > 0, "-footing_mechanism_radius must be > 0");
+  e.require(f.hold_checks >= 1, "-footing_hold_checks must be >= 1");
   e.require(f.pressure_tolerance > 0 && f.pressure_tolerance < 1,
             "-footing_pressure_tolerance must be in (0, 1)");
   e.require(check_every >= 1, "-footing_check_every must be >= 1");

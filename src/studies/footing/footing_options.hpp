@@ -20,9 +20,9 @@ struct FootingOptions {
   double increment = 10e3, min_increment = 1.25e3;  // Pa
   double refine_settlement = 0.01;                  // of B, per increment
   double failure_settlement = 0.05;                 // of B, within one increment (rule "settlement")
-  // Failure rule: "tangent" (an increment settles more than failure_compliance x the initial
-  // tangent's settlement per Pa of the increment) or "settlement" (more than failure_settlement B).
-  std::string failure_rule = "tangent";
+  // Failure rule: "secant" (an increment settles more than failure_compliance x the curve's secant
+  // at the held state, per Pa of the increment) or "settlement" (more than failure_settlement B).
+  std::string failure_rule = "secant";
   double failure_compliance = 5;     // -
   double resolution = 2.5e3;         // Pa: bisect a failed increment until the bracket is this narrow; 0: no
   double max_settlement = 0.25;      // of B
@@ -31,7 +31,13 @@ struct FootingOptions {
   double max_speed = 0.01;           // m/s
   double rest_speed = 1e-4;          // m/s
   double pressure_tolerance = 0.02;  // -
-  EquilibriumRule rule{1e-2, 1e-3, 500, 0, 200000};
+  // Held after this many checks in a row pass: the unbalanced-force ratio over all particles and
+  // over those within mechanism_radius B of the footing, the window's mean pressure, the footing's
+  // and the sheets' speed (their largest sag's rate over the window), the FE residual if asked.
+  long long hold_checks = 3;
+  double mechanism_radius = 3;     // of B
+  double sheet_rest_speed = 1e-4;  // m/s
+  EquilibriumRule rule{1e-2, 0, 500, 0, 200000};
   double field_pressure = 125e3;  // Pa
   bool make_packing = false;      // a missing -pack_file is made by the run (else an error)
 };

@@ -1,5 +1,6 @@
 // A footing run resumed from a checkpoint: the study's state (group "footing"), the packing or
 // the released sheets it was in, the footing body, the engine's state, in that order.
+#include <algorithm>
 #include <cstdio>
 
 #include "app/checkpointing.hpp"
@@ -27,19 +28,23 @@ StudyPosition FootingStudy::resume(StudyRun &run) {
   profiles_ = s.list("profiles");
   k0_ = s.list("k0");
   q_failed_ = s.get("q_failed");
-  tangent_ = s.get("tangent");
+  s_held_ = s.get("s_held", -1);
   go_backs_ = static_cast<std::int64_t>(s.get("go_backs"));
   // The rows are stored flat: a checkpoint from a fedem with other columns cannot be read as ours,
   // except the rows before the step columns, whose steps follow from the stage in progress.
   const int width = static_cast<int>(s.get("curve_width", 10));
   const StudyPosition p = read_study_position(r);
-  const bool older = width == kCurveWidth - 2 || width == kCurveWidth - 1;
+  const bool older = width == 10 || width == 11;
   if (older && curve_.size() % width == 0) add_curve_steps(width, p.stage_start_step);
   if (curve_.size() % kCurveWidth != 0 || (width != kCurveWidth && !older))
     throw Error("checkpoint '" + r.path() + "' holds load-settlement rows of " + std::to_string(width) +
                     " numbers; this fedem keeps " + std::to_string(kCurveWidth) +
                     " (resume it with the fedem that wrote it)",
                 true);
+  // An earlier fedem's: the last held row's settlement.
+  for (std::size_t k = 0; s_held_ < 0 && k < curve_.size(); k += kCurveWidth)
+    if (curve_[k + 3] == 1.0 && curve_[k] == q_held_) s_held_ = curve_[k + 2];
+  s_held_ = std::max(s_held_, 0.0);
   held_increments_ = static_cast<int>(s.get("held_increments", -1));
   if (held_increments_ < 0) {  // an earlier fedem's: every held row was held from the one before
     held_increments_ = 0;
@@ -85,9 +90,9 @@ StudyPosition FootingStudy::resume(StudyRun &run) {
 }
 
 // The rows of a checkpoint written before the curve kept each row's DE step (`width` 10) or the
-// step it started from (11); such a run never went back to a held state, so every increment began
-// on the step the row before was recorded: the stage in progress began on the step the last row was
-// recorded, and each row's step is the next row's less the next row's own steps.
+// step it started from and the held rule's measures (11); such a run never went back to a held state, so
+// every increment began on the step the row before was recorded: the stage in progress began on the step the
+// last row was recorded, and each row's step is the next row's less the next row's own steps.
 void FootingStudy::add_curve_steps(int width, std::int64_t next_stage_start) {
   const std::size_t n = curve_.size() / static_cast<std::size_t>(width);
   constexpr int kStep = 10, kStart = 11;  // the columns
@@ -101,6 +106,11 @@ void FootingStudy::add_curve_steps(int width, std::int64_t next_stage_start) {
     if (width <= kStep) r[kStep] = step;
     r[kStart] = r[kStep] - r[4];  // less the row's steps
     step = r[kStart];
+    // The measures of the held rule of later fedem (mechanism, sheets, the window's pressure): not
+    // measured (-1, the pressure the instantaneous one), no streak broken.
+    r[12] = r[13] = -1;
+    r[14] = r[1];
+    r[15] = 0;
   }
   curve_.swap(rows);
 }

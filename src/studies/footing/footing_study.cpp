@@ -12,16 +12,16 @@
 //                 footing has stopped and the servo holds the target; then (q, s) is recorded, the
 //                 state kept to go back to, and the next increment starts.
 // An increment fails when the footing settles on without reaching equilibrium: more than
-// -footing_failure_compliance times the initial tangent's settlement per kPa of the increment
-// (-footing_failure_rule tangent, the default; the first two increments, before there is a tangent,
-// more than -footing_failure_settlement x B, which is the whole rule under "settlement"), or not
-// within its step cap. A failed increment goes back to the last state held (held in memory,
-// app/held_state.hpp, bit for bit) and tries half of it, until the bracket [held, failed] is no
-// wider than -footing_resolution: the bearing capacity is its held end (footing_bracket.cpp). The
-// loading also ends at the settlement or pressure limit. The increment halves (down to
-// -footing_min_increment) after an increment other than the first held that settled more than
-// -footing_refine_settlement x B, so the curve is finer near failure (the first increment also
-// beds the footing in).
+// -footing_failure_compliance times the curve's secant at the state held (its settlement per kPa
+// from the seated footing) per kPa of the increment (-footing_failure_rule secant, the default; the
+// first increment, before there is a secant, more than -footing_failure_settlement x B, which is
+// the whole rule under "settlement"), or not within its step cap. A failed increment goes back to
+// the last state held (held in memory, app/held_state.hpp, bit for bit) and tries half of it,
+// until the bracket [held, failed] is no wider than -footing_resolution: the bearing capacity is
+// its held end (footing_bracket.cpp). The loading also ends at the settlement or pressure limit.
+// The increment halves (down to -footing_min_increment) after an increment other than the first
+// held that settled more than -footing_refine_settlement x B, so the curve is finer near failure
+// (the first increment also beds the footing in).
 //
 // The footing is a DEM body (a solid cuboid, dem/body.hpp), not FE: it is rigid, so a body is exact
 // and costs one face test per nearby particle, where FE bricks would need facets, an FE solve and a

@@ -41,8 +41,9 @@ namespace fedem::footing {
 // One row of the load-settlement curve, kept flat in the study's state (series "curve"): q, sigma,
 // s, converged, steps, unbalanced, fe residual, wall s, increment, footing speed, the DE step of
 // the record (the snapshot files of the increment carry it in their names), the DE step of the
-// state it started from (the previous held row's, or the seated footing's).
-constexpr int kCurveWidth = 12;
+// state it started from (the previous held row's, or the seated footing's), the mechanism's
+// unbalanced-force ratio, the sheets' speed, the window's mean pressure, the passing streaks broken.
+constexpr int kCurveWidth = 16;
 // One row of geogrid_profiles.csv (series "profiles").
 constexpr int kProfileWidth = 5;  // q, sheet, max downward displacement, max Sxx, min Sxx
 
@@ -63,8 +64,13 @@ class FootingStage : public Stage {
   double target() const { return target_; }
   bool release() const { return release_; }
   double sigma() const { return sigma_; }
-  // The footing's speed over the last check interval (m/s).
+  // The last check's: the servo's pressure averaged over its window (Pa), the footing's and the
+  // sheets' speed over it (m/s), the mechanism's unbalanced-force ratio; the passing streaks broken.
+  double sigma_mean() const { return sigma_mean_; }
   double speed() const { return speed_; }
+  double sheet_speed() const { return sheet_speed_; }
+  double mechanism() const { return mechanism_; }
+  std::int64_t rejected() const { return rejected_; }
   const EquilibriumWatch &watch() const { return watch_; }
   double start_settlement() const { return s_start_; }
 
@@ -75,6 +81,9 @@ class FootingStage : public Stage {
   EquilibriumWatch watch_;
   double s_start_ = 0, s_check_ = 0, sigma_ = 0, speed_ = 0;
   double failure_limit_ = 0;  // settlement within the increment that is failure (m)
+  double sigma_sum_ = 0, sigma_mean_ = 0, mechanism_ = -1, sheet_speed_ = 0;
+  std::int64_t sigma_steps_ = 0, streak_ = 0, rejected_ = 0;
+  std::vector<double> sags_;  // each sheet's largest sag at the last check (m)
   std::string failure_;
 };
 
@@ -110,7 +119,15 @@ class FootingStudy : public Study {
   // The settlement within an increment to `target` beyond which it has failed (m; the failure
   // rule, footing_bracket.cpp), and the rule's verdict in words.
   double failure_limit(double target) const;
+  // The curve's secant at the held state: its settlement per Pa from the seated footing (m/Pa).
+  double secant() const;
   std::string failure_words(double settled, double target) const;
+  // Collective: the unbalanced-force ratio of the particles within -footing_mechanism_radius B of
+  // the base's centre line; each sheet's largest downward displacement (m; none without sheets),
+  // and the largest rate of change of those since `sags` over `window` s (sags updated).
+  double mechanism_unbalanced();
+  void sheet_sags(std::vector<double> &sags);
+  double sheet_speed(std::vector<double> &sags, double window);
 
  private:
   // Collective: the study's state and the engine's back from the -restart checkpoint
@@ -160,14 +177,15 @@ class FootingStudy : public Study {
   double seated_dz_ = 0;  // its vertical displacement when seated (m)
   double q_next_ = 0, dq_ = 0, q_held_ = 0;
   bool released_ = false, finished_ = false, failed_ = false;
-  // The bracket: increments held; the lowest target that failed from the held states (0: none);
-  // the initial tangent (settlement per Pa of the first increment held after the first; 0: not
-  // yet); how often the run went back; the state it goes back to (checkpointed in "footing/held").
+  // The bracket: increments held; the settlement of the last one; the lowest target that failed
+  // from the held states (0: none); how often the run went back; the state it goes back to
+  // (checkpointed in "footing/held").
   int held_increments_ = 0;
-  double q_failed_ = 0, tangent_ = 0;
+  double s_held_ = 0, q_failed_ = 0;
   std::int64_t go_backs_ = 0;
   HeldState held_;
   std::vector<double> curve_, profiles_;
+  std::vector<double> positions_;  // the FE nodes' current positions (scratch of sheet_sags)
   // At the end of the release (series "k0"): the box height (m), then per box group (under, upper
   // and lower; beside, upper and lower) sigma_xx, sigma_yy, sigma_zz (Pa); empty if not measured.
   std::vector<double> k0_;
