@@ -1,13 +1,21 @@
-// DemSystem's rigid bodies: the wall-material pairs, adding a body and its material, its motion
-// (fixed, prescribed, stress servo with a drift), shifting it, and the load its faces carry.
-#include <algorithm>
+// DemSystem's rigid bodies (body.hpp): their faces and materials, their motion laws (prescribed
+// before the forces, servos after the integration) and the loads the particles put on them.
 #include <cmath>
 
-#include "dem/dem_internal.hpp"
 #include "dem/dem_system.hpp"
+#include "mpi/error.hpp"
 #include "mpi/reduce.hpp"
 
 namespace fedem {
+
+namespace {
+
+bool same_material(const Material &a, const Material &b) {
+  return a.density == b.density && a.young == b.young && a.kt_kn == b.kt_kn && a.friction == b.friction &&
+         a.rolling_beta == b.rolling_beta && a.rolling_eta == b.rolling_eta;
+}
+
+}  // namespace
 
 void DemSystem::set_wall_pairs() {
   const int nm = mats_.count();
@@ -22,13 +30,28 @@ void DemSystem::set_wall_pairs() {
 
 int DemSystem::add_body(const std::string &name, const std::vector<Wall> &faces, const Material &material,
                         Vec3 reference) {
+  return add_body(name, faces, std::vector<Material>(faces.size(), material), reference, {});
+}
+
+int DemSystem::add_body(const std::string &name, const std::vector<Wall> &faces,
+                        const std::vector<Material> &materials, Vec3 reference,
+                        const std::vector<int> &servo_faces) {
+  if (materials.size() != faces.size())
+    throw Error("add_body '" + name + "': " + std::to_string(materials.size()) + " materials for " +
+                    std::to_string(faces.size()) + " faces (internal error)",
+                true);
   Body b;
   b.name = name;
   b.reference = reference;
   const int index = static_cast<int>(bodies_.size());
-  const int mat = static_cast<int>(wall_mats_.size());
-  wall_mats_.push_back(material);
-  for (Wall w : faces) {
+  // Faces of one material share its entry (a single-material body adds one).
+  int mat = -1;
+  for (std::size_t k = 0; k < faces.size(); ++k) {
+    Wall w = faces[k];
+    if (k == 0 || !same_material(materials[k], materials[k - 1])) {
+      mat = static_cast<int>(wall_mats_.size());
+      wall_mats_.push_back(materials[k]);
+    }
     w.material = mat;
     w.body = index;
     w.velocity = Vec3{};
@@ -36,6 +59,14 @@ int DemSystem::add_body(const std::string &name, const std::vector<Wall> &faces,
     walls_.push_back(w);
     wall_origin_.push_back(w.point);
   }
+  for (int k : servo_faces) {
+    if (k < 0 || k >= static_cast<int>(faces.size()))
+      throw Error("add_body '" + name + "': servo face " + std::to_string(k) + " of " +
+                      std::to_string(faces.size()) + " (internal error)",
+                  true);
+    b.servo_faces.push_back(b.faces[k]);
+  }
+  if (b.servo_faces.empty()) b.servo_faces = b.faces;
   bodies_.push_back(b);
   set_wall_pairs();
   need_rebuild_ = true;
@@ -103,7 +134,7 @@ void DemSystem::move_servo_bodies() {
   std::vector<ExactSum> &sums = servo_sums_;
   sums.assign(servo.size() * kWallSums, ExactSum{});
   for (std::size_t s = 0; s < servo.size(); ++s)
-    for (int w : bodies_[servo[s]].faces)
+    for (int w : bodies_[servo[s]].servo_faces)
       for (int c = 0; c < kWallSums; ++c) sums[s * kWallSums + c].add(wall_sums_[w * kWallSums + c]);
   sum_over_ranks(comm_, sums.data(), static_cast<int>(sums.size()));
   for (std::size_t s = 0; s < servo.size(); ++s) {
@@ -114,6 +145,7 @@ void DemSystem::move_servo_bodies() {
     l.stiffness = sums[s * kWallSums + 6].value();
     // dz = gain (target - sigma) A / K along the axis, at most max_step; with no contact, max_step.
     const double sigma = b.servo_pressure(l);
+    b.servo_sigma = sigma;
     double dz = l.stiffness > 0 ? m.gain * (m.target - sigma) * m.area / l.stiffness : m.max_step;
     dz = std::max(-m.max_step, std::min(m.max_step, dz));
     b.velocity = (dz / dt_) * m.axis;
@@ -126,12 +158,12 @@ void DemSystem::move_servo_bodies() {
   }
 }
 
-BodyLoad DemSystem::body_load(int k) const {
+BodyLoad DemSystem::body_load(int k, bool servo_faces) const {
   finish_wall_sums();
   const Body &b = bodies_.at(static_cast<std::size_t>(k));
   ExactSum s[kWallSums];
   std::int64_t n = 0;
-  for (int w : b.faces) {
+  for (int w : servo_faces ? b.servo_faces : b.faces) {
     for (int c = 0; c < kWallSums; ++c) s[c].add(wall_sums_[w * kWallSums + c]);
     n += wall_contacts_count_[w];
   }

@@ -303,11 +303,14 @@ void DemSystem::restore_state(const DemState &mine) {
   if (!mine.bodies.empty()) {
     // The motion comes from the state; the faces are the study's (defined again identically).
     for (std::size_t k = 0; k < bodies_.size(); ++k) {
-      const std::vector<int> faces = bodies_[k].faces;
+      const std::vector<int> faces = bodies_[k].faces, servo_faces = bodies_[k].servo_faces;
       const std::string name = bodies_[k].name;
+      const Vec3 reference = bodies_[k].reference;
       bodies_[k] = mine.bodies[k];
       bodies_[k].faces = faces;
+      bodies_[k].servo_faces = servo_faces;
       bodies_[k].name = name;
+      bodies_[k].reference = reference;
     }
   }
   step_ = mine.step;
@@ -395,6 +398,13 @@ void DemSystem::restore_state(const DemState &mine) {
   restoring_ = true;
   hand_histories_to_external();
   restoring_ = false;
+}
+
+void DemSystem::set_clock(std::int64_t step, double time) {
+  for (Body &b : bodies_) b.motion_t0 += time - time_;
+  last_rebuild_step_ += step - step_;
+  step_ = step;
+  time_ = time;
 }
 
 void DemSystem::rebuild() {

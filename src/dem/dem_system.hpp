@@ -13,9 +13,10 @@
 // summed over the same partners in the same order at any np, and ghosts carry the owner's bits.
 //
 // Sources: dem_system.cpp (set-up, state export and restore, rebuild, step, integration),
-// neighbor_list.cpp (cell grid, sort, lists), migration.cpp (packing, migration, load balance,
-// ghosts, domain check), force_loop.cpp (pair, wall and external forces; contact_batch.hpp),
-// dem_measurements.cpp (counts, energy, weight, unbalanced force, wall forces, contacts, memory).
+// bodies.cpp (rigid bodies: faces, materials, motion, loads), neighbor_list.cpp (cell grid, sort, lists),
+// migration.cpp (packing, migration, load balance, ghosts, domain check), force_loop.cpp (pair, wall and
+// external forces; contact_batch.hpp), dem_measurements.cpp (counts, energy, weight, unbalanced force, wall
+// forces, contacts, memory).
 #pragma once
 #include <mpi.h>
 
@@ -169,6 +170,11 @@ class DemSystem {
   // about `reference`. Returns its index. The next step rebuilds the lists.
   int add_body(const std::string &name, const std::vector<Wall> &faces, const Material &material,
                Vec3 reference);
+  // The same with one material per face (`materials[k]` for faces[k]), and the faces whose loads
+  // a servo sees (`servo_faces`: indices into `faces`; empty: all of them). body_load() reports
+  // either.
+  int add_body(const std::string &name, const std::vector<Wall> &faces,
+               const std::vector<Material> &materials, Vec3 reference, const std::vector<int> &servo_faces);
   // Collective: the body moves by `motion` from now on (its time and displacement now are the
   // law's start).
   void set_body_motion(int body, const BodyMotion &motion);
@@ -180,8 +186,8 @@ class DemSystem {
   int body_count() const { return static_cast<int>(bodies_.size()); }
   const Body &body(int k) const { return bodies_[k]; }
   // Collective: what the particles exerted on body k in the last step (exact sums: the same bits
-  // at any rank count).
-  BodyLoad body_load(int k) const;
+  // at any rank count): on all its faces, or (`servo_faces`) on the faces its servo sees.
+  BodyLoad body_load(int k, bool servo_faces = false) const;
 
   // This rank's share of the state (its owned particles, in storage order, with the records of
   // their current contact histories: pairs in list order, then walls, then the ExternalInteraction's
@@ -202,6 +208,11 @@ class DemSystem {
   // by its pairs in them), and so is the rebuild counter (the load-balance schedule). The time step is
   // -dem_dt if set (DemParams::dt > 0), else the state's; the skin and maximum radius are the state's.
   void restore_state(const DemState &mine);
+  // The clock (step count, simulated time) set to these values, the state left as it is: a state
+  // restored within a run (app/held_state.hpp) keeps the run's clock, so that the step numbers of
+  // snapshots and checkpoints go on rising. A prescribed motion keeps its phase (its start time
+  // moves with the clock); nothing else depends on the clock. Every rank the same values.
+  void set_clock(std::int64_t step, double time);
 
   void step();
   // Collective: copies the owners' current positions and velocities into the ghosts (a step
@@ -261,6 +272,11 @@ class DemSystem {
   // Mean |net force| over particles / mean normal contact force (particle and wall contacts;
   // YADE's unbalanced-force idea). Bitwise the same at any rank count.
   double unbalanced_force_ratio();
+  // The same over the particles whose centres lie within `radius` of the line along y through
+  // (x, z) (a strip footing's mechanism), and the particle and wall contacts there (pairs by the
+  // midpoint of their centres; the interface facets' contacts are left out: they have no place in
+  // ExternalInteraction::normal_forces). Collective; bitwise the same at any rank count.
+  double unbalanced_force_ratio_near(double x, double z, double radius);
   // Total force exerted by the particles on wall k during the last step, N (collective; exact).
   Vec3 wall_force(int k) const;
   std::int64_t rebuild_count() const { return rebuilds_; }
@@ -326,16 +342,19 @@ class DemSystem {
   // The rebuild after the records were collected and the ghosts dropped: domain check, migration,
   // ghosts, lists.
   void finish_rebuild();
-  // Bodies: faces placed at origin + displacement; prescribed motion before the forces, servos
-  // after the integration; the rebuild trigger of a body's motion.
-  void place_faces(int body, Vec3 displacement);
-  void move_prescribed_bodies();
-  void move_servo_bodies();
-  void set_wall_pairs();
   void collect_records(ContactRecords &out, std::vector<ExternalHistory> &ext_scratch) const;
   void build_records();
   void hand_histories_to_external();
   void integrate();
+  // dem_measurements.cpp: the unbalanced-force ratio of the particles at positions `within` accepts.
+  template <class Within>
+  double unbalanced_ratio(Within within, bool with_external);
+  // bodies.cpp: faces placed at origin + displacement; prescribed motion before the forces, servos
+  // after the integration; the per-face contact parameters and force sums.
+  void place_faces(int body, Vec3 displacement);
+  void move_prescribed_bodies();
+  void move_servo_bodies();
+  void set_wall_pairs();
   // neighbor_list.cpp
   std::int64_t cell_key(Vec3 x, int &ix, int &iy, int &iz) const;
   void sort_and_build_lists(bool at_build);

@@ -8,6 +8,13 @@
 #                                     not meet (the check can fail)
 #   footing_step_cap_stops_loading    an increment that cannot settle within -footing_max_steps
 #                                     is the failure stop: recorded as not held, the run ends
+#   footing_pressure_at_s_over_B      summary.json's pressure at s/B = 0.02 ... 0.15 against a hand
+#                                     interpolation of the np 1 curve and tools/footing_compare.py
+#   footing_hold_rejects_creep        a check that passed, the next not: the increment not held there
+#   footing_bracket_resolved          the np 1 run's failure bracketed to -footing_resolution by going
+#                                     back to the held state and halving the failed increment
+#   footing_curve_increment_10,       the same fixture in 10 kPa increments: a bracket that agrees
+#   footing_bracket_increment_size    with the 20 kPa run's (the failure rule is per kPa)
 #   footing_curve_rank_invariance     np 1 and np 2: the same curve to the last digit
 #   footing_resume_np1, _np2          the np 2 run resumed from its checkpoints at np 1 and 2: the
 #                                     same curve; also from one rewritten without the curve's step
@@ -24,7 +31,9 @@ set(ft_work ${CMAKE_CURRENT_BINARY_DIR}/work)
 set(ft_deck ${CMAKE_CURRENT_SOURCE_DIR}/fixture.opts)
 set(ft_pack ${ft_work}/pack-N1.h5)
 # The loading: increments of 20 kPa, halved (down to 10 kPa) after one other than the first that
-# settled more than 0.8 mm; failure when an increment settles 1.6 mm (0.04 B) without equilibrium. The tolerances are
+# settled more than 0.8 mm; failure when an increment settles more than 5 times the initial
+# tangent's settlement per kPa without equilibrium (the first two: 1.6 mm, 0.04 B), bracketed to
+# 2.5 kPa (the defaults). The tolerances are
 # loose (the FE residual of this sheet under a 40 mm footing settles near 0.15-0.2), but they are
 # what the check holds the recorded rows to. The sheet's fields are named at the first increment
 # (-footing_field_pressure 20 kPa), which the resumed runs must name too.
@@ -32,7 +41,8 @@ set(ft_footing ${ft_deck} -study footing -pack_file ${ft_work}/pack-N{N}.h5
     -footing_width 0.04 -footing_friction 1.0 -footing_u 0.025 -footing_h 0.025 -footing_seat_pressure 1e3
     -footing_increment 20e3 -footing_min_increment 10e3 -footing_refine_settlement 0.02
     -footing_failure_settlement 0.04 -footing_max_settlement 0.3 -footing_max_steps 25000
-    -footing_tolerance 2e-2 -footing_fe_tolerance 0.2 -footing_rest_speed 1e-3 -footing_pressure_tolerance 0.02
+    -footing_tolerance 2e-2 -footing_fe_tolerance 0.2 -footing_rest_speed 1e-3 -footing_sheet_rest_speed 1e-3
+    -footing_pressure_tolerance 0.02
     -footing_check_every 200 -footing_gain 0.5 -footing_max_speed 0.01 -footing_field_pressure 20e3)
 set(ft_run ${CMAKE_CURRENT_SOURCE_DIR}/run.sh $<TARGET_FILE:fedem> ${FEDEM_MPIEXEC})
 
@@ -62,6 +72,13 @@ ft_test(footing_curve_np1 PROCESSORS 1 SETUP footing_np1 REQUIRES footing_pack E
 ft_test(footing_curve_np2 PROCESSORS 2 SETUP footing_np2 REQUIRES footing_pack ENV "CHECK_ARGS=--stop=failure"
         COMMAND ${ft_run} 2 ${ft_work}/np2 ${FEDEM_H5PY_PYTHON} -- ${ft_footing} -checkpoint_every 400)
 
+# summary.json's pressure_at_s_over_B_kPa against a hand interpolation of the np 1 run's curve and
+# against tools/footing_compare.py on it.
+add_test(NAME footing_pressure_at_s_over_B
+         COMMAND ${FEDEM_H5PY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_pressure_at.py ${ft_work}/np1
+                 ${CMAKE_SOURCE_DIR}/tools)
+set_tests_properties(footing_pressure_at_s_over_B PROPERTIES TIMEOUT 30 FIXTURES_REQUIRED footing_np1)
+
 # The check of footing_curve_np2 can fail: the same rows against a tolerance they do not all meet.
 foreach(c "fe_tolerance:0.15:held with the FE residual ratio"
           "rest_speed:5e-4:held with the footing at"
@@ -77,8 +94,29 @@ endforeach()
 
 # A step cap the first increment cannot settle within (the release needs about 4,400 steps, the
 # first increment about 8,200): the failure stop, a row not held, bearing capacity 0.
+# Without the bracket's bisection (-footing_resolution 0): a capped increment ends the loading.
 ft_test(footing_step_cap_stops_loading PROCESSORS 2 REQUIRES footing_pack ENV "CHECK_ARGS=--min-held=0 --stop=cap"
-        COMMAND ${ft_run} 2 ${ft_work}/step_cap ${FEDEM_H5PY_PYTHON} -- ${ft_footing} -footing_max_steps 6000)
+        COMMAND ${ft_run} 2 ${ft_work}/step_cap ${FEDEM_H5PY_PYTHON} -- ${ft_footing} -footing_max_steps 6000
+                -footing_resolution 0)
+
+# The bearing capacity bracketed: the np 1 run fails, goes back to the held state and halves the
+# failed increment until the bracket [held, failed] is 2.5 kPa wide (-footing_resolution). The
+# failure rule does not depend on the increment's size: the same fixture loaded in 10 kPa
+# increments (footing_curve_increment_10) closes a bracket that agrees with the 20 kPa run's.
+ft_test(footing_curve_increment_10 PROCESSORS 1 SETUP footing_inc10 REQUIRES footing_pack
+        ENV "CHECK_ARGS=--stop=failure"
+        COMMAND ${ft_run} 1 ${ft_work}/inc10 ${FEDEM_H5PY_PYTHON} -- ${ft_footing} -footing_increment 10e3)
+# Held only at rest (-footing_hold_checks 3): in the np 1 run a check passes and the next does not
+# (the footing stalled for a window, then crept on), and the increment is not held there.
+add_test(NAME footing_hold_rejects_creep COMMAND ${FEDEM_H5PY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_creep.py
+                                                 ${ft_work}/np1)
+set_tests_properties(footing_hold_rejects_creep PROPERTIES TIMEOUT 30 FIXTURES_REQUIRED footing_np1)
+add_test(NAME footing_bracket_resolved
+         COMMAND ${FEDEM_H5PY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_bracket.py ${ft_work}/np1)
+set_tests_properties(footing_bracket_resolved PROPERTIES TIMEOUT 30 FIXTURES_REQUIRED footing_np1)
+add_test(NAME footing_bracket_increment_size
+         COMMAND ${FEDEM_H5PY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_bracket.py ${ft_work}/np1 ${ft_work}/inc10)
+set_tests_properties(footing_bracket_increment_size PROPERTIES TIMEOUT 30 FIXTURES_REQUIRED "footing_np1;footing_inc10")
 
 ft_test(footing_curve_rank_invariance PROCESSORS 1 REQUIRES "footing_np1;footing_np2" TIMEOUT 30
         COMMAND ${FEDEM_H5PY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/same_curve.py ${ft_work}/np1 ${ft_work}/np2
@@ -131,6 +169,15 @@ fedem_add_error_test(NAME footing_gain NP 1 REGEX "^fedem: -footing_gain must be
                      ARGS ${ft_footing} -footing_gain 0)
 fedem_add_error_test(NAME footing_check_every NP 1 REGEX "^fedem: -footing_check_every must be >= 1$"
                      ARGS ${ft_footing} -footing_check_every 0)
+fedem_add_error_test(NAME footing_failure_rule NP 1
+                     REGEX "^fedem: option -footing_failure_rule: 'speedy' is not one of secant, settlement$"
+                     ARGS ${ft_footing} -footing_failure_rule speedy)
+fedem_add_error_test(NAME footing_resolution NP 2 REGEX "^fedem: -footing_resolution must be >= 0 \\(Pa\\)$"
+                     ARGS ${ft_footing} -footing_resolution -1)
+fedem_add_error_test(NAME footing_failure_compliance NP 1 REGEX "^fedem: -footing_failure_compliance must be > 1$"
+                     ARGS ${ft_footing} -footing_failure_compliance 0.5)
+fedem_add_error_test(NAME footing_hold_checks NP 2 REGEX "^fedem: -footing_hold_checks must be >= 1$"
+                     ARGS ${ft_footing} -footing_hold_checks 0)
 fedem_add_error_test(NAME footing_misspelled NP 2 REGEX "unknown option -footing_incremnt 5e3 \\(did you mean -footing_increment\\?\\)"
                      ARGS ${ft_footing} -footing_incremnt 5e3)
 # The footing study places the sheets by -footing_u/-footing_h: a different -fe_grid_top_z is refused.
@@ -161,9 +208,12 @@ endforeach()
 # the tolerance is the 6 printed digits' rounding). Any change of rounding moves N = 1's: the
 # condensed-stiffness evaluation of the sheet's bricks took it from 0.743676 (README, Sensitivity).
 # N = 1's packing was remade with its sheet pressed into place (-pack_sheet_placement press, the
-# default): 1.035174 mm, against 0.760688 mm from the cut packing shipped before.
-set(demo_s0 0.589861)
-set(demo_s1 1.035174)
+# default): 1.035174 mm, against 0.760688 mm from the cut packing shipped before. Holding a stage
+# only after three checks in a row at rest (the mechanism's unbalanced-force ratio and the sheets'
+# speed among them, the servo's pressure averaged over the window) ends the release and the first
+# increment later: 0.586309 mm for N = 0 (0.589861 before), 1.038716 mm for N = 1 (1.035174).
+set(demo_s0 0.586309)
+set(demo_s1 1.038716)
 foreach(n 0 1)
   set(demo_out ${CMAKE_CURRENT_BINARY_DIR}/work/demo_deck_N${n})
   fedem_add_cli_test(NAME footing_demo_deck_N${n} NP 2 TIMEOUT 300
