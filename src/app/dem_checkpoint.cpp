@@ -223,7 +223,8 @@ DemState read_dem_state(const CheckpointReader &r, const std::string &group) {
   // The rotations since the displacement reference; a file written before they were kept (the
   // shipped packings among them) has none: they count from zero.
   s.rot.assign(n, Vec3{});
-  if (r.has(group + "/rot")) r.read(group + "/rot", first, count, 3, reinterpret_cast<double *>(s.rot.data()));
+  if (r.has(group + "/rot"))
+    r.read(group + "/rot", first, count, 3, reinterpret_cast<double *>(s.rot.data()));
   r.read(group + "/record_count", first, count, 1, nrec);
   // This rank's records follow those of the particles before its share.
   std::int64_t mine = 0, before = 0, total = 0;

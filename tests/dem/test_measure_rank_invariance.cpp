@@ -63,9 +63,9 @@ Results run(MPI_Comm comm) {
   const ParticleRows mine = particle_rows_by_id(dem);
   std::vector<double> flat;
   for (std::size_t k = 0; k < mine.size(); ++k)
-    for (double v : {static_cast<double>(mine.id[k]), mine.radius[k], mine.x[k].x, mine.x[k].y, mine.x[k].z,
-                     mine.x_ref[k].x, mine.x_ref[k].y, mine.x_ref[k].z, mine.rot[k].x, mine.rot[k].y,
-                     mine.rot[k].z})
+    for (double v :
+         {static_cast<double>(mine.id[k]), mine.radius[k], mine.x[k].x, mine.x[k].y, mine.x[k].z,
+          mine.x_ref[k].x, mine.x_ref[k].y, mine.x_ref[k].z, mine.rot[k].x, mine.rot[k].y, mine.rot[k].z})
       flat.push_back(v);
   int size = 1;
   MPI_Comm_size(comm, &size);

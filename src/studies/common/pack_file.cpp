@@ -28,7 +28,6 @@ bool pack_file_exists(MPI_Comm comm, const std::string &path) {
   return exists != 0;
 }
 
-
 namespace {
 
 // Collective: each trim's record, with what became of the particles added after it: how many have

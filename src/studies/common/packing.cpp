@@ -531,7 +531,8 @@ void Packing::set_packing_materials(bool packing) {
 }
 
 void Packing::start_in_empty_system() {
-  dem_.start_empty(0.5 * o_.sizes.max_diameter(), 0.5 * o_.sizes.mean_diameter, 0.5 * o_.sizes.min_diameter());
+  dem_.start_empty(0.5 * o_.sizes.max_diameter(), 0.5 * o_.sizes.mean_diameter,
+                   0.5 * o_.sizes.min_diameter());
   set_packing_materials(true);
 }
 
