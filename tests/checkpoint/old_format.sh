@@ -19,11 +19,11 @@ import sys
 try:
     import h5py
 except ImportError:
-    sys.exit(77)
+    sys.exit(3)
 with h5py.File(sys.argv[1], "r+") as f:
     del f["study"]
 PY
-[ $rc -eq 77 ] && fail "$python has no h5py (Debian: python3-h5py): no old-format checkpoint to resume"
+[ $rc -eq 3 ] && fail "$python has no h5py (Debian: python3-h5py): no old-format checkpoint to resume"
 [ $rc -eq 0 ] || fail "could not delete group 'study' from $old"
 run 2 resumed "$@" -restart "$old"
 grep -q "resuming $old at step 1000 " "$dir/resumed.log" || fail "did not resume $old at step 1000"
