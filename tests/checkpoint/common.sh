@@ -22,7 +22,7 @@ same_state() {
   local rc=0
   "$python" "$here/compare_state.py" "$a" "$b" "$@" || rc=$?
   # Not comparing is not passing: without h5py the test cannot show what it claims.
-  [ $rc -eq 77 ] && fail "$what: $python has no h5py (Debian: python3-h5py), the final states were not compared"
+  [ $rc -eq 3 ] && fail "$what: $python has no h5py (Debian: python3-h5py), the final states were not compared"
   [ $rc -eq 0 ] || fail "$what: final states differ"
   echo "ok: $what: final DEM state (x, v, w, x_ref, rot, x_build, contact histories) bitwise identical"
 }

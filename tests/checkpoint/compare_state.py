@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Compares the DEM state of two fedem checkpoints bit for bit: every dataset and attribute of the
 'dem' group. Without --same-ranks the decomposition (slab bounds, rank count, the largest slab
-imbalance seen) may differ. Fails without h5py (tools/setup.sh installs python3-h5py).
+imbalance seen) may differ. Fails (exit 3) without h5py (tools/setup.sh installs python3-h5py).
 Usage: compare_state.py A.h5 B.h5 [--same-ranks]"""
 import sys
 
@@ -9,7 +9,7 @@ try:
     import h5py
 except ImportError:
     print("compare_state: FAILED, no h5py: install python3-h5py (tools/setup.sh does)")
-    sys.exit(1)
+    sys.exit(3)  # common.sh: not compared, a failure of its own
 
 a, b = h5py.File(sys.argv[1], "r")["dem"], h5py.File(sys.argv[2], "r")["dem"]
 same_ranks = "--same-ranks" in sys.argv[3:]
