@@ -72,6 +72,18 @@ FootingStudy::FootingStudy(const std::string &out_dir, const DemOptions &o, cons
                     std::to_string(top) + " m, spacing " + std::to_string(f.h) +
                     " m); drop the -fe_grid options or make them agree",
                 true);
+  // The levels come from this study's options: a sheet outside the box is their error, said so.
+  if (fe.grid_layers > 0) {
+    const double lowest = top - (fe.grid_layers - 1) * f.h;
+    if (!(lowest > box.lo.z && top < box.hi.z))
+      throw Error("the sheets would lie at z = " + std::to_string(lowest) + " to " + std::to_string(top) +
+                      " m (-pack_top_z " + std::to_string(po.top_z) + " m less -footing_u " +
+                      std::to_string(f.u) + " m, then -footing_h " + std::to_string(f.h) +
+                      " m apart), outside the box's z range " + std::to_string(box.lo.z) + " - " +
+                      std::to_string(box.hi.z) +
+                      " m (-dem_box): raise -pack_top_z or lower -footing_u, -footing_h",
+                  true);
+  }
   fe_.grid_top_z = top;
   fe_.grid_spacing = f.h;
   check_sheets_inside(fe_, {box.lo.x, box.lo.y, box.lo.z}, {box.hi.x, box.hi.y, box.hi.z}, "-dem_box");
