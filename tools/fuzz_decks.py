@@ -274,9 +274,8 @@ def run_case(case, fedem, np_, timeout, work):
     else:
         named = any(n in message for n in case.names)
         outcome = "ok" if named else "ok (vague)"
-    if partial and rc not in (None, 0) and message:
-        outcome = "PARTIAL"
-    return outcome, seconds, message or text.strip().splitlines()[-1:] and text.strip().splitlines()[-1], partial
+    last = text.strip().splitlines()[-1:] or [""]
+    return outcome, seconds, message or last[0], partial
 
 
 def main():
