@@ -253,6 +253,12 @@ void DemSystem::set_particle_materials(const std::vector<Material> &materials) {
   need_rebuild_ = true;  // the lists hold each pair's stiffness and material pair
 }
 
+void DemSystem::set_dt(double dt) {
+  if (!(dt > 0) || !std::isfinite(dt))
+    throw Error("set_dt: the time step must be > 0 and finite (internal error)", true);
+  dt_ = dt;
+}
+
 void DemSystem::reset_reference_positions() {
   for (std::size_t i = 0; i < ps_.n_owned; ++i) {
     ps_.x_ref[i] = ps_.x[i];

@@ -161,6 +161,9 @@ class DemSystem {
   // velocities and spins are divided by 1 + c dt. A packing aid (it stops a frictionless layer's
   // slow sloshing); 0 (the default) leaves the step untouched.
   void set_viscous_damping(double c) { p_.viscous = c; }
+  // The time step from now on (s, > 0, the same on every rank): a packing with softer contacts
+  // takes a longer one (-pack_young). The mid-step velocities carry over unchanged.
+  void set_dt(double dt);
   // Collective: the reference positions of the displacement output become the current ones.
   void reset_reference_positions();
 

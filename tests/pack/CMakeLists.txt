@@ -21,6 +21,21 @@ fedem_add_cli_test(NAME pack_porosity_fabric NP 2 TIMEOUT 180
                            ${small}/summary.json "pack_particles > 800 and pack_trims['0']['removed'] == pack_trims['0']['above_cut']")
 set_tests_properties(pack_porosity_fabric PROPERTIES FIXTURES_SETUP pack_small)
 
+# Softer contacts while packing (-pack_young 1.9e6, a twentieth of -dem_young): the sample of
+# pack_porosity_fabric again, with the same porosity and fabric in fewer steps, and its file
+# carrying the run's step (check_soft.py).
+set(soft ${CMAKE_CURRENT_BINARY_DIR}/soft)
+fedem_add_cli_test(NAME pack_soft_contacts NP 2 TIMEOUT 180
+                   ARGS ${deck} -out_dir ${soft} -dem_box 0,0.1,0,0.1,0,0.3 -pack_top_z 0.1
+                        -pack_layer_thickness 0.06 ${fast} -pack_young 1.9e6
+                   REGEX "^\\[pack\\] [0-9]+ particles, porosity")
+set_tests_properties(pack_soft_contacts PROPERTIES FIXTURES_SETUP pack_soft)
+add_test(NAME pack_soft_same_sample COMMAND ${FEDEM_H5PY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_soft.py ${small} ${soft})
+set_tests_properties(pack_soft_same_sample PROPERTIES TIMEOUT 30 FIXTURES_REQUIRED "pack_small;pack_soft")
+fedem_add_error_test(NAME pack_young_stiffer NP 2
+                     REGEX "^fedem: -pack_young 7.6e\\+07 Pa is stiffer than the particles' 3.8e\\+07 Pa"
+                     ARGS ${deck} -dem_box 0,0.1,0,0.1,0,0.3 -pack_top_z 0.1 -pack_young 7.6e7)
+
 # The layer tolerance: with -pack_layer_tolerance 0.3 the first of the two layers (another cloud
 # falls on it) ends at 0.3, the second (the trim cuts it) at the strict 0.15, and the sample is
 # still at the target porosity. A layer tolerance below the strict one is refused.

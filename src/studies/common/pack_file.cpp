@@ -73,6 +73,7 @@ PackFileInfo finish_packing(StudyRun &run, Packing &packing, const std::string &
   DemSystem &dem = run.dem();
   MPI_Comm comm = run.comm();
   const PackOptions &o = packing.options();
+  packing.use_run_step();  // the file carries the run's step, not a softer packing's
   PackFileInfo info;
   info.base_z = packing.base();
   info.top_z = o.top_z;

@@ -44,6 +44,11 @@ PetscErrorCode read_all(MPI_Comm comm, PackOptions &o, long long &seed, long lon
                      "Background viscous damping while packing (1/s): each step v <- v / (1 + c dt); it "
                      "stops a frictionless layer's slow sloshing; 0: none",
                      &o.viscous));
+  PetscCall(opt_real(PetscOptionsObject, "-pack_young",
+                     "Young's modulus of the particles and walls while packing (Pa): softer contacts "
+                     "take a step longer by sqrt(-dem_young / this), their overlaps deeper by as much "
+                     "as -dem_young / this; 0: the run's",
+                     &o.young));
   PetscCall(opt_real(PetscOptionsObject, "-pack_shake_amplitude",
                      "Amplitude of the box's lateral shaking while a layer settles (m); 0: none",
                      &o.shake_amplitude));
@@ -110,6 +115,7 @@ PackOptions read_pack_options(MPI_Comm comm) {
   e.require(o.friction >= 0, "-pack_friction must be >= 0");
   e.require(o.damping >= 0 && o.damping < 1, "-pack_damping must be in [0, 1)");
   e.require(o.viscous >= 0, "-pack_viscous_damping must be >= 0 (1/s)");
+  e.require(o.young >= 0, "-pack_young must be >= 0 (Pa; 0: the run's -dem_young)");
   e.require(o.freeze_depth >= 0, "-pack_freeze_depth must be >= 0 (m)");
   e.require(o.shake_amplitude >= 0, "-pack_shake_amplitude must be >= 0 (m)");
   e.require(o.shake_frequency > 0, "-pack_shake_frequency must be > 0 (Hz)");

@@ -215,6 +215,7 @@ class PackLayerStage : public Stage {
     s.scalars["fall_time"] = fall_time_;
   }
   void load(const SavedState &s) override {
+    p_.use_packing_step();
     phase_ = static_cast<int>(s.get("phase"));
     stop_time_ = s.get("stop_time");
     cloud_ = static_cast<std::int64_t>(s.get("cloud"));
@@ -342,6 +343,7 @@ class PackTrimStage : public Stage {
     s.scalars["pressing"] = pressing_ ? 1.0 : 0.0;
   }
   void load(const SavedState &s) override {
+    p_.use_packing_step();
     removed_ = static_cast<std::int64_t>(s.get("removed"));
     pressing_ = s.get("pressing") != 0;
   }
@@ -434,6 +436,31 @@ Packing::Packing(const PackOptions &o, const DemOptions &dem_options, const FeOp
   }
   plan_ = make_plan(base_, o_, levels_);
   cp_.interface.friction = o.friction;
+  if (o.young > 0) {
+    // The run's P-wave step (as DemSystem::start_empty takes it, or -dem_dt), lengthened by
+    // sqrt(E / young) for the softest particle material the packing softens.
+    double e_min = std::numeric_limits<double>::infinity(), rho_over_e = 0;
+    for (const Material &m : dem_options.materials) {
+      e_min = std::min(e_min, m.young);
+      rho_over_e = std::max(rho_over_e, m.density / m.young);
+    }
+    if (o.young > e_min) {
+      char b[200];
+      std::snprintf(b, sizeof b,
+                    "-pack_young %g Pa is stiffer than the particles' %g Pa (-dem_young): it is for softer "
+                    "contacts while packing",
+                    o.young, e_min);
+      throw Error(b, true);
+    }
+    if (!levels_.empty() || fe.formation)
+      throw Error(
+          "-pack_young is for packings without geogrid sheets or a formation (their facets and FE "
+          "step keep the run's stiffness): drop it, or -fe_grid_layers 0",
+          true);
+    const DemParams &p = dem_options.params;
+    run_dt_ = p.dt > 0 ? p.dt : p.dt_safety * 0.5 * o.sizes.min_diameter() * std::sqrt(rho_over_e);
+    soft_dt_ = run_dt_ * std::sqrt(e_min / o.young);
+  }
 }
 
 Packing::~Packing() = default;
@@ -517,17 +544,32 @@ double Packing::deepest_rib_overlap() const {
 void Packing::set_packing_materials(bool packing) {
   std::vector<Material> m = dem_o_.materials;
   Material wall = dem_o_.wall_materials.at(0);
+  const bool soft = packing && o_.young > 0;
   if (packing) {
     for (Material &x : m) {
       x.friction = o_.friction;
       if (!o_.rolling) x.rolling_beta = 0;
+      if (soft) x.young = o_.young;
     }
     wall.friction = o_.friction;
+    if (soft) wall.young = std::min(wall.young, o_.young);
   }
   dem_.set_particle_materials(m);
   dem_.set_body_material(0, wall);
+  // The shear box's halves (bodies 1 and 2) are walls the clouds touch: as soft as the container.
+  if (o_.young > 0 && o_.shear_box.size() == 4)
+    for (int b : {1, 2}) dem_.set_body_material(b, wall);
   dem_.set_damping(packing ? o_.damping : dem_o_.params.damping);
   dem_.set_viscous_damping(packing ? o_.viscous : 0.0);
+  if (o_.young > 0) dem_.set_dt(packing ? soft_dt_ : run_dt_);
+}
+
+void Packing::use_packing_step() const {
+  if (o_.young > 0) dem_.set_dt(soft_dt_);
+}
+
+void Packing::use_run_step() const {
+  if (o_.young > 0) dem_.set_dt(run_dt_);
 }
 
 void Packing::start_in_empty_system() {

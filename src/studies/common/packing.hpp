@@ -41,6 +41,9 @@ struct PackOptions {
   bool rolling = false;  // rolling resistance while packing
   double damping = 0.2;  // Cundall local damping while packing (-)
   double viscous = 0;    // background viscous damping while packing (1/s)
+  // Young's modulus of the particles and walls while packing (Pa); 0: the run's. Softer contacts
+  // allow a step longer by sqrt(E / young) (packing.cpp: set_packing_materials).
+  double young = 0;
   // Particles deeper than this below the surface are frozen while a layer settles (m); 0: none.
   double freeze_depth = 0.1;
   double shake_amplitude = 0.25e-3;  // m
@@ -128,8 +131,14 @@ class Packing {
   // down to its level; a checkpoint saves it so that a resumed run rebuilds the same mesh.
   double sheet_lift() const { return top_lift_; }
   bool has_formation() const { return fe_o_.formation; }
-  // Collective: packing friction on (true) or the run's materials back (false).
+  // Collective: packing friction on (true) or the run's materials back (false); with -pack_young,
+  // the softer contacts and their longer step too.
   void set_packing_materials(bool packing);
+  // The packing's step (-pack_young: longer than the run's) set again after a checkpoint's state
+  // was read (it brings -dem_dt's when that is given), and the run's step back before the packing
+  // is saved (a packing file carries the run's step). No effect without -pack_young.
+  void use_packing_step() const;
+  void use_run_step() const;
   // Collective: the DEM, which has no particles yet, set up for the clouds of these sizes
   // (DemSystem::start_empty), with the packing's materials.
   void start_in_empty_system();
@@ -162,6 +171,7 @@ class Packing {
   std::unique_ptr<FeBodies> fe_;
   double top_lift_ = 0;
   std::vector<TrimRecord> trims_;
+  double run_dt_ = 0, soft_dt_ = 0;  // s: the run's step and the packing's with -pack_young
 };
 
 // Collective: the highest particle top (z + r) over all ranks (m), or `empty` with no particles.
