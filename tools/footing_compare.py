@@ -8,7 +8,9 @@ Usage:
 Each RUN_DIR is the -out_dir of a `fedem -study footing` run (load_settlement.csv and
 summary.json). For every run the pressure q at each settlement ratio s/B is interpolated linearly
 between the increments held in equilibrium (converged = 1), starting from the seated footing
-(s = 0 at -footing_seat_pressure); a ratio beyond the last increment held is "-" (not reached).
+(s = 0 at -footing_seat_pressure), then on along the settlement-controlled tail
+(load_settlement_tail.csv, -footing_tail_settlement) if the run has one; a ratio beyond the last
+point is "-" (not reached).
 fedem's summary.json reports the same interpolation at 0.02, 0.05, 0.1 and 0.15
 (pressure_at_s_over_B_kPa).
 The ultimate is summary.json's bearing_capacity_kPa. The bearing capacity ratio BCR of each run
@@ -54,6 +56,7 @@ def read_run(path):
         for r in rows:
             if int(r["converged"]) == 1:
                 points.append((float(r["s_over_B"]), float(r["pressure_kPa"])))
+    points += read_tail(path)
     sheets = int(results.get("geogrid_sheets", option(options, "fe_grid_layers", "0")))
     return {
         "run": path,
@@ -63,6 +66,16 @@ def read_run(path):
         "ultimate": float(results.get("bearing_capacity_kPa", float("nan"))),
         "failed": bool(results.get("failure_reached", False)),
     }
+
+
+def read_tail(path):
+    """[(s/B, q kPa)] of the settlement-controlled tail (the rows' window means), or []."""
+    tail_path = os.path.join(path, "load_settlement_tail.csv")
+    if not os.path.isfile(tail_path):
+        return []
+    with open(tail_path) as f:
+        rows = csv.DictReader(line for line in f if not line.startswith("#"))
+        return [(float(r["s_over_B"]), float(r["pressure_kPa"])) for r in rows]
 
 
 def pressure_at(points, ratio):

@@ -25,6 +25,10 @@
 #                                     gives the sheet's recorded largest displacement
 #   footing_mechanism                 tools/footing_mechanism.py: in every increment the grains
 #                                     under the footing's base moved down with it
+#   footing_tail_np1                  the settlement-controlled tail after the first failure: from the
+#                                     held state to 0.15 B at the prescribed speed (check_tail.py);
+#                                     the pressure at s/B read through it (check_pressure_at.py)
+#   footing_tail_resume_np2           resumed at np 2 from a checkpoint inside the tail: the same rows
 #   bad_input_footing_*               one-line errors, non-zero exit
 set(ft_env "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
 set(ft_work ${CMAKE_CURRENT_BINARY_DIR}/work)
@@ -148,6 +152,26 @@ add_test(NAME footing_mechanism COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_mechan
                                         ${CMAKE_SOURCE_DIR}/tools ${ft_work}/np1 ${ft_work}/mechanism)
 set_tests_properties(footing_mechanism PROPERTIES TIMEOUT 60
                      FIXTURES_REQUIRED "footing_np1")
+
+# The settlement-controlled tail: the first failure ends the load control (-footing_resolution 0,
+# the loading's rows as footing_step_cap's without the cap), then the footing goes back to the
+# state held and is pushed at 10 mm/s to 0.15 B (6 mm), a row every 200 steps (0.04 mm);
+# checkpointed every 2000 steps, and resumed at np 2 from one inside the tail.
+set(ft_tail ${ft_footing} -footing_resolution 0 -footing_tail_settlement 0.15 -footing_tail_speed 0.01
+    -footing_tail_record_every 200)
+ft_test(footing_tail_np1 PROCESSORS 1 SETUP footing_tail REQUIRES footing_pack ENV "CHECK_ARGS=--stop=cap"
+        COMMAND ${ft_run} 1 ${ft_work}/tail ${FEDEM_H5PY_PYTHON} -- ${ft_tail} -checkpoint_every 2000)
+add_test(NAME footing_tail_rows COMMAND ${FEDEM_H5PY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_tail.py ${ft_work}/tail)
+set_tests_properties(footing_tail_rows PROPERTIES TIMEOUT 30 FIXTURES_REQUIRED footing_tail)
+add_test(NAME footing_tail_pressure_at_s_over_B
+         COMMAND ${FEDEM_H5PY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_pressure_at.py ${ft_work}/tail
+                 ${CMAKE_SOURCE_DIR}/tools)
+set_tests_properties(footing_tail_pressure_at_s_over_B PROPERTIES TIMEOUT 30 FIXTURES_REQUIRED footing_tail)
+ft_test(footing_tail_resume_np2 PROCESSORS 2 REQUIRES footing_tail
+        COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/resume_tail.sh $<TARGET_FILE:fedem> ${FEDEM_MPIEXEC} ${ft_work}/tail 2
+                ${ft_work}/tail_resume ${FEDEM_H5PY_PYTHON} -- ${ft_tail})
+fedem_add_error_test(NAME footing_tail_speed NP 2 REGEX "^fedem: -footing_tail_speed must be in \\(0, -footing_max_speed."
+                     ARGS ${ft_footing} -footing_tail_settlement 0.1 -footing_tail_speed 0.5)
 
 # Bad footing input: one line, non-zero exit on every rank, nothing written
 # (fedem_add_error_test, tests/CMakeLists.txt). A "]" in a REGEX is written "." (CMake's lists

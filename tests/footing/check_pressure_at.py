@@ -3,8 +3,8 @@
 load_settlement.csv, and against tools/footing_compare.py on the same run.
 
 By hand: the held rows (converged = 1) in their order, after the seated footing (s/B = 0 at the
-seating pressure); q at each ratio linear between the two held points around it; null beyond the
-last held point. The CSV prints s/B with 6 significant digits, so the summary (computed from the
+seating pressure), then the settlement-controlled tail's rows (load_settlement_tail.csv) if the run
+has one; q at each ratio linear between the two points around it; null beyond the last point. The CSV prints s/B with 6 significant digits, so the summary (computed from the
 unrounded settlements) is compared with a relative slack of 1e-4.
 
 Usage: check_pressure_at.py OUT_DIR TOOLS_DIR
@@ -38,6 +38,11 @@ def main():
     with open(os.path.join(out_dir, "load_settlement.csv")) as f:
         for r in csv.DictReader(line for line in f if not line.startswith("#")):
             if int(r["converged"]) == 1:
+                points.append((float(r["s_over_B"]), float(r["pressure_kPa"])))
+    tail = os.path.join(out_dir, "load_settlement_tail.csv")
+    if os.path.isfile(tail):
+        with open(tail) as f:
+            for r in csv.DictReader(line for line in f if not line.startswith("#")):
                 points.append((float(r["s_over_B"]), float(r["pressure_kPa"])))
     print("held points (s/B, q kPa):", ", ".join(f"({s:.5g}, {q:g})" for s, q in points))
     got = summary["results"]["pressure_at_s_over_B_kPa"]

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
-"""Two footing runs gave the same curve: load_settlement.csv and geogrid_profiles.csv are the same
-text, every column but wall_seconds (the wall-clock time of an increment, which no two runs
+"""Two footing runs gave the same curve: load_settlement.csv, geogrid_profiles.csv and the tail's
+load_settlement_tail.csv are the same text, every column but wall_seconds (the wall-clock time of an increment, which no two runs
 share), and summary.json agrees on the bearing capacity and its bracket, the go-backs, the final
 settlement (full precision), the number of increments, the field file of -footing_field_pressure,
 the pressures at fixed s/B and K0 at release. The engine is rank-count independent and its checkpoints restore
@@ -33,9 +33,14 @@ def main():
     # Columns an earlier fedem's checkpoint did not keep (its rows carry -1 there when resumed).
     unkept = tuple(sys.argv[4].split(",")) if len(sys.argv) > 4 else ()
     status = 0
-    for name, drop in (("load_settlement.csv", ("wall_seconds",) + unkept), ("geogrid_profiles.csv", ())):
+    for name, drop in (("load_settlement.csv", ("wall_seconds",) + unkept), ("geogrid_profiles.csv", ()),
+                       ("load_settlement_tail.csv", ())):
         a, b = os.path.join(ref, name), os.path.join(other, name)
         if not os.path.exists(a) and not os.path.exists(b):
+            continue
+        if not os.path.exists(a) or not os.path.exists(b):
+            status = 1
+            print(f"FAIL: {what}: {name} in only one of {ref}, {other}")
             continue
         la, lb = lines(a, drop), lines(b, drop)
         if la == lb:
@@ -55,7 +60,7 @@ def main():
         sb = json.load(f)["results"]
     for key in ("bearing_capacity_kPa", "bearing_capacity_bracket_kPa", "go_backs", "final_settlement_mm",
                 "increments", "failure_reached", "particles", "geogrid_fields_at_field_pressure",
-                "pressure_at_s_over_B_kPa", "k0_at_release"):
+                "pressure_at_s_over_B_kPa", "k0_at_release", "tail_rows", "tail_peak_pressure_kPa"):
         if sa.get(key) != sb.get(key):
             status = 1
             print(f"FAIL: {what}: summary {key}: {sa.get(key)!r} against {sb.get(key)!r}")

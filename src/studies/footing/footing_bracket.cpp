@@ -135,7 +135,7 @@ bool FootingStudy::increment_finished(StudyRun &run, int index, FootingStage &fs
     }
   }
   write_curves(run);
-  return !finished_;
+  return !finished_ || tail_wanted();
 }
 
 void FootingStudy::report_bracket() {

@@ -33,6 +33,8 @@ std::string FootingStudy::save(CheckpointWriter &w) {
   s.series["curve"] = curve_;
   s.series["profiles"] = profiles_;
   s.series["k0"] = k0_;
+  s.series["tail"] = tail_;
+  s.scalars["tail_done"] = tail_done_;
   s.write(w, "footing");
   // The state a failed increment goes back to (the loading's; empty before it).
   held_.write(w, "footing/held");

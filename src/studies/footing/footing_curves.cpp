@@ -41,4 +41,23 @@ void FootingStudy::write_curves(StudyRun &run) {
   write_file_atomic(run.out_dir() + "/geogrid_profiles.csv", g);
 }
 
+void FootingStudy::write_tail(StudyRun &run) {
+  if (run.rank() != 0) return;
+  char b[240];
+  std::snprintf(b, sizeof b,
+                "# strip footing, settlement-controlled tail (fedem -study footing): from the last state "
+                "held, the footing pushed down at %.6g m/s; B = %.6g m; pressure_kPa is the base's, "
+                "averaged over the row's %lld steps\n",
+                f_.tail_speed, f_.width, f_.tail_record_every);
+  std::string t = b;
+  t += "settlement_mm,s_over_B,pressure_kPa,last_pressure_kPa,step,mechanism_unbalanced_ratio\n";
+  for (std::size_t k = 0; k + kTailWidth <= tail_.size(); k += kTailWidth) {
+    const double *r = &tail_[k];
+    std::snprintf(b, sizeof b, "%.6g,%.6g,%.6g,%.6g,%lld,%.4e\n", 1e3 * r[0], r[0] / f_.width, 1e-3 * r[1],
+                  1e-3 * r[2], static_cast<long long>(r[3]), r[4]);
+    t += b;
+  }
+  write_file_atomic(run.out_dir() + "/load_settlement_tail.csv", t);
+}
+
 }  // namespace fedem::footing

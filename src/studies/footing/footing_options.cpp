@@ -97,6 +97,16 @@ PetscErrorCode read_all(MPI_Comm comm, FootingOptions &f, long long &check_every
                     &max_steps));
   PetscCall(opt_real(PetscOptionsObject, "-footing_field_pressure",
                      "The geogrid fields at this pressure are kept apart (Pa)", &f.field_pressure));
+  PetscCall(opt_real(PetscOptionsObject, "-footing_tail_settlement",
+                     "After the load control ends, push the footing down at -footing_tail_speed from the "
+                     "last state held to this settlement / B, recording the base's pressure "
+                     "(load_settlement_tail.csv) (-); 0: no tail",
+                     &f.tail_settlement));
+  PetscCall(opt_real(PetscOptionsObject, "-footing_tail_speed",
+                     "The footing's speed in the settlement-controlled tail (m/s)", &f.tail_speed));
+  PetscCall(opt_int(PetscOptionsObject, "-footing_tail_record_every",
+                    "DE steps between rows of the tail; each row's pressure is the mean over them",
+                    &f.tail_record_every));
   PetscCall(opt_bool(PetscOptionsObject, "-footing_make_packing",
                      "Make the packing first (the packing stages, saved to -pack_file) when -pack_file does "
                      "not exist; false: a missing -pack_file is an error",
@@ -138,6 +148,11 @@ FootingOptions read_footing_options(MPI_Comm comm) {
   e.require(f.hold_checks >= 1, "-footing_hold_checks must be >= 1");
   e.require(f.pressure_tolerance > 0 && f.pressure_tolerance < 1,
             "-footing_pressure_tolerance must be in (0, 1)");
+  e.require(f.tail_settlement >= 0 && f.tail_settlement <= f.max_settlement,
+            "-footing_tail_settlement must be in [0, -footing_max_settlement] (of B)");
+  e.require(f.tail_speed > 0 && f.tail_speed <= f.max_speed,
+            "-footing_tail_speed must be in (0, -footing_max_speed] (m/s)");
+  e.require(f.tail_record_every >= 1, "-footing_tail_record_every must be >= 1");
   e.require(check_every >= 1, "-footing_check_every must be >= 1");
   e.require(max_steps >= 1, "-footing_max_steps must be >= 1");
   e.throw_if_any();

@@ -39,7 +39,13 @@ struct FootingOptions {
   double sheet_rest_speed = 1e-4;  // m/s
   EquilibriumRule rule{1e-2, 0, 500, 0, 200000};
   double field_pressure = 125e3;  // Pa
-  bool make_packing = false;      // a missing -pack_file is made by the run (else an error)
+  // The settlement-controlled tail after the load control has ended (footing_tail.cpp): the footing
+  // pushed down at tail_speed from the last state held to tail_settlement x B (0: no tail), the
+  // base's pressure averaged over each row's tail_record_every steps.
+  double tail_settlement = 0;  // of B
+  double tail_speed = 2.5e-3;  // m/s
+  long long tail_record_every = 500;
+  bool make_packing = false;  // a missing -pack_file is made by the run (else an error)
 };
 
 // Collective (range errors too); prints the help under -help.

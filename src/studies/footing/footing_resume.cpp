@@ -27,6 +27,8 @@ StudyPosition FootingStudy::resume(StudyRun &run) {
   curve_ = s.list("curve");
   profiles_ = s.list("profiles");
   k0_ = s.list("k0");
+  tail_ = s.list("tail");
+  tail_done_ = s.get("tail_done") != 0;
   q_failed_ = s.get("q_failed");
   s_held_ = s.get("s_held", -1);
   go_backs_ = static_cast<std::int64_t>(s.get("go_backs"));

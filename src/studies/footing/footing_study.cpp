@@ -23,6 +23,9 @@
 // held that settled more than -footing_refine_settlement x B, so the curve is finer near failure
 // (the first increment also beds the footing in).
 //
+// With -footing_tail_settlement, a last stage pushes the footing from the last state held to that
+// settlement at a constant speed and records the pressure the soil offers (footing_tail.cpp).
+//
 // The footing is a DEM body (a solid cuboid, dem/body.hpp), not FE: it is rigid, so a body is exact
 // and costs one face test per nearby particle, where FE bricks would need facets, an FE solve and a
 // stiffness far above the soil's.
@@ -105,7 +108,7 @@ StudyPosition FootingStudy::start(StudyRun &run) {
 std::unique_ptr<Stage> FootingStudy::stage(int index) {
   if (index < pack_stages_) return packing_->stage(index);
   if (index == pack_stages_) return std::make_unique<FootingStage>(*this, "release", f_.seat_pressure, true);
-  if (finished_) return nullptr;
+  if (finished_) return tail_wanted() ? std::make_unique<FootingTail>(*this) : nullptr;
   char label[64];
   std::snprintf(label, sizeof label, "q = %.4g kPa", 1e-3 * q_next_);
   return std::make_unique<FootingStage>(*this, label, q_next_, false);
@@ -190,6 +193,10 @@ bool FootingStudy::stage_finished(StudyRun &run, int index, Stage &stage, StageS
                     static_cast<long long>(info.particles), info.porosity);
     }
     return true;
+  }
+  if (finished_) {  // the tail (footing_tail.cpp)
+    if (status == StageStatus::failed) throw Error(stage.failure(), true);
+    return false;
   }
   auto &fs = static_cast<FootingStage &>(stage);
   if (fs.release()) {

@@ -8,7 +8,8 @@
 //   footing_profiles.cpp  the geogrid maxima per sheet at each held increment
 //   footing_bracket.cpp   the end of an increment: the failure rule, the state held and gone back to,
 //                         the bisection of the bracket [held, failed]
-//   footing_curves.cpp    load_settlement.csv and geogrid_profiles.csv
+//   footing_tail.cpp      the settlement-controlled tail after the load control
+//   footing_curves.cpp    load_settlement.csv, load_settlement_tail.csv and geogrid_profiles.csv
 //   footing_k0.cpp        the stress state beside and under the footing at the end of the release
 //   footing_checkpoint.cpp  the study's checkpoint section (group "footing")
 //   footing_summary.cpp   the results in summary.json
@@ -44,6 +45,10 @@ namespace fedem::footing {
 // state it started from (the previous held row's, or the seated footing's), the mechanism's
 // unbalanced-force ratio, the sheets' speed, the window's mean pressure, the passing streaks broken.
 constexpr int kCurveWidth = 16;
+// One row of the settlement-controlled tail (series "tail"): s (m), the base's pressure averaged
+// over the row's window and its last sample (Pa), the DE step, the mechanism's unbalanced-force
+// ratio.
+constexpr int kTailWidth = 5;
 // One row of geogrid_profiles.csv (series "profiles").
 constexpr int kProfileWidth = 5;  // q, sheet, max downward displacement, max Sxx, min Sxx
 
@@ -87,6 +92,26 @@ class FootingStage : public Stage {
   std::string failure_;
 };
 
+// The settlement-controlled tail (footing_tail.cpp): from the last state held, the footing pushed
+// down at -footing_tail_speed to -footing_tail_settlement x B; a row every
+// -footing_tail_record_every steps.
+class FootingTail : public Stage {
+ public:
+  explicit FootingTail(FootingStudy &study) : Stage("tail"), study_(study) {}
+  void begin(StudyRun &run) override;
+  StageStatus after_step(StudyRun &run) override;
+  std::string progress(StudyRun &run) override;
+  double eta_seconds(double steps_per_second) const override;
+  void save(SavedState &s) const override;
+  void load(const SavedState &s) override;
+
+ private:
+  FootingStudy &study_;
+  double q_sum_ = 0, q_last_ = 0, q_mean_ = 0;  // Pa: the window's sum of samples, the last sample and mean
+  std::int64_t samples_ = 0;
+  double remaining_steps_ = -1;
+};
+
 class FootingStudy : public Study {
  public:
   FootingStudy(const std::string &out_dir, const DemOptions &o, const FeOptions &fe, const CouplingParams &cp,
@@ -128,6 +153,13 @@ class FootingStudy : public Study {
   double mechanism_unbalanced();
   void sheet_sags(std::vector<double> &sags);
   double sheet_speed(std::vector<double> &sags, double window);
+  // The tail (footing_tail.cpp): whether it is still to run; collective: its start from the last
+  // state held (gone back to if the last increment failed) and the footing's motion; a row of it.
+  bool tail_wanted() const;
+  void start_tail(StudyRun &run);
+  void add_tail_row(StudyRun &run, const double (&row)[kTailWidth]);
+  void end_tail() { tail_done_ = true; }
+  double tail_target() const { return f_.tail_settlement * f_.width; }
 
  private:
   // Collective: the study's state and the engine's back from the -restart checkpoint
@@ -145,6 +177,8 @@ class FootingStudy : public Study {
   void go_back(StudyRun &run);
   void report_bracket();
   void write_curves(StudyRun &run);
+  void write_tail(StudyRun &run);
+  void report_tail();
   // The target pressure at settlement ratio s/B on the held curve (Pa); NaN when not reached.
   double pressure_at(double ratio) const;
   void record_profiles(StudyRun &run, double q);
@@ -185,6 +219,9 @@ class FootingStudy : public Study {
   std::int64_t go_backs_ = 0;
   HeldState held_;
   std::vector<double> curve_, profiles_;
+  // The tail's rows, and whether it has ended.
+  std::vector<double> tail_;
+  bool tail_done_ = false;
   std::vector<double> positions_;  // the FE nodes' current positions (scratch of sheet_sags)
   // At the end of the release (series "k0"): the box height (m), then per box group (under, upper
   // and lower; beside, upper and lower) sigma_xx, sigma_yy, sigma_zz (Pa); empty if not measured.

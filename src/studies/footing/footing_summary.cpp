@@ -18,8 +18,9 @@ constexpr const char *kRatioKeys[] = {"0.02", "0.05", "0.1", "0.15"};
 }  // namespace
 
 // q at s/B = ratio on the load-settlement curve: linear between the held states (the rows held,
-// in their order, after the seated footing at s = 0 and the seating pressure); NaN (JSON null)
-// beyond the last one. tools/footing_compare.py interpolates the same way.
+// in their order, after the seated footing at s = 0 and the seating pressure), then on from the
+// last held state along the settlement-controlled tail's rows (their window means); NaN (JSON
+// null) beyond the last point. tools/footing_compare.py interpolates the same way.
 double FootingStudy::pressure_at(double ratio) const {
   double s0 = 0, q0 = f_.seat_pressure;
   for (std::size_t k = 0; k + kCurveWidth <= curve_.size(); k += kCurveWidth) {
@@ -29,10 +30,17 @@ double FootingStudy::pressure_at(double ratio) const {
     if (s0 <= ratio && ratio <= s1) return s1 == s0 ? q0 : q0 + (q1 - q0) * (ratio - s0) / (s1 - s0);
     s0 = s1, q0 = q1;
   }
+  for (std::size_t k = 0; k + kTailWidth <= tail_.size(); k += kTailWidth) {
+    const double s1 = tail_[k] / f_.width, q1 = tail_[k + 1];
+    if (s0 <= ratio && ratio <= s1) return s1 == s0 ? q0 : q0 + (q1 - q0) * (ratio - s0) / (s1 - s0);
+    s0 = s1, q0 = q1;
+  }
   return std::numeric_limits<double>::quiet_NaN();
 }
 
 void FootingStudy::finish(StudyRun &run) {
+  // The curves once more: a run resumed inside the tail has written none of its own.
+  write_curves(run);
   const DemCounts c = dem_.counts();
   summary_.set("study", "footing");
   report_bracket();
@@ -41,6 +49,7 @@ void FootingStudy::finish(StudyRun &run) {
   for (std::size_t k = 0; k < std::size(kRatios); ++k) at.set(kRatioKeys[k], 1e-3 * pressure_at(kRatios[k]));
   summary_.set("pressure_at_s_over_B_kPa", at);
   report_k0();
+  report_tail();
   summary_.set("footing_width_m", f_.width);
   summary_.set("footing_center_x_m", center_x_);
   summary_.set("footing_area_m2", area());
