@@ -87,7 +87,11 @@ void run_pack_study(const StudyContext &ctx) {
   if (checkpoints.restarting()) {
     const CheckpointReader &r = checkpoints.restart_file();
     const SavedState s = SavedState::read(r, "pack_state");
+    // The materials before the state (as the footing's and the shear's resumes do): setting them
+    // asks for a neighbour rebuild, which the restored state must be able to say no to.
+    packing.set_packing_materials(true);
     read_dem_checkpoint(r, dem);
+    packing.use_packing_step();  // -pack_young's, before the FE bodies take their interval from it
     const int sheets = static_cast<int>(s.get("sheets"));
     const std::vector<double> &flat = s.list("trims");
     std::vector<TrimRecord> trims;
@@ -102,7 +106,6 @@ void run_pack_study(const StudyContext &ctx) {
     }
     from = read_study_position(r);
     checkpoints.close_restart_file();
-    packing.set_packing_materials(true);
   } else {
     packing.start_in_empty_system();
   }

@@ -32,6 +32,14 @@ fedem_add_cli_test(NAME pack_soft_contacts NP 2 TIMEOUT 180
 set_tests_properties(pack_soft_contacts PROPERTIES FIXTURES_SETUP pack_soft)
 add_test(NAME pack_soft_same_sample COMMAND ${FEDEM_H5PY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_soft.py ${small} ${soft})
 set_tests_properties(pack_soft_same_sample PROPERTIES TIMEOUT 30 FIXTURES_REQUIRED "pack_small;pack_soft")
+# With a geogrid sheet (the footing fixture, -dem_dt 2e-5), interrupted after the sheet went in and
+# resumed at np 2: the same packing bit for bit, saved with the run's step.
+add_test(NAME pack_soft_resume_with_sheet
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/soft_resume.sh $<TARGET_FILE:fedem> ${FEDEM_MPIEXEC}
+                 ${CMAKE_CURRENT_BINARY_DIR}/soft_resume ${FEDEM_H5PY_PYTHON} --
+                 ${CMAKE_SOURCE_DIR}/tests/footing/fixture.opts -study pack -fe_grid_top_z 0.05 -fe_grid_spacing 0.025
+                 -pack_young 1.9e6)
+set_tests_properties(pack_soft_resume_with_sheet PROPERTIES TIMEOUT 120 PROCESSORS 2 ENVIRONMENT "${env}")
 fedem_add_error_test(NAME pack_young_stiffer NP 2
                      REGEX "^fedem: -pack_young 7.6e\\+07 Pa is stiffer than the particles' 3.8e\\+07 Pa"
                      ARGS ${deck} -dem_box 0,0.1,0,0.1,0,0.3 -pack_top_z 0.1 -pack_young 7.6e7)

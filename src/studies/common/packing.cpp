@@ -452,11 +452,9 @@ Packing::Packing(const PackOptions &o, const DemOptions &dem_options, const FeOp
                     o.young, e_min);
       throw Error(b, true);
     }
-    if (!levels_.empty() || fe.formation)
-      throw Error(
-          "-pack_young is for packings without geogrid sheets or a formation (their facets and FE "
-          "step keep the run's stiffness): drop it, or -fe_grid_layers 0",
-          true);
+    // The sheets and the formation are held rigid while packing: their facets are walls, as soft
+    // as the container's (the FE bodies the packing builds take cp_).
+    cp_.interface.young = std::min(cp_.interface.young, o.young);
     const DemParams &p = dem_options.params;
     run_dt_ = p.dt > 0 ? p.dt : p.dt_safety * 0.5 * o.sizes.min_diameter() * std::sqrt(rho_over_e);
     soft_dt_ = run_dt_ * std::sqrt(e_min / o.young);

@@ -62,6 +62,8 @@ StudyPosition FootingStudy::resume(StudyRun &run) {
   else if (packing_)
     packing_->set_packing_materials(true);
   read_dem_checkpoint(r, dem_);
+  // A packing's softer step (-pack_young) before the FE bodies take their interval from it.
+  if (!released_ && packing_) packing_->use_packing_step();
   const int sheets = static_cast<int>(s.get("sheets"));
   if (released_ && fe_.grid_layers > 0) {
     fe_bodies_ = std::make_unique<FeBodies>(dem_, fe_, cp_, gravity(), -1, false);
