@@ -125,8 +125,13 @@ set_tests_properties(footing_bracket_increment_size PROPERTIES TIMEOUT 30 FIXTUR
 ft_test(footing_curve_rank_invariance PROCESSORS 1 REQUIRES "footing_np1;footing_np2" TIMEOUT 30
         COMMAND ${FEDEM_H5PY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/same_curve.py ${ft_work}/np1 ${ft_work}/np2
                 "np 1 against np 2")
+# The four cases of resume.sh split between the two (each resumed run loads on to the end):
+# across rank counts (np 2's checkpoints at np 1) the bisection's and the earlier fedem's curve,
+# at np 2 the one inside an increment and the one at a stage's end.
+set(ft_resume_cases_np1 "bisection old")
+set(ft_resume_cases_np2 "mid boundary")
 foreach(np 1 2)
-  ft_test(footing_resume_np${np} PROCESSORS ${np} REQUIRES footing_np2
+  ft_test(footing_resume_np${np} PROCESSORS ${np} REQUIRES footing_np2 ENV "CASES=${ft_resume_cases_np${np}}"
           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/resume.sh $<TARGET_FILE:fedem> ${FEDEM_MPIEXEC} ${ft_work}/np2 ${np}
                   ${ft_work}/resume_np${np} ${FEDEM_H5PY_PYTHON} -- ${ft_footing})
 endforeach()
@@ -140,7 +145,8 @@ set(ft_window ${ft_footing} -fe_residual_window 100 -footing_increment 10e3)
 ft_test(footing_curve_window_np2 PROCESSORS 2 SETUP footing_window REQUIRES footing_pack
         ENV "CHECK_ARGS=--stop=failure"
         COMMAND ${ft_run} 2 ${ft_work}/window ${FEDEM_H5PY_PYTHON} -- ${ft_window} -checkpoint_every 400)
-ft_test(footing_resume_window_np1 PROCESSORS 1 REQUIRES footing_window
+# Resumed from the checkpoint inside an increment, whose averages are the point (CASES=mid).
+ft_test(footing_resume_window_np1 PROCESSORS 1 REQUIRES footing_window ENV CASES=mid
         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/resume.sh $<TARGET_FILE:fedem> ${FEDEM_MPIEXEC} ${ft_work}/window 1
                 ${ft_work}/resume_window ${FEDEM_H5PY_PYTHON} -- ${ft_window})
 

@@ -10,11 +10,14 @@
 # each into its own directory; the curves must be REF's (same_curve.py). The loading's last
 # checkpoint before the first failure is also resumed as an earlier fedem wrote it (rows without
 # the step columns).
-# Usage: resume.sh FEDEM MPIEXEC REF NP WORK PYTHON -- the fixture's fedem options...
+# CASES (environment; default "mid bisection boundary old") picks which of these four are resumed.
+# Usage: [CASES="..."] resume.sh FEDEM MPIEXEC REF NP WORK PYTHON -- the fixture's fedem options...
 set -u
 here=$(cd "$(dirname "$0")" && pwd)
 fedem=$1 mpiexec=$2 ref=$3 np=$4 work=$5 python=$6
 shift 7
+want=" ${CASES:-mid bisection boundary old} "
+wanted() { [[ "$want" == *" $1 "* ]]; }
 fail() {
   echo "FAIL: $*"
   exit 1
@@ -36,13 +39,14 @@ print(' '.join(str(v['steps']) for k, v in sorted(s.items(), key=lambda kv: int(
 # Every checkpoint, any stage: "S FILE"
 all=$(sed -nE 's/^\[checkpoint\] step ([0-9]+): ([^,]+), .*/\1 \2/p' "$ref.log")
 echo "stage lengths: $ends"
-cases="$mid_step $mid_file"
+cases=""
+wanted mid && cases="$mid_step $mid_file"
 # The first failed row's increment is its stage (the loading's stages follow the release, stage 0).
 first_failed=$(awk -F, '!/^#/ && $1 != "pressure_kPa" && $5 == 0 {print $10; exit}' "$ref/load_settlement.csv")
 if [ -n "$first_failed" ]; then
   read -r bis_step bis_file _ < <(awk -v f="$first_failed" '$3 > f' <<<"$lines" | awk 'NR == 2') || true
   [ -n "${bis_step:-}" ] || fail "no checkpoint inside an increment after the first failed one (stage $first_failed)"
-  cases="$cases
+  wanted bisection && cases="$cases
 $bis_step $bis_file"
 fi
 at=0
@@ -57,13 +61,14 @@ for n in $ends; do
   fi
 done
 [ -n "$boundary" ] || fail "no checkpoint at or right after a stage's end: change -checkpoint_every"
-cases="$cases
+wanted boundary && cases="$cases
 $boundary"
 echo "resuming from:"
 echo "$cases"
 mkdir -p "$work"
 status=0
 while read -r step file; do
+  [ -n "$step" ] || continue
   out=$work/from_$step
   rm -rf "$out"
   "$mpiexec" --oversubscribe -np "$np" "$fedem" "$@" -out_dir "$out" -restart "$file" > "$out.log" 2>&1 </dev/null || {
@@ -78,6 +83,7 @@ done <<<"$cases"
 # rewritten as an earlier fedem wrote its curve, without the step columns (old_curve_checkpoint.py):
 # the restored rows' steps are rebuilt from the stage in progress, and the curve, step columns
 # included, is REF's.
+wanted old || exit $status
 read -r old_step old_file _ < <(awk -v f="${first_failed:-1000000}" '$3 >= 3 && $3 <= f' <<<"$lines" | tail -1) || true
 [ -n "${old_step:-}" ] || fail "no checkpoint inside the third increment or later, before the first failure"
 out=$work/old_curve
