@@ -20,10 +20,11 @@ fedem_add_cli_test(NAME shear_small_068 NP 2 TIMEOUT 300
                            ${work}/f068/summary.json "25 <= peak_friction_angle_deg <= 55")
 
 # Frictionless grains on the same sample: far weaker (a frictionless assembly keeps only the
-# interlocking of its grains' shapes). Consolidated to an unbalanced-force ratio of 5e-2 instead of
-# the deck's 1e-2: frictionless grains creep there for 90,000 steps (two thirds of the run).
+# interlocking of its grains' shapes). Consolidated to an unbalanced-force ratio of 0.1 instead of
+# the deck's 1e-2: frictionless grains creep on near 5e-2 (90,000 steps to reach it, two thirds of
+# the run); at 0.1 the consolidation takes 32,500 steps and the peak is 10.45 deg (10.7 at 5e-2).
 fedem_add_cli_test(NAME shear_small_frictionless NP 2 TIMEOUT 300
-                   ARGS ${deck} -out_dir ${work}/f0 ${small} -dem_friction 0 -dem_rolling_beta 0 -shear_tolerance 5e-2
+                   ARGS ${deck} -out_dir ${work}/f0 ${small} -dem_friction 0 -dem_rolling_beta 0 -shear_tolerance 0.1
                    REGEX "^\\[shear\\] done: peak friction angle")
 add_test(NAME shear_frictionless_weaker
          COMMAND ${FEDEM_H5PY_PYTHON} -c "import json,sys
