@@ -267,5 +267,8 @@ fedem_add_error_test(NAME footing_missing_packing NP 2
 
 # tools/footing_compare.py: the pressure at fixed settlement ratios and the bearing capacity ratios
 # against a hand interpolation of two synthetic curves (no fedem run).
+# tools/footing_ensemble.py: its means, SDs, 95 % intervals and BCR verdicts on a synthetic ensemble.
+add_test(NAME footing_ensemble_tool COMMAND ${FEDEM_H5PY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_ensemble.py)
+set_tests_properties(footing_ensemble_tool PROPERTIES TIMEOUT 30)
 add_test(NAME footing_compare_tool COMMAND ${FEDEM_H5PY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_compare.py)
 set_tests_properties(footing_compare_tool PROPERTIES TIMEOUT 30)
