@@ -136,7 +136,7 @@ fedem_add_error_test(NAME misspelled_option NP 2 REGEX "unknown option -dem_yung
                      ARGS ${bed} -dem_yung 3e7)
 fedem_add_error_test(NAME unknown_option NP 1 REGEX "unknown option -nonsense_flag"
                      ARGS ${bed} -nonsense_flag)
-fedem_add_error_test(NAME value_out_of_range NP 2 REGEX "-dem_damping must be in .0, 1.$"
+fedem_add_error_test(NAME value_out_of_range NP 2 REGEX "-dem_damping must be in .0, 1.; it is 1.5$"
                      ARGS ${bed} -dem_damping 1.5)
 fedem_add_error_test(NAME not_a_whole_number NP 2 REGEX "option -dem_steps needs a whole number"
                      ARGS ${bed} -dem_steps 2.5)

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <set>
 
 #include "mpi/error.hpp"
@@ -13,6 +14,16 @@ namespace {
 std::set<std::string> &registry() {
   static std::set<std::string> names;
   return names;
+}
+std::map<std::string, std::string> &renamed() {
+  static std::map<std::string, std::string> old_to_new;
+  return old_to_new;
+}
+// "option -fe_substeps has been renamed -fe_interval ...", or "" if `name` was not renamed.
+std::string renamed_message(const std::string &name) {
+  const auto it = renamed().find(name);
+  if (it == renamed().end()) return "";
+  return "option " + name + " has been renamed " + it->second + " (see fedem -help)";
 }
 std::string &pending_error() {
   static std::string e;
@@ -44,6 +55,10 @@ PetscErrorCode bad_value(PetscErrorCode ierr, const char *name, const char *what
 
 void register_option(const std::string &name) {
   registry().insert(name);
+}
+
+void register_renamed_option(const std::string &old_name, const std::string &now) {
+  renamed()[old_name] = now;
 }
 
 std::string closest_option(const std::string &name) {
@@ -192,6 +207,7 @@ void reject_unread_options(const char *prefix, const std::string &why) {
   for (PetscInt k = 0; k < n && name.empty(); ++k)
     if (std::string(names[k]).rfind(p, 0) == 0) name = std::string("-") + names[k];
   FEDEM_PETSC(PetscOptionsLeftRestore(nullptr, &n, &names, &values));
+  if (!name.empty() && !renamed_message(name).empty()) throw Error(renamed_message(name), true);
   if (!name.empty()) throw Error("option " + name + " " + why, true);
 }
 
@@ -200,7 +216,8 @@ void check_leftover_options(MPI_Comm) {
   char **names = nullptr, **values = nullptr;
   FEDEM_PETSC(PetscOptionsLeftGet(nullptr, &n, &names, &values));
   std::string msg;
-  if (n > 0) {
+  for (PetscInt k = 0; k < n && msg.empty(); ++k) msg = renamed_message(std::string("-") + names[k]);
+  if (n > 0 && msg.empty()) {
     const std::string name = std::string("-") + names[0];
     msg = "unknown option " + name + (values[0] ? std::string(" ") + values[0] : std::string());
     const std::string near = closest_option(name);

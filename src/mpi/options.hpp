@@ -11,6 +11,9 @@
 namespace fedem {
 
 void register_option(const std::string &name);
+// An option that is now called `now`: given, the leftover check says so (rather than naming the
+// closest option, which for -fe_substeps would be the wrong -fe_subcycles).
+void register_renamed_option(const std::string &old_name, const std::string &now);
 // The registered option closest to `name` (edit distance), or "" if none is close.
 std::string closest_option(const std::string &name);
 
