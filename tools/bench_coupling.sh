@@ -38,8 +38,8 @@ printf "%-4s %12s %12s %12s %12s %12s %10s %10s\n" np "p-p us/st" "p-facet us/st
 for np in $nps; do
   dir=$out/np${np}
   mpirun --oversubscribe -np "$np" "$fedem" "$here/inputs/bench.opts" -study heap -dem_particles_file "$work/bed.txt" \
-    -dem_steps 1000 -out_dir "$dir" -fe_grid_layers 1 -fe_grid_top_z "$zg" -fe_substeps 10 \
-    -fe_mass_scaling auto -fe_damping fixed -fe_damping_coefficient 0 -fe_output 0 -heap_clamp_length 1.5e-3 \
+    -dem_steps 1000 -out_dir "$dir" -fe_grid_layers 1 -fe_grid_top_z "$zg" -fe_interval 10 \
+    -fe_mass_scaling auto -fe_damping_mode fixed -fe_damping_coefficient 0 -fe_output 0 -heap_clamp_length 1.5e-3 \
     > "$dir.log" 2>&1 || { cat "$dir.log"; exit 1; }
   python3 - "$dir/summary.json" "$np" <<'PY'
 import json, sys

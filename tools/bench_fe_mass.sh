@@ -38,7 +38,7 @@ tol=${REST_TOL:-0.01}
 out=${FEDEM_BENCH_DIR:-$(mktemp -d)}
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 deck=("$here/inputs/heap-on-geogrid.opts" -dem_particles_file "$here/tests/data/heap_landing.txt"
-      -dem_output_every 0 -fe_output 0 -fe_mass_scaling auto -fe_damping fixed)
+      -dem_output_every 0 -fe_output 0 -fe_mass_scaling auto -fe_damping_mode fixed)
 if [ -z "${TABLE_ONLY:-}" ]; then
 # The deck's mass scale at n = 10 (one DE step suffices to set it up).
 mkdir -p "$out/probe"
@@ -52,7 +52,7 @@ for nk in $settings; do
   s=$(python3 -c "print(max(1.0, $s10 * ($n / (10.0 * $k)) ** 2))")
   c=${cset:-$(python3 -c "import math; print(30.0 * math.sqrt($s10 / $s))")}
   echo "$c" > "$d/damping.txt"
-  mpirun --oversubscribe -np "$np" "$fedem" "${deck[@]}" -fe_substeps "$n" -fe_subcycles "$k" \
+  mpirun --oversubscribe -np "$np" "$fedem" "${deck[@]}" -fe_interval "$n" -fe_subcycles "$k" \
     -fe_damping_coefficient "$c" -dem_steps "$steps" -iface_hold_steps "$hold" -heap_history_every 500 \
     -out_dir "$d" > "$d/log.txt" 2>&1 ||
     { tail -3 "$d/log.txt"; exit 1; }

@@ -74,7 +74,7 @@ OUT_OF_RANGE = [
     ("-pack_truncate_sd", "-1"), ("-pack_layer_tolerance", "-1e-9"),
     ("-fe_grid_layers", "-1"), ("-fe_grid_young", "-1"), ("-fe_grid_poisson", "0.6"),
     ("-fe_grid_density", "0"), ("-fe_grid_rib_width", "0"), ("-fe_grid_trans_ribs", "0"),
-    ("-fe_substeps", "0"), ("-iface_friction", "-1"), ("-iface_young", "0"),
+    ("-fe_interval", "0"), ("-iface_friction", "-1"), ("-iface_young", "0"),
     ("-footing_width", "-0.07"), ("-footing_increment", "0"), ("-footing_increment", "-5e3"),
     ("-footing_min_increment", "0"), ("-footing_failure_settlement", "0"),
     ("-footing_friction", "-1"), ("-footing_seat_pressure", "-1"),

@@ -12,7 +12,7 @@
 // The facet contact springs are not here: they are DEM contact records (dem section). The FE's dt
 // and mass scale come from its setup, which is repeated identically (the mass scale is checked);
 // the adaptive damping estimate and the check schedule come from the file, so a run with
-// -fe_damping adaptive resumes bitwise too.
+// -fe_damping_mode adaptive resumes bitwise too.
 #pragma once
 #include <cstdint>
 #include <string>

@@ -44,7 +44,7 @@ Coupling::Coupling(DemSystem &dem, FeModel &model, DynamicRelaxation &dr, const 
                    bool attach)
     : dem_(dem), model_(model), dr_(dr), p_(p), exchange_(model), contacts_(contact_params(dem, p)) {
   if (p_.substeps < 1)
-    throw Error("-fe_substeps must be >= 1 (DE steps per FE step); it is " + std::to_string(p_.substeps),
+    throw Error("-fe_interval must be >= 1 (DE steps per FE step); it is " + std::to_string(p_.substeps),
                 true);
   if (p_.subcycles < 1)
     throw Error("-fe_subcycles must be >= 1 (FE steps per interval); it is " + std::to_string(p_.subcycles),
@@ -59,7 +59,7 @@ Coupling::Coupling(DemSystem &dem, FeModel &model, DynamicRelaxation &dr, const 
                                     " / " + std::to_string(p_.subcycles)
                               : " = " + std::to_string(p_.substeps) + " x " + std::to_string(dem.dt());
     throw Error("multiple time stepping: the FE step n x dt_DE" + k + " s cannot be stable (" + e.what() +
-                    "); lower -fe_substeps, raise -fe_subcycles or use -fe_mass_scaling auto",
+                    "); lower -fe_interval, raise -fe_subcycles or use -fe_mass_scaling auto",
                 e.collective());
   }
   margin_ = dem.max_radius() + dem.skin();
@@ -313,7 +313,7 @@ void Coupling::fe_step() {
   if (d_step > skin)
     throw Error("the FE surface moved " + std::to_string(d_step) + " m in one FE " +
                     (k > 1 ? "interval" : "step") + ", more than the Verlet skin (" + std::to_string(skin) +
-                    " m): lower -fe_substeps or raise -dem_skin",
+                    " m): lower -fe_interval or raise -dem_skin",
                 true);
   if (d_far > 0.5 * skin) dem_.force_rebuild();
   PhaseScope s(t_exchange_);
@@ -370,7 +370,7 @@ void Coupling::restore(const State &s) {
     bad = "coupling state: inconsistent table sizes";
   if (s.steps_in_interval < 0 || s.steps_in_interval >= p_.substeps)
     bad = "coupling state: step " + std::to_string(s.steps_in_interval) + " of an interval of " +
-          std::to_string(p_.substeps) + " DE steps (was -fe_substeps changed?)";
+          std::to_string(p_.substeps) + " DE steps (was -fe_interval changed?)";
   const FeMesh &mesh = model_.mesh();
   for (std::size_t k = 0; k < exchange_.num_roots() && bad.empty(); ++k) {
     const std::int64_t id = mesh.node_id(exchange_.root_vertex(k));

@@ -12,7 +12,7 @@ namespace fedem {
 
 struct CouplingOptions {
   // Interface material, facet motion and smoothing angle. The DE steps per FE step are an FE
-  // option (-fe_substeps, FeOptions::substeps): the study sets params.substeps from it.
+  // option (-fe_interval, FeOptions::substeps): the study sets params.substeps from it.
   CouplingParams params;
   std::int64_t hold_steps = 0;  // DE steps during which the FE bodies are held rigid, then released
 };

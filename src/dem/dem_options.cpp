@@ -5,7 +5,6 @@
 
 #include "mpi/error.hpp"
 #include "mpi/option_table.hpp"
-#include "mpi/options.hpp"
 
 namespace fedem {
 

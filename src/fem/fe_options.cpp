@@ -6,123 +6,21 @@
 #include <string>
 
 #include "mpi/error.hpp"
-#include "mpi/options.hpp"
+#include "mpi/option_table.hpp"
 
 namespace fedem {
 
 namespace {
 
-struct Raw {
-  long long layers, long_ribs, trans_ribs, seg_el, width_el, thick_el, substeps, subcycles, max_steps,
-      check_every, lanczos, residual_window;
-  std::vector<double> center, fbox, fcavity;
-  std::string kinematics = "small_strain", element = "hex8", mass_scaling = "none", damping = "adaptive";
-};
+// -fe_substeps (DE steps per FE step) read like -fe_subcycles (FE steps per interval), and
+// -fe_damping (a mode) like -dem_damping (a coefficient).
+const RenamedOptions renamed{{"-fe_substeps", "-fe_interval"}, {"-fe_damping", "-fe_damping_mode"}};
 
-PetscErrorCode read_material(PetscOptionItems *PetscOptionsObject, const char *prefix, const char *what,
-                             hex8::Material &m) {
-  PetscFunctionBeginUser;
-  const std::string p = std::string("-fe_") + prefix + "_";
-  PetscCall(opt_real(PetscOptionsObject, (p + "young").c_str(),
-                     (std::string(what) + " Young's modulus E (Pa)").c_str(), &m.young));
-  PetscCall(opt_real(PetscOptionsObject, (p + "poisson").c_str(),
-                     (std::string(what) + " Poisson's ratio (-)").c_str(), &m.poisson));
-  PetscCall(opt_real(PetscOptionsObject, (p + "density").c_str(),
-                     (std::string(what) + " density (kg/m^3)").c_str(), &m.density));
-  PetscFunctionReturn(0);
-}
-
-PetscErrorCode read_all(MPI_Comm comm, FeOptions &o, Raw &r) {
-  PetscFunctionBeginUser;
-  GeogridParams &g = o.grid;
-  DrParams &d = o.dr;
-  PetscOptionsBegin(
-      comm, "", "fedem FE options: geogrid, formation, hex8, dynamic relaxation (docs/model.md section 2)",
-      "");
-  PetscCall(opt_int(PetscOptionsObject, "-fe_grid_layers", "Number of geogrid sheets (0: none)", &r.layers));
-  PetscCall(opt_real(PetscOptionsObject, "-fe_grid_top_z", "Height of the top sheet's mid-plane (m)",
-                     &o.grid_top_z));
-  PetscCall(opt_real(PetscOptionsObject, "-fe_grid_spacing",
-                     "Vertical distance between sheets, downwards (m)", &o.grid_spacing));
-  PetscCall(opt_real(PetscOptionsObject, "-fe_grid_length",
-                     "Sheet size along x, outer face to outer face of the end ribs (m)", &g.length));
-  PetscCall(opt_real(PetscOptionsObject, "-fe_grid_width",
-                     "Sheet size along y, outer face to outer face of the edge ribs (m)", &g.width));
-  PetscCall(opt_int(PetscOptionsObject, "-fe_grid_long_ribs", "Longitudinal ribs (along x) per sheet",
-                    &r.long_ribs));
-  PetscCall(opt_int(PetscOptionsObject, "-fe_grid_trans_ribs", "Transverse ribs (along y) per sheet",
-                    &r.trans_ribs));
-  PetscCall(opt_real(PetscOptionsObject, "-fe_grid_rib_width", "Rib width (m)", &g.rib_width));
-  PetscCall(opt_real(PetscOptionsObject, "-fe_grid_rib_thickness", "Rib thickness (m)", &g.rib_thickness));
-  PetscCall(opt_reals(PetscOptionsObject, "-fe_grid_center", "Sheet centre x,y (m)", &r.center));
-  PetscCall(opt_int(PetscOptionsObject, "-fe_grid_segment_elements",
-                    "Bricks along a rib segment between junctions", &r.seg_el));
-  PetscCall(opt_int(PetscOptionsObject, "-fe_grid_width_elements", "Bricks across a rib", &r.width_el));
-  PetscCall(opt_int(PetscOptionsObject, "-fe_grid_thickness_elements", "Bricks through a rib's thickness",
-                    &r.thick_el));
-  PetscCall(read_material(PetscOptionsObject, "grid", "Geogrid", o.grid_material));
-  PetscCall(opt_bool(PetscOptionsObject, "-fe_formation", "Add the rigid formation block with its cavity",
-                     &o.formation));
-  PetscCall(opt_reals(PetscOptionsObject, "-fe_formation_box", "Formation block xlo,xhi,ylo,yhi,zlo,zhi (m)",
-                      &r.fbox));
-  PetscCall(opt_reals(PetscOptionsObject, "-fe_formation_cavity",
-                      "Cavity xlo,xhi,ylo,yhi,zlo,zhi inside the block (m)", &r.fcavity));
-  PetscCall(opt_real(PetscOptionsObject, "-fe_formation_h", "Formation brick size (m)",
-                     &o.formation_params.element_size));
-  PetscCall(read_material(PetscOptionsObject, "formation", "Formation", o.formation_material));
-  PetscCall(opt_choice(PetscOptionsObject, "-fe_kinematics",
-                       "Element kinematics: small_strain (the paper's) or total_lagrangian (St. "
-                       "Venant-Kirchhoff, large rotations)",
-                       {"small_strain", "total_lagrangian"}, &r.kinematics));
-  PetscCall(
-      opt_choice(PetscOptionsObject, "-fe_element",
-                 "Brick: hex8 (fully integrated trilinear, the paper's; locks in bending when slender) or "
-                 "hex8_im (Wilson-Taylor incompatible modes, bends right; small strain only)",
-                 {"hex8", "hex8_im"}, &r.element));
-  PetscCall(
-      opt_real(PetscOptionsObject, "-fe_dt", "FE time step (s); 0: dt_safety x 2/sqrt(lambda_max)", &d.dt));
-  PetscCall(opt_real(PetscOptionsObject, "-fe_dt_safety",
-                     "Safety factor on the stable FE step 2/sqrt(lambda_max) (-)", &d.dt_safety));
-  PetscCall(opt_choice(PetscOptionsObject, "-fe_mass_scaling",
-                       "Fictitious FE masses: none, factor (x -fe_mass_factor), auto (smallest factor making "
-                       "the requested step stable)",
-                       {"none", "factor", "auto"}, &r.mass_scaling));
-  PetscCall(opt_real(PetscOptionsObject, "-fe_mass_factor", "Mass factor for -fe_mass_scaling factor (-)",
-                     &d.mass_factor));
-  PetscCall(opt_int(PetscOptionsObject, "-fe_substeps",
-                    "DE steps per FE interval n (multiple time stepping, dt_FE = n dt_DE / k)", &r.substeps));
-  PetscCall(opt_int(PetscOptionsObject, "-fe_subcycles",
-                    "FE steps k per interval of n DE steps (sub-cycling: a k^2 smaller FE mass scale; k > n "
-                    "lets a grid whose stable step is below the DE step run unscaled)",
-                    &r.subcycles));
-  PetscCall(opt_choice(PetscOptionsObject, "-fe_damping",
-                       "Dynamic-relaxation damping: adaptive (critical for the current motion) or fixed "
-                       "(-fe_damping_coefficient)",
-                       {"adaptive", "fixed"}, &r.damping));
-  PetscCall(opt_real(PetscOptionsObject, "-fe_damping_coefficient",
-                     "Mass-proportional damping c for -fe_damping fixed (1/s)", &d.damping));
-  PetscCall(opt_real(PetscOptionsObject, "-fe_tolerance",
-                     "Equilibrium: residual force norm / applied load norm (-)", &d.tolerance));
-  PetscCall(
-      opt_int(PetscOptionsObject, "-fe_max_steps", "Most FE steps of one equilibrium solve", &r.max_steps));
-  PetscCall(opt_int(PetscOptionsObject, "-fe_check_every",
-                    "FE steps between residual checks and damping updates", &r.check_every));
-  PetscCall(opt_int(PetscOptionsObject, "-fe_residual_window",
-                    "FE steps the residual's loads and internal forces are averaged over (0: the residual "
-                    "of each step; a coupled sheet under rattling grains needs an average)",
-                    &r.residual_window));
-  PetscCall(opt_int(PetscOptionsObject, "-fe_lanczos_its",
-                    "Most Lanczos iterations of the lambda_max estimate (the Gershgorin bound is used if it "
-                    "has not converged by then)",
-                    &r.lanczos));
-  PetscCall(
-      opt_real(PetscOptionsObject, "-fe_lanczos_tol",
-               "Lanczos estimate accepted when its Ritz residual bound is below this fraction of it (-)",
-               &d.lanczos_tolerance));
-  PetscCall(opt_bool(PetscOptionsObject, "-fe_output",
-                     "Write the FE mesh, displacement and element stresses (HDF5 + XDMF)", &o.output));
-  PetscOptionsEnd();
-  PetscFunctionReturn(0);
+std::vector<OptionRow> material_rows(const std::string &prefix, const std::string &what, hex8::Material &m) {
+  const std::string p = "-fe_" + prefix + "_";
+  return {{p + "young", what + " Young's modulus E", "Pa", &m.young, Range::greater_than(0)},
+          {p + "poisson", what + " Poisson's ratio", "-", &m.poisson, Range::open(-1, 0.5)},
+          {p + "density", what + " density", "kg/m^3", &m.density, Range::greater_than(0)}};
 }
 
 }  // namespace
@@ -135,95 +33,129 @@ std::vector<double> FeOptions::layer_heights() const {
 
 FeOptions read_fe_options(MPI_Comm comm) {
   FeOptions o;
-  Raw r;
-  r.layers = o.grid_layers;
-  r.long_ribs = o.grid.longitudinal_ribs;
-  r.trans_ribs = o.grid.transverse_ribs;
-  r.seg_el = o.grid.segment_elements;
-  r.width_el = o.grid.width_elements;
-  r.thick_el = o.grid.thickness_elements;
-  r.substeps = o.substeps;
-  r.subcycles = o.subcycles;
-  r.max_steps = o.dr.max_steps;
-  r.check_every = o.dr.check_every;
-  r.residual_window = o.dr.residual_window;
-  r.lanczos = o.dr.lanczos_iterations;
-  r.center = {o.grid.center_x, o.grid.center_y};
-  r.fbox.assign(o.formation_params.box.begin(), o.formation_params.box.end());
-  r.fcavity.assign(o.formation_params.cavity.begin(), o.formation_params.cavity.end());
-  FEDEM_PETSC_ALL(read_all(comm, o, r));
+  GeogridParams &g = o.grid;
+  DrParams &d = o.dr;
+  std::vector<double> center{g.center_x, g.center_y};
+  std::vector<double> fbox(o.formation_params.box.begin(), o.formation_params.box.end());
+  std::vector<double> fcavity(o.formation_params.cavity.begin(), o.formation_params.cavity.end());
+  std::string kinematics = "small_strain", element = "hex8", mass_scaling = "none", damping = "adaptive";
+  std::vector<OptionRow> rows = {
+      {"-fe_grid_layers", "Number of geogrid sheets (0: none)", "", &o.grid_layers, Range::closed(0, 100)},
+      {"-fe_grid_top_z", "Height of the top sheet's mid-plane", "m", &o.grid_top_z},
+      {"-fe_grid_spacing", "Vertical distance between sheets, downwards", "m", &o.grid_spacing,
+       Range::greater_than(0)},
+      {"-fe_grid_length", "Sheet size along x, outer face to outer face of the end ribs", "m", &g.length,
+       Range::greater_than(0)},
+      {"-fe_grid_width", "Sheet size along y, outer face to outer face of the edge ribs", "m", &g.width,
+       Range::greater_than(0)},
+      {"-fe_grid_long_ribs", "Longitudinal ribs (along x) per sheet", "", &g.longitudinal_ribs,
+       Range::at_least(2)},
+      {"-fe_grid_trans_ribs", "Transverse ribs (along y) per sheet", "", &g.transverse_ribs,
+       Range::at_least(2)},
+      {"-fe_grid_rib_width", "Rib width", "m", &g.rib_width, Range::greater_than(0)},
+      {"-fe_grid_rib_thickness", "Rib thickness", "m", &g.rib_thickness, Range::greater_than(0)},
+      {"-fe_grid_center", "Sheet centre x,y", "m", &center, 2},
+      {"-fe_grid_segment_elements", "Bricks along a rib segment between junctions", "", &g.segment_elements,
+       Range::at_least(1)},
+      {"-fe_grid_width_elements", "Bricks across a rib", "", &g.width_elements, Range::at_least(1)},
+      {"-fe_grid_thickness_elements", "Bricks through a rib's thickness", "", &g.thickness_elements,
+       Range::at_least(1)},
+  };
+  for (const OptionRow &row : material_rows("grid", "Geogrid", o.grid_material)) rows.push_back(row);
+  rows.insert(
+      rows.end(),
+      {
+          {"-fe_formation", "Add the rigid formation block with its cavity", &o.formation},
+          {"-fe_formation_box", "Formation block xlo,xhi,ylo,yhi,zlo,zhi", "m", &fbox, 6},
+          {"-fe_formation_cavity", "Cavity xlo,xhi,ylo,yhi,zlo,zhi inside the block", "m", &fcavity, 6},
+          {"-fe_formation_h", "Formation brick size", "m", &o.formation_params.element_size,
+           Range::greater_than(0)},
+      });
+  for (const OptionRow &row : material_rows("formation", "Formation", o.formation_material))
+    rows.push_back(row);
+  rows.insert(
+      rows.end(),
+      {
+          {"-fe_kinematics",
+           "Element kinematics: small_strain (the paper's) or total_lagrangian (St. Venant-Kirchhoff, large "
+           "rotations)",
+           &kinematics,
+           {"small_strain", "total_lagrangian"}},
+          {"-fe_element",
+           "Brick: hex8 (fully integrated trilinear, the paper's; locks in bending when slender) or hex8_im "
+           "(Wilson-Taylor incompatible modes, bends right; small strain only)",
+           &element,
+           {"hex8", "hex8_im"}},
+          {"-fe_dt", "FE time step, 0 for dt_safety x 2/sqrt(lambda_max)", "s", &d.dt, Range::at_least(0)},
+          {"-fe_dt_safety", "Safety factor on the stable FE step 2/sqrt(lambda_max)", "-", &d.dt_safety,
+           Range::open_closed(0, 1)},
+          {"-fe_mass_scaling",
+           "Fictitious FE masses: none, factor (x -fe_mass_factor), auto (smallest factor making the "
+           "requested step stable)",
+           &mass_scaling,
+           {"none", "factor", "auto"}},
+          {"-fe_mass_factor", "Mass factor for -fe_mass_scaling factor", "-", &d.mass_factor,
+           Range::greater_than(0)},
+          {"-fe_interval",
+           "DE steps n between FE steps (multiple time stepping; each interval of n DE steps is "
+           "-fe_subcycles k FE steps of n dt_DE / k)",
+           "", &o.substeps, Range::at_least(1)},
+          {"-fe_subcycles",
+           "FE steps k per interval of n DE steps (sub-cycling: a k^2 smaller FE mass scale; k > n lets a "
+           "grid whose stable step is below the DE step run unscaled)",
+           "", &o.subcycles, Range::closed(1, 1000)},
+          {"-fe_damping_mode",
+           "Dynamic-relaxation damping: adaptive (critical for the current motion) or fixed "
+           "(-fe_damping_coefficient)",
+           &damping,
+           {"adaptive", "fixed"}},
+          {"-fe_damping_coefficient", "Mass-proportional damping c for -fe_damping_mode fixed", "1/s",
+           &d.damping, Range::at_least(0)},
+          {"-fe_tolerance", "Equilibrium: residual force norm / applied load norm", "-", &d.tolerance,
+           Range::greater_than(0)},
+          {"-fe_max_steps", "Most FE steps of one equilibrium solve", "", &d.max_steps, Range::at_least(1)},
+          {"-fe_check_every", "FE steps between residual checks and damping updates", "", &d.check_every,
+           Range::at_least(1)},
+          {"-fe_residual_window",
+           "FE steps the residual's loads and internal forces are averaged over (0: the residual of each "
+           "step; a coupled sheet under rattling grains needs an average)",
+           "", &d.residual_window, Range::closed(0, 1000000)},
+          {"-fe_lanczos_its",
+           "Most Lanczos iterations of the lambda_max estimate (the Gershgorin bound is used if it has not "
+           "converged by then)",
+           "", &d.lanczos_iterations, Range::closed(2, 10000)},
+          {"-fe_lanczos_tol",
+           "Lanczos estimate accepted when its Ritz residual bound is below this fraction of it", "-",
+           &d.lanczos_tolerance, Range::open(0, 1)},
+          {"-fe_output", "Write the FE mesh, displacement and element stresses (HDF5 + XDMF)", &o.output},
+      });
+  read_options(
+      comm, "fedem FE options: geogrid, formation, hex8, dynamic relaxation (docs/model.md section 2)", rows);
 
   OptionErrors e;
-  const GeogridParams &g = o.grid;
-  e.require(r.layers >= 0 && r.layers <= 100, "-fe_grid_layers must be in [0, 100]");
-  e.require(o.grid_spacing > 0, "-fe_grid_spacing must be > 0 (m)");
-  e.require(g.length > 0 && g.width > 0, "-fe_grid_length and -fe_grid_width must be > 0 (m)");
-  e.require(r.long_ribs >= 2 && r.trans_ribs >= 2, "-fe_grid_long_ribs and -fe_grid_trans_ribs must be >= 2");
-  e.require(g.rib_width > 0 && g.rib_thickness > 0,
-            "-fe_grid_rib_width and -fe_grid_rib_thickness must be > 0 (m)");
   // The pitch is (size - rib width)/(ribs - 1); an aperture needs pitch > rib width.
-  if (r.long_ribs >= 2 && r.trans_ribs >= 2)
-    e.require(g.rib_width * r.trans_ribs < g.length && g.rib_width * r.long_ribs < g.width,
-              "-fe_grid_rib_width must be smaller than the rib pitch ((size - rib width)/(ribs - 1)): no "
-              "apertures left; widen -fe_grid_length/-fe_grid_width or thin the ribs");
-  e.require(r.center.size() == 2, "-fe_grid_center needs 2 values x,y (m)");
-  e.require(r.seg_el >= 1 && r.width_el >= 1 && r.thick_el >= 1,
-            "-fe_grid_segment_elements, -fe_grid_width_elements, -fe_grid_thickness_elements must be >= 1");
-  for (const auto *m : {&o.grid_material, &o.formation_material}) {
-    const char *which = m == &o.grid_material ? "grid" : "formation";
-    e.require(m->young > 0, std::string("-fe_") + which + "_young must be > 0 (Pa)");
-    e.require(m->poisson > -1 && m->poisson < 0.5,
-              std::string("-fe_") + which + "_poisson must be in (-1, 0.5)");
-    e.require(m->density > 0, std::string("-fe_") + which + "_density must be > 0 (kg/m^3)");
-  }
-  e.require(r.fbox.size() == 6 && r.fcavity.size() == 6,
-            "-fe_formation_box and -fe_formation_cavity need 6 values xlo,xhi,ylo,yhi,zlo,zhi (m)");
-  if (r.fbox.size() == 6)
-    e.require(r.fbox[1] > r.fbox[0] && r.fbox[3] > r.fbox[2] && r.fbox[5] > r.fbox[4],
-              "-fe_formation_box: each upper bound must exceed its lower bound");
-  e.require(o.formation_params.element_size > 0, "-fe_formation_h must be > 0 (m)");
-  e.require(o.dr.dt >= 0 && std::isfinite(o.dr.dt), "-fe_dt must be >= 0 (s)");
-  e.require(o.dr.dt_safety > 0 && o.dr.dt_safety <= 1, "-fe_dt_safety must be in (0, 1]");
-  e.require(o.dr.mass_factor > 0, "-fe_mass_factor must be > 0");
-  e.require(r.substeps >= 1, "-fe_substeps must be >= 1");
-  e.require(r.subcycles >= 1 && r.subcycles <= 1000, "-fe_subcycles must be in [1, 1000]");
-  e.require(o.dr.damping >= 0, "-fe_damping_coefficient must be >= 0 (1/s)");
-  e.require(o.dr.tolerance > 0, "-fe_tolerance must be > 0");
-  e.require(r.max_steps >= 1, "-fe_max_steps must be >= 1");
-  e.require(r.check_every >= 1, "-fe_check_every must be >= 1");
-  e.require(r.residual_window >= 0 && r.residual_window <= 1000000,
-            "-fe_residual_window must be in [0, 1000000]");
-  e.require(r.lanczos >= 2 && r.lanczos <= 10000, "-fe_lanczos_its must be in [2, 10000]");
-  e.require(o.dr.lanczos_tolerance > 0 && o.dr.lanczos_tolerance < 1, "-fe_lanczos_tol must be in (0, 1)");
+  e.require(g.rib_width * g.transverse_ribs < g.length && g.rib_width * g.longitudinal_ribs < g.width,
+            "-fe_grid_rib_width must be smaller than the rib pitch ((size - rib width)/(ribs - 1)): no "
+            "apertures left; widen -fe_grid_length/-fe_grid_width or thin the ribs");
+  e.require(fbox[1] > fbox[0] && fbox[3] > fbox[2] && fbox[5] > fbox[4],
+            "-fe_formation_box: each upper bound must exceed its lower bound");
   e.require(
-      !(r.element == "hex8_im" && r.kinematics == "total_lagrangian"),
+      !(element == "hex8_im" && kinematics == "total_lagrangian"),
       "-fe_element hex8_im is small-strain only: use -fe_kinematics small_strain, or -fe_element hex8 for "
       "total_lagrangian");
   e.throw_if_any();
 
-  o.grid_layers = static_cast<int>(r.layers);
-  o.grid.longitudinal_ribs = static_cast<int>(r.long_ribs);
-  o.grid.transverse_ribs = static_cast<int>(r.trans_ribs);
-  o.grid.segment_elements = static_cast<int>(r.seg_el);
-  o.grid.width_elements = static_cast<int>(r.width_el);
-  o.grid.thickness_elements = static_cast<int>(r.thick_el);
-  o.grid.center_x = r.center[0];
-  o.grid.center_y = r.center[1];
+  g.center_x = center[0];
+  g.center_y = center[1];
   for (int k = 0; k < 6; ++k) {
-    o.formation_params.box[k] = r.fbox[k];
-    o.formation_params.cavity[k] = r.fcavity[k];
+    o.formation_params.box[k] = fbox[k];
+    o.formation_params.cavity[k] = fcavity[k];
   }
-  o.kinematics = r.kinematics == "total_lagrangian" ? hex8::Kinematics::total_lagrangian
-                                                    : hex8::Kinematics::small_strain;
-  o.element = r.element == "hex8_im" ? hex8::ElementType::hex8_im : hex8::ElementType::hex8;
-  o.dr.mass_scaling = parse_mass_scaling(r.mass_scaling);
-  o.dr.damping_mode = parse_damping_mode(r.damping);
-  o.dr.max_steps = r.max_steps;
-  o.dr.check_every = static_cast<int>(r.check_every);
-  o.dr.residual_window = static_cast<int>(r.residual_window);
-  o.dr.lanczos_iterations = static_cast<int>(r.lanczos);
-  o.substeps = static_cast<int>(r.substeps);
-  o.subcycles = static_cast<int>(r.subcycles);
+  o.kinematics =
+      kinematics == "total_lagrangian" ? hex8::Kinematics::total_lagrangian : hex8::Kinematics::small_strain;
+  o.element = element == "hex8_im" ? hex8::ElementType::hex8_im : hex8::ElementType::hex8;
+  d.mass_scaling = parse_mass_scaling(mass_scaling);
+  d.damping_mode = parse_damping_mode(damping);
   return o;
 }
 

@@ -27,7 +27,7 @@ struct FeOptions {
   hex8::Kinematics kinematics = hex8::Kinematics::small_strain;
   hex8::ElementType element = hex8::ElementType::hex8;
   DrParams dr;
-  int substeps = 1;    // DE steps per FE interval (multiple time stepping)
+  int substeps = 1;    // -fe_interval: DE steps between FE steps (multiple time stepping)
   int subcycles = 1;   // FE steps per interval (dt_FE = substeps x dt_DE / subcycles)
   bool output = true;  // write the FE mesh and fields (HDF5 + XDMF)
 

@@ -78,11 +78,8 @@ std::string Range::text() const {
   return number_text(extra_) + " (" + extra_meaning_ + ")" + (base.empty() ? "" : " or " + base);
 }
 
-OptionRow OptionRow::renamed(std::string old_name, std::string now) {
-  OptionRow r;
-  r.name_ = std::move(old_name);
-  r.renamed_to_ = std::move(now);
-  return r;
+RenamedOptions::RenamedOptions(std::initializer_list<std::pair<const char *, const char *>> old_to_new) {
+  for (const auto &[old_name, now] : old_to_new) register_renamed_option(old_name, now);
 }
 
 std::string OptionRow::default_text() const {
@@ -135,10 +132,6 @@ PetscErrorCode read_whole(PetscOptionItems *PetscOptionsObject, const std::strin
 
 PetscErrorCode OptionRow::read(PetscOptionItems *PetscOptionsObject, std::string &error) const {
   PetscFunctionBeginUser;
-  if (!renamed_to_.empty()) {
-    register_renamed_option(name_, renamed_to_);
-    PetscFunctionReturn(0);
-  }
   const std::string help = help_text();
   const char *name = name_.c_str();
   const std::string unit = unit_.empty() || unit_ == "-" ? "" : " (" + unit_ + ")";
@@ -171,8 +164,9 @@ PetscErrorCode OptionRow::read(PetscOptionItems *PetscOptionsObject, std::string
     else
       PetscCall(opt_choice(PetscOptionsObject, name, help.c_str(), choices_, *p, &set));
   } else if (const auto p = std::get_if<std::vector<double> *>(&member_)) {
+    const bool none_by_default = (*p)->empty();  // then an empty list means none, as not given
     PetscCall(opt_reals(PetscOptionsObject, name, help.c_str(), *p, &set));
-    if (set && count_ > 0 && (*p)->size() != count_)
+    if (set && count_ > 0 && (*p)->size() != count_ && !((*p)->empty() && none_by_default))
       refuse(name_ + " needs " + std::to_string(count_) + " comma-separated values; it is " +
              given_text(name_));
     for (const double x : **p)

@@ -19,12 +19,15 @@
 #include <petscsys.h>
 
 #include <cstddef>
+#include <initializer_list>
 #include <limits>
 #include <string>
 #include <type_traits>
 #include <utility>
 #include <variant>
 #include <vector>
+
+#include "mpi/options.hpp"  // OptionErrors, for the checks between options after the read
 
 namespace fedem {
 
@@ -82,8 +85,8 @@ class OptionRow {
       : name_(std::move(name)), help_(std::move(help)), member_(member) {}
   OptionRow(std::string name, std::string help, std::string *member, Choices choices)
       : name_(std::move(name)), help_(std::move(help)), member_(member), choices_(std::move(choices)) {}
-  // A comma-separated list of reals: `count` of them when given (0: any number up to 64), each
-  // in `each`.
+  // A comma-separated list of reals: `count` of them when given (0: any number up to 64; none
+  // too if the default is none), each in `each`.
   OptionRow(std::string name, std::string help, const char *unit, std::vector<double> *member,
             std::size_t count, Range each = Range::any())
       : name_(std::move(name)),
@@ -95,9 +98,6 @@ class OptionRow {
   // A comma-separated list of words, each one of `each`.
   OptionRow(std::string name, std::string help, std::vector<std::string> *member, Choices each)
       : name_(std::move(name)), help_(std::move(help)), member_(member), choices_(std::move(each)) {}
-  // A name that is no longer read: given, it is an error naming `now`, the option to use.
-  static OptionRow renamed(std::string old_name, std::string now);
-
   // Reads this row inside a PetscOptionsBegin/End block (see read_options). A bad value is
   // kept in `error` (the first only) rather than returned, so that the block ends normally.
   PetscErrorCode read(PetscOptionItems *PetscOptionsObject, std::string &error) const;
@@ -115,7 +115,14 @@ class OptionRow {
   Choices choices_;
   std::size_t count_ = 0;
   bool *given_ = nullptr;
-  std::string renamed_to_;  // a renamed row's new name
+};
+
+// A module's former option names, declared next to its table as a namespace-scope object (it
+// registers them when the program starts, so that every study's leftover check knows them, also
+// a study that does not read the module's options): given, an old name is an error naming the
+// new one.
+struct RenamedOptions {
+  RenamedOptions(std::initializer_list<std::pair<const char *, const char *>> old_to_new);
 };
 
 // Reads `rows` in one PETSc options block under `title` (the heading of the module's -help

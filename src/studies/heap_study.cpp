@@ -220,7 +220,7 @@ void run_heap_study(const StudyContext &ctx) {
   summary.set("study", "heap");
   summary.set("dt", dem.dt());
   summary.set("fe_dt", coupling.fe_dt());
-  summary.set("fe_substeps", static_cast<std::int64_t>(coupling.substeps()));
+  summary.set("fe_interval", static_cast<std::int64_t>(coupling.substeps()));
   summary.set("fe_steps", coupling.fe_steps());
   summary.set("fe_subcycles", static_cast<std::int64_t>(coupling.subcycles()));
   summary.set("fe_mass_scale", model.mass_scale());

@@ -128,7 +128,7 @@ foreach(pair 2:2 2:1)
   list(GET p 1 to)
   ck_test(NAME checkpoint_coupled_adaptive_np${to}_from_np${from} SCRIPT coupled_restart.sh PROCESSORS 2
           ARGS $<TARGET_FILE:fedem> ${FEDEM_MPIEXEC} ${ck_work}/adaptive ${from} ${to} -- ${coupled_deck}
-               -fe_damping adaptive)
+               -fe_damping_mode adaptive)
   set_tests_properties(checkpoint_coupled_adaptive_np${to}_from_np${from} PROPERTIES
                        ENVIRONMENT "${ck_env};CK_STEP=1005")
 endforeach()

@@ -82,8 +82,7 @@ std::vector<OptionRow> sample_rows(Sample &s) {
   return {{"-test_damping", "Damping", "-", &s.damping, Range::closed_open(0, 1)},
           {"-test_count", "Count", "", &s.count, Range::greater_than(0).or_value(-1, "all")},
           {"-test_mode", "Mode", &s.mode, {"fast", "slow"}},
-          {"-test_box", "Box lo,hi", "m", &s.box, 2, Range::at_least(0)},
-          OptionRow::renamed("-test_old_count", "-test_count")};
+          {"-test_box", "Box lo,hi", "m", &s.box, 2, Range::at_least(0)}};
 }
 
 // The collective error reading the sample, from its defaults, with option NAME VALUE ("" if
@@ -147,9 +146,9 @@ TEST(OptionTable, ABadValueIsOneLineNamingTheRangeAndTheValue) {
   EXPECT_EQ(table_error("-test_box", "1,-2", s), "-test_box: each value must be >= 0 (m); it is 1,-2");
 }
 
+const RenamedOptions renamed{{"-test_old_count", "-test_count"}};
+
 TEST(OptionTable, ARenamedOptionNamesItsNewName) {
-  Sample s;
-  EXPECT_EQ(table_error("-test_damping", "0.5", s), "");  // registers the rename
   PetscOptionsSetValue(nullptr, "-test_old_count", "4");
   std::string msg;
   try {

@@ -59,7 +59,7 @@ fedem_add_cli_test(NAME pack_geogrid_level NP 2 TIMEOUT 180
                    ARGS ${deck} -out_dir ${grid} -dem_box 0,0.08,0,0.08,0,0.3 -pack_top_z 0.08
                         -pack_layer_thickness 0.06 ${fast} -pack_sheet_placement cut -fe_grid_layers 1 -fe_grid_top_z 0.04
                         -fe_grid_length 0.076 -fe_grid_width 0.076 -fe_grid_center 0.04,0.04
-                        -fe_grid_long_ribs 3 -fe_grid_trans_ribs 3 -fe_substeps 10 -fe_mass_scaling auto
+                        -fe_grid_long_ribs 3 -fe_grid_trans_ribs 3 -fe_interval 10 -fe_mass_scaling auto
                    REGEX "^\\[pack\\] stage 1: geogrid 1 at z = 0.04"
                    SUMMARY ${grid}/summary.json "pack_trims['0']['sheet'] == 0 and pack_trims['0']['removed'] == pack_trims['0']['above_cut'] > 0"
                            ${grid}/summary.json "pack_trims['0']['after'] == pack_trims['0']['before'] - pack_trims['0']['removed'] > 0"
@@ -87,7 +87,7 @@ fedem_add_cli_test(NAME pack_geogrid_level NP 2 TIMEOUT 180
 set(seam ${CMAKE_CURRENT_BINARY_DIR}/seam)
 set(seam_box -dem_box 0,0.19,0,0.09,0,0.35 -pack_top_z 0.1 -pack_layer_thickness 0.05 ${fast})
 set(seam_grid -fe_grid_layers 1 -fe_grid_top_z 0.06 -fe_grid_length 0.188 -fe_grid_width 0.09
-              -fe_grid_center 0.095,0.045 -fe_grid_long_ribs 4 -fe_grid_trans_ribs 6 -fe_substeps 10
+              -fe_grid_center 0.095,0.045 -fe_grid_long_ribs 4 -fe_grid_trans_ribs 6 -fe_interval 10
               -fe_mass_scaling auto)
 set(profile ${FEDEM_H5PY_PYTHON} ${CMAKE_SOURCE_DIR}/tools/porosity_profile.py)
 fedem_add_cli_test(NAME pack_seam_reference NP 2 TIMEOUT 240

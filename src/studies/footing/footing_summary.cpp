@@ -53,7 +53,7 @@ void FootingStudy::finish(StudyRun &run) {
     summary_.set("fe_cells", static_cast<std::int64_t>(fe_bodies_->mesh().global_cells()));
     summary_.set("facets_held", fe_bodies_->coupling().held_facets_total());
     summary_.set("fe_mass_scale", fe_bodies_->model().mass_scale());
-    summary_.set("fe_substeps", static_cast<std::int64_t>(fe_bodies_->coupling().substeps()));
+    summary_.set("fe_interval", static_cast<std::int64_t>(fe_bodies_->coupling().substeps()));
     for (const PhaseTimer *t : fe_bodies_->coupling().timers()) summary_.phase(t->name(), t->seconds(), true);
   }
   summary_.set("dt", dem_.dt());
