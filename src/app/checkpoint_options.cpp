@@ -9,47 +9,30 @@
 #include <map>
 
 #include "mpi/error.hpp"
-#include "mpi/options.hpp"
+#include "mpi/option_table.hpp"
 
 namespace fedem {
 
-namespace {
-
-PetscErrorCode read_all(MPI_Comm comm, CheckpointOptions &o, long long &every, long long &keep) {
-  PetscFunctionBeginUser;
-  PetscOptionsBegin(comm, "", "fedem checkpoint and restart options", "");
-  PetscCall(opt_int(PetscOptionsObject, "-checkpoint_every",
-                    "DE steps between checkpoints into <out_dir>/checkpoints, the run's last step included "
-                    "(0: none)",
-                    &every));
-  PetscCall(opt_real(PetscOptionsObject, "-checkpoint_minutes",
-                     "Wall-clock minutes between checkpoints (0: none)", &o.minutes));
-  PetscCall(
-      opt_int(PetscOptionsObject, "-checkpoint_keep", "Keep only the newest K checkpoints (0: all)", &keep));
-  PetscCall(opt_string(PetscOptionsObject, "-restart",
-                       "Resume from this checkpoint file, or from the newest checkpoint in this directory",
-                       &o.restart));
-  PetscCall(opt_bool(PetscOptionsObject, "-restart_allow_changes",
-                     "With -restart: options that change the physics may differ from the checkpoint's "
-                     "(listed as warnings)",
-                     &o.allow_changes));
-  PetscOptionsEnd();
-  PetscFunctionReturn(0);
-}
-
-}  // namespace
-
 CheckpointOptions read_checkpoint_options(MPI_Comm comm) {
   CheckpointOptions o;
-  long long every = o.every, keep = o.keep;
-  FEDEM_PETSC_ALL(read_all(comm, o, every, keep));
-  OptionErrors e;
-  e.require(every >= 0, "-checkpoint_every must be >= 0 (DE steps)");
-  e.require(o.minutes >= 0, "-checkpoint_minutes must be >= 0");
-  e.require(keep >= 0, "-checkpoint_keep must be >= 0 (0 keeps all)");
-  e.throw_if_any();
-  o.every = every;
-  o.keep = keep;
+  read_options(
+      comm, "fedem checkpoint and restart options",
+      {
+          {"-checkpoint_every",
+           "DE steps between checkpoints into <out_dir>/checkpoints, the run's last step included "
+           "(0: none)",
+           "", &o.every, Range::at_least(0)},
+          {"-checkpoint_minutes", "Wall-clock time between checkpoints (0: none)", "min", &o.minutes,
+           Range::at_least(0)},
+          {"-checkpoint_keep", "Keep only the newest K checkpoints (0: all)", "", &o.keep,
+           Range::at_least(0)},
+          {"-restart", "Resume from this checkpoint file, or from the newest checkpoint in this directory",
+           &o.restart},
+          {"-restart_allow_changes",
+           "With -restart: options that change the physics may differ from the checkpoint's (listed "
+           "as warnings)",
+           &o.allow_changes},
+      });
   return o;
 }
 
