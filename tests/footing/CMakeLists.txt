@@ -158,25 +158,25 @@ fedem_add_error_test(NAME footing_wider_than_box NP 2
 fedem_add_error_test(NAME footing_off_centre NP 1
                      REGEX "^fedem: the footing \\(-footing_width, -footing_length, -footing_center_x\\) does not fit in the box"
                      ARGS ${ft_footing} -footing_center_x 0.19)
-fedem_add_error_test(NAME footing_negative_increment NP 2 REGEX "^fedem: -footing_increment must be > 0 \\(Pa\\)$"
+fedem_add_error_test(NAME footing_negative_increment NP 2 REGEX "^fedem: -footing_increment must be > 0 \\(Pa\\); it is -5e3$"
                      ARGS ${ft_footing} -footing_increment -5e3)
 fedem_add_error_test(NAME footing_min_increment_above_increment NP 1
                      REGEX "^fedem: -footing_min_increment must be in \\(0, -footing_increment.$"
                      ARGS ${ft_footing} -footing_min_increment 30e3)
-fedem_add_error_test(NAME footing_pressure_tolerance NP 2 REGEX "^fedem: -footing_pressure_tolerance must be in \\(0, 1\\)$"
+fedem_add_error_test(NAME footing_pressure_tolerance NP 2 REGEX "^fedem: -footing_pressure_tolerance must be in \\(0, 1\\); it is 1.5$"
                      ARGS ${ft_footing} -footing_pressure_tolerance 1.5)
-fedem_add_error_test(NAME footing_gain NP 1 REGEX "^fedem: -footing_gain must be in \\(0, 1.$"
+fedem_add_error_test(NAME footing_gain NP 1 REGEX "^fedem: -footing_gain must be in \\(0, 1.; it is 0$"
                      ARGS ${ft_footing} -footing_gain 0)
-fedem_add_error_test(NAME footing_check_every NP 1 REGEX "^fedem: -footing_check_every must be >= 1$"
+fedem_add_error_test(NAME footing_check_every NP 1 REGEX "^fedem: -footing_check_every must be >= 1; it is 0$"
                      ARGS ${ft_footing} -footing_check_every 0)
 fedem_add_error_test(NAME footing_failure_rule NP 1
                      REGEX "^fedem: option -footing_failure_rule: 'speedy' is not one of secant, settlement$"
                      ARGS ${ft_footing} -footing_failure_rule speedy)
-fedem_add_error_test(NAME footing_resolution NP 2 REGEX "^fedem: -footing_resolution must be >= 0 \\(Pa\\)$"
+fedem_add_error_test(NAME footing_resolution NP 2 REGEX "^fedem: -footing_resolution must be >= 0 \\(Pa\\); it is -1$"
                      ARGS ${ft_footing} -footing_resolution -1)
-fedem_add_error_test(NAME footing_failure_compliance NP 1 REGEX "^fedem: -footing_failure_compliance must be > 1$"
+fedem_add_error_test(NAME footing_failure_compliance NP 1 REGEX "^fedem: -footing_failure_compliance must be > 1; it is 0.5$"
                      ARGS ${ft_footing} -footing_failure_compliance 0.5)
-fedem_add_error_test(NAME footing_hold_checks NP 2 REGEX "^fedem: -footing_hold_checks must be >= 1$"
+fedem_add_error_test(NAME footing_hold_checks NP 2 REGEX "^fedem: -footing_hold_checks must be >= 1; it is 0$"
                      ARGS ${ft_footing} -footing_hold_checks 0)
 fedem_add_error_test(NAME footing_misspelled NP 2 REGEX "unknown option -footing_incremnt 5e3 \\(did you mean -footing_increment\\?\\)"
                      ARGS ${ft_footing} -footing_incremnt 5e3)
