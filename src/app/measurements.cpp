@@ -12,65 +12,11 @@
 #include "dem/particle_displacement.hpp"
 #include "io/json.hpp"
 #include "mpi/error.hpp"
-#include "mpi/options.hpp"
+#include "mpi/option_table.hpp"
 
 namespace fedem {
 
 namespace {
-
-const char *const kLabels = "comma-separated stage labels, 'all': every stage";
-
-PetscErrorCode read_all(MPI_Comm comm, MeasureOptions &o) {
-  PetscFunctionBeginUser;
-  PetscOptionsBegin(comm, "", "fedem measurements at the end of stages (docs/model.md section 4)", "");
-  const std::string at = std::string(" (") + kLabels + ")";
-  PetscCall(opt_strings(PetscOptionsObject, "-measure_fabric_at",
-                        ("Stages at whose end the fabric tensor (Eq. 13) and contact-orientation roses are "
-                         "written" +
-                         at)
-                            .c_str(),
-                        &o.fabric_at));
-  PetscCall(opt_reals(PetscOptionsObject, "-measure_fabric_region",
-                      "Fabric region xlo,xhi,ylo,yhi,zlo,zhi (m): contacts whose contact point lies inside; "
-                      "default: the DEM box",
-                      &o.fabric_region));
-  PetscCall(opt_int(PetscOptionsObject, "-measure_rose_bins",
-                    "Bins of each contact-orientation histogram over 0-180 deg (-)", &o.rose_bins));
-  PetscCall(opt_strings(
-      PetscOptionsObject, "-measure_stress_at",
-      ("Stages at whose end the Love-Weber stress (Eq. 14) of the box grid is written" + at).c_str(),
-      &o.stress_at));
-  PetscCall(opt_reals(PetscOptionsObject, "-measure_stress_region",
-                      "Region xlo,xhi,ylo,yhi,zlo,zhi (m) tiled by the stress boxes; default: the DEM box",
-                      &o.stress_region));
-  PetscCall(
-      opt_reals(PetscOptionsObject, "-measure_stress_box", "Stress box edges bx,by,bz (m)", &o.stress_box));
-  PetscCall(opt_reals(PetscOptionsObject, "-measure_stress_profile",
-                      "Vertical line x,y (m): also write the stress of the column of stress boxes centred on "
-                      "it, over the stress region's height",
-                      &o.stress_profile));
-  PetscCall(opt_strings(PetscOptionsObject, "-measure_porosity_at",
-                        ("Stages at whose end the exact porosity of the box grid is written" + at).c_str(),
-                        &o.porosity_at));
-  PetscCall(opt_reals(PetscOptionsObject, "-measure_porosity_region",
-                      "Region xlo,xhi,ylo,yhi,zlo,zhi (m) tiled by the porosity boxes; default: the DEM box",
-                      &o.porosity_region));
-  PetscCall(opt_reals(PetscOptionsObject, "-measure_porosity_box", "Porosity box edges bx,by,bz (m)",
-                      &o.porosity_box));
-  PetscCall(opt_strings(PetscOptionsObject, "-measure_porosity_change",
-                        "Stages A,B: the porosity change of every box from the end of A to the end of B (-)",
-                        &o.porosity_change));
-  PetscCall(opt_strings(PetscOptionsObject, "-measure_displacement",
-                        "Stages A,B[,C...]: the displacement of every particle (m) from the end of A (its "
-                        "reference positions are reset there) to the end of B, C, ...",
-                        &o.displacement));
-  PetscCall(
-      opt_strings(PetscOptionsObject, "-measure_network_at",
-                  ("Stages at whose end the contact force network (XDMF lines, N) is written" + at).c_str(),
-                  &o.network_at));
-  PetscOptionsEnd();
-  PetscFunctionReturn(0);
-}
 
 bool wants(const std::vector<std::string> &labels, const std::string &label) {
   return std::find(labels.begin(), labels.end(), label) != labels.end() ||
@@ -157,23 +103,63 @@ std::string stage_file_name(const std::string &label) {
 
 MeasureOptions Measurements::read(MPI_Comm comm) {
   MeasureOptions o;
-  FEDEM_PETSC_ALL(read_all(comm, o));
+  const std::string at = " (comma-separated stage labels, 'all': every stage)";
+  read_options(
+      comm, "fedem measurements at the end of stages (docs/model.md section 4)",
+      {
+          {"-measure_fabric_at",
+           "Stages at whose end the fabric tensor (Eq. 13) and contact-orientation roses are written" + at,
+           &o.fabric_at,
+           {}},
+          {"-measure_fabric_region",
+           "Fabric region xlo,xhi,ylo,yhi,zlo,zhi: contacts whose contact point lies inside (default: the "
+           "DEM "
+           "box)",
+           "m", &o.fabric_region, 6},
+          {"-measure_rose_bins", "Bins of each contact-orientation histogram over 0-180 deg", "",
+           &o.rose_bins, Range::closed(1, 3600)},
+          {"-measure_stress_at",
+           "Stages at whose end the Love-Weber stress (Eq. 14) of the box grid is written" + at,
+           &o.stress_at,
+           {}},
+          {"-measure_stress_region",
+           "Region xlo,xhi,ylo,yhi,zlo,zhi tiled by the stress boxes (default: the DEM box)", "m",
+           &o.stress_region, 6},
+          {"-measure_stress_box", "Stress box edges bx,by,bz", "m", &o.stress_box, 3},
+          {"-measure_stress_profile",
+           "Vertical line x,y: also write the stress of the column of stress boxes centred on it, over the "
+           "stress region's height",
+           "m", &o.stress_profile, 2},
+          {"-measure_porosity_at",
+           "Stages at whose end the exact porosity of the box grid is written" + at,
+           &o.porosity_at,
+           {}},
+          {"-measure_porosity_region",
+           "Region xlo,xhi,ylo,yhi,zlo,zhi tiled by the porosity boxes (default: the DEM box)", "m",
+           &o.porosity_region, 6},
+          {"-measure_porosity_box", "Porosity box edges bx,by,bz", "m", &o.porosity_box, 3},
+          {"-measure_porosity_change",
+           "Stages A,B: the porosity change of every box from the end of A to the end of B",
+           &o.porosity_change,
+           {}},
+          {"-measure_displacement",
+           "Stages A,B[,C...]: the displacement of every particle from the end of A (its reference positions "
+           "are reset there) to the end of B, C, ...",
+           &o.displacement,
+           {}},
+          {"-measure_network_at",
+           "Stages at whose end the contact force network (XDMF lines, N) is written" + at,
+           &o.network_at,
+           {}},
+      });
   OptionErrors e;
   for (const auto &[name, v] :
        {std::pair<const char *, const std::vector<double> *>{"-measure_fabric_region", &o.fabric_region},
         {"-measure_stress_region", &o.stress_region},
-        {"-measure_porosity_region", &o.porosity_region}}) {
-    e.require(v->empty() || v->size() == 6,
-              std::string(name) + " needs 6 values xlo,xhi,ylo,yhi,zlo,zhi (m)");
+        {"-measure_porosity_region", &o.porosity_region}})
     if (v->size() == 6)
       e.require((*v)[1] > (*v)[0] && (*v)[3] > (*v)[2] && (*v)[5] > (*v)[4],
                 std::string(name) + ": each upper bound must exceed its lower bound");
-  }
-  e.require(o.stress_box.size() == 3, "-measure_stress_box needs 3 edges bx,by,bz (m)");
-  e.require(o.porosity_box.size() == 3, "-measure_porosity_box needs 3 edges bx,by,bz (m)");
-  e.require(o.stress_profile.empty() || o.stress_profile.size() == 2,
-            "-measure_stress_profile needs the line's x,y (m)");
-  e.require(o.rose_bins >= 1 && o.rose_bins <= 3600, "-measure_rose_bins must be in [1, 3600]");
   e.require(o.porosity_change.empty() || (o.porosity_change.size() == 2 && distinct(o.porosity_change)),
             "-measure_porosity_change needs two different stage labels A,B");
   e.require(

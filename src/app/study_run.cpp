@@ -7,7 +7,7 @@
 #include "dem/dem_options.hpp"
 #include "fem/fe_options.hpp"
 #include "mpi/error.hpp"
-#include "mpi/options.hpp"
+#include "mpi/option_table.hpp"
 
 namespace fedem {
 
@@ -77,25 +77,11 @@ StudyPosition read_study_position(const CheckpointReader &r) {
   return p;
 }
 
-namespace {
-
-PetscErrorCode read_progress(MPI_Comm comm, double &seconds) {
-  PetscFunctionBeginUser;
-  PetscOptionsBegin(comm, "", "Run loop of the staged studies", "");
-  PetscCall(
-      opt_real(PetscOptionsObject, "-progress_seconds", "Wall seconds between progress lines", &seconds));
-  PetscOptionsEnd();
-  PetscFunctionReturn(0);
-}
-
-}  // namespace
-
 RunLoopOptions read_run_loop_options(MPI_Comm comm, const DemOptions &dem) {
   RunLoopOptions o;
-  FEDEM_PETSC_ALL(read_progress(comm, o.progress_seconds));
-  OptionErrors e;
-  e.require(o.progress_seconds > 0, "-progress_seconds must be > 0");
-  e.throw_if_any();
+  read_options(comm, "Run loop of the staged studies",
+               {{"-progress_seconds", "Wall time between progress lines", "s", &o.progress_seconds,
+                 Range::greater_than(0)}});
   o.output_every = dem.output_every;
   o.fe_output = false;
   return o;

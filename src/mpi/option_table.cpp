@@ -48,6 +48,109 @@ std::string given_text(const std::string &name) {
   return raw;
 }
 
+// A value PETSc cannot parse: kept (with the option's name and raw value) in `error`, and the
+// read goes on, so that the block ends normally and read_options reports it.
+void bad_value(PetscErrorCode ierr, const char *name, const std::string &what, std::string &error) {
+  if (ierr && error.empty())
+    error = std::string("option ") + name + ": '" + given_text(name) + "' is not " + what;
+}
+
+PetscErrorCode read_real(PetscOptionItems *PetscOptionsObject, const char *name, const char *help,
+                         double *value, PetscBool *set, std::string &error) {
+  PetscFunctionBeginUser;
+  PetscReal v = *value;
+  bad_value(PetscOptionsReal(name, help, "", v, &v, set), name, "a real number", error);
+  *value = v;
+  PetscFunctionReturn(0);
+}
+
+// Read as a real so that "2e6" works; whole numbers up to 2^53 in size (a double holds every one
+// of them exactly) are accepted. Anything else (a fraction, NaN, inf, beyond 2^53) is an error
+// and never converted to an integer (out of range, that is undefined behaviour).
+PetscErrorCode read_whole_number(PetscOptionItems *PetscOptionsObject, const char *name, const char *help,
+                                 long long *value, PetscBool *set, std::string &error) {
+  PetscFunctionBeginUser;
+  PetscReal v = static_cast<PetscReal>(*value);
+  bad_value(PetscOptionsReal(name, help, "", v, &v, set), name, "a whole number", error);
+  const bool whole = std::fabs(v) <= 0x1p53 && v == std::floor(v);  // false for NaN and inf
+  if (*set && !whole) {
+    if (error.empty()) {
+      char got[32];
+      std::snprintf(got, sizeof got, "%.17g", v);
+      error = std::string("option ") + name + " needs a whole number (at most 2^53 in size), got " + got;
+    }
+  } else {
+    *value = static_cast<long long>(v);
+  }
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode read_bool(PetscOptionItems *PetscOptionsObject, const char *name, const char *help,
+                         bool *value, PetscBool *set, std::string &error) {
+  PetscFunctionBeginUser;
+  PetscBool v = *value ? PETSC_TRUE : PETSC_FALSE;
+  bad_value(PetscOptionsBool(name, help, "", v, &v, set), name, "true/false (or 1/0)", error);
+  *value = v == PETSC_TRUE;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode read_string(PetscOptionItems *PetscOptionsObject, const char *name, const char *help,
+                           std::string *value, PetscBool *set) {
+  PetscFunctionBeginUser;
+  char buf[PETSC_MAX_PATH_LEN];
+  PetscCall(PetscStrncpy(buf, value->c_str(), sizeof buf));
+  PetscCall(PetscOptionsString(name, help, "", buf, buf, sizeof buf, set));
+  *value = buf;
+  PetscFunctionReturn(0);
+}
+
+// One of `choices` (PetscOptionsEList).
+PetscErrorCode read_choice(PetscOptionItems *PetscOptionsObject, const char *name, const char *help,
+                           const Choices &choices, std::string *value, PetscBool *set, std::string &error) {
+  PetscFunctionBeginUser;
+  std::vector<const char *> list;
+  PetscInt current = 0;
+  for (std::size_t k = 0; k < choices.size(); ++k) {
+    list.push_back(choices[k].c_str());
+    if (choices[k] == *value) current = static_cast<PetscInt>(k);
+  }
+  PetscInt pick = current;
+  bad_value(PetscOptionsEList(name, help, "", list.data(), static_cast<PetscInt>(list.size()), list[current],
+                              &pick, set),
+            name, "one of " + joined(choices, ", "), error);
+  *value = choices[pick];
+  PetscFunctionReturn(0);
+}
+
+// A comma-separated list of up to 64 reals.
+PetscErrorCode read_reals(PetscOptionItems *PetscOptionsObject, const char *name, const char *help,
+                          std::vector<double> *value, PetscBool *set, std::string &error) {
+  PetscFunctionBeginUser;
+  PetscReal buf[64] = {};  // -help prints buf[0] of an empty list
+  PetscInt n = 64;
+  for (std::size_t k = 0; k < value->size() && k < 64; ++k) buf[k] = (*value)[k];
+  bad_value(PetscOptionsRealArray(name, help, "", buf, &n, set), name, "a comma-separated list of reals",
+            error);
+  if (*set) value->assign(buf, buf + n);
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode read_words(PetscOptionItems *PetscOptionsObject, const char *name, const char *help,
+                          std::vector<std::string> *value, PetscBool *set) {
+  PetscFunctionBeginUser;
+  char *buf[64];
+  PetscInt n = 64;
+  PetscCall(PetscOptionsStringArray(name, help, "", buf, &n, set));
+  if (*set) {
+    value->clear();
+    for (PetscInt k = 0; k < n; ++k) {
+      value->push_back(buf[k]);
+      PetscCall(PetscFree(buf[k]));
+    }
+  }
+  PetscFunctionReturn(0);
+}
+
 }  // namespace
 
 Range Range::or_value(double value, const char *meaning) const {
@@ -107,15 +210,15 @@ std::string OptionRow::help_text() const {
 
 namespace {
 
-// An integer member of type T: read as a whole number (opt_int), checked against the range and
-// against what T holds, stored only if both pass.
+// An integer member of type T: read as a whole number, checked against the range and against
+// what T holds, stored only if both pass.
 template <class T>
 PetscErrorCode read_whole(PetscOptionItems *PetscOptionsObject, const std::string &name,
                           const std::string &help, T *member, PetscBool *set, const Range &range,
                           std::string &error) {
   PetscFunctionBeginUser;
   long long v = *member;
-  PetscCall(opt_int(PetscOptionsObject, name.c_str(), help.c_str(), &v, set));
+  PetscCall(read_whole_number(PetscOptionsObject, name.c_str(), help.c_str(), &v, set, error));
   const std::string raw = given_text(name), shown = raw.empty() ? std::to_string(v) : raw;
   if (!range.contains(static_cast<double>(v))) {
     if (error.empty()) error = name + " must be " + range.text() + "; it is " + shown;
@@ -142,9 +245,10 @@ PetscErrorCode OptionRow::read(PetscOptionItems *PetscOptionsObject, std::string
     const std::string raw = given_text(name_);
     return raw.empty() ? number_text(v) : raw;
   };
+  register_option(name_);
   PetscBool set = PETSC_FALSE;
   if (const auto p = std::get_if<double *>(&member_)) {
-    PetscCall(opt_real(PetscOptionsObject, name, help.c_str(), *p, &set));
+    PetscCall(read_real(PetscOptionsObject, name, help.c_str(), *p, &set, error));
     if (!range_.contains(**p)) {
       const std::string range = range_.text();
       refuse(name_ + " must be " + (range.empty() ? "a finite number" : range) + unit + "; it is " +
@@ -157,25 +261,24 @@ PetscErrorCode OptionRow::read(PetscOptionItems *PetscOptionsObject, std::string
   } else if (const auto p = std::get_if<long long *>(&member_)) {
     PetscCall(read_whole(PetscOptionsObject, name_, help, *p, &set, range_, error));
   } else if (const auto p = std::get_if<bool *>(&member_)) {
-    PetscCall(opt_bool(PetscOptionsObject, name, help.c_str(), *p, &set));
+    PetscCall(read_bool(PetscOptionsObject, name, help.c_str(), *p, &set, error));
   } else if (const auto p = std::get_if<std::string *>(&member_)) {
     if (choices_.empty())
-      PetscCall(opt_string(PetscOptionsObject, name, help.c_str(), *p, &set));
+      PetscCall(read_string(PetscOptionsObject, name, help.c_str(), *p, &set));
     else
-      PetscCall(opt_choice(PetscOptionsObject, name, help.c_str(), choices_, *p, &set));
+      PetscCall(read_choice(PetscOptionsObject, name, help.c_str(), choices_, *p, &set, error));
   } else if (const auto p = std::get_if<std::vector<double> *>(&member_)) {
     const bool none_by_default = (*p)->empty();  // then an empty list means none, as not given
-    PetscCall(opt_reals(PetscOptionsObject, name, help.c_str(), *p, &set));
+    PetscCall(read_reals(PetscOptionsObject, name, help.c_str(), *p, &set, error));
     if (set && count_ > 0 && (*p)->size() != count_ && !((*p)->empty() && none_by_default))
-      refuse(name_ + " needs " + std::to_string(count_) + " comma-separated values; it is " +
-             given_text(name_));
+      refuse(name_ + " needs " + std::to_string(count_) + " values; it is " + given_text(name_));
     for (const double x : **p)
       if (!range_.contains(x)) {
         refuse(name_ + ": each value must be " + range_.text() + unit + "; it is " + given_text(name_));
         break;
       }
   } else if (const auto p = std::get_if<std::vector<std::string> *>(&member_)) {
-    PetscCall(opt_strings(PetscOptionsObject, name, help.c_str(), *p, &set));
+    PetscCall(read_words(PetscOptionsObject, name, help.c_str(), *p, &set));
     for (const auto &w : **p)
       if (!choices_.empty() && std::find(choices_.begin(), choices_.end(), w) == choices_.end()) {
         refuse("option " + name_ + ": '" + w + "' is not one of " + joined(choices_, ", "));
@@ -202,9 +305,7 @@ PetscErrorCode read_rows(MPI_Comm comm, const char *title, const std::vector<Opt
 void read_options(MPI_Comm comm, const char *title, const std::vector<OptionRow> &rows) {
   std::string error;
   FEDEM_PETSC_ALL(read_rows(comm, title, rows, error));
-  OptionErrors e;
-  e.require(error.empty(), error);
-  e.throw_if_any();  // a value PETSc could not parse first, then the first value out of range
+  if (!error.empty()) throw Error(error, true);  // the first bad value, in the rows' order
 }
 
 }  // namespace fedem

@@ -1,8 +1,6 @@
 #include "mpi/options.hpp"
 
 #include <algorithm>
-#include <cmath>
-#include <cstdio>
 #include <map>
 #include <set>
 
@@ -25,10 +23,6 @@ std::string renamed_message(const std::string &name) {
   if (it == renamed().end()) return "";
   return "option " + name + " has been renamed " + it->second + " (see fedem -help)";
 }
-std::string &pending_error() {
-  static std::string e;
-  return e;
-}
 std::size_t edit_distance(const std::string &a, const std::string &b) {
   std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
   for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
@@ -39,17 +33,6 @@ std::size_t edit_distance(const std::string &a, const std::string &b) {
     prev.swap(cur);
   }
   return prev[b.size()];
-}
-// A value PETSc cannot parse: remember it (with the option's name and raw value) and go on, so
-// that the block ends normally and OptionErrors reports it.
-PetscErrorCode bad_value(PetscErrorCode ierr, const char *name, const char *what) {
-  if (ierr && pending_error().empty()) {
-    char raw[256] = "";
-    PetscBool has = PETSC_FALSE;
-    PetscOptionsGetString(nullptr, nullptr, name, raw, sizeof raw, &has);
-    pending_error() = std::string("option ") + name + ": '" + raw + "' is not " + what;
-  }
-  return 0;
 }
 }  // namespace
 
@@ -75,121 +58,7 @@ std::string closest_option(const std::string &name) {
 }
 
 void OptionErrors::throw_if_any() const {
-  std::string pending;
-  pending.swap(pending_error());
-  if (!pending.empty()) throw Error(pending, true);
   if (!first_.empty()) throw Error(first_, true);
-}
-
-PetscErrorCode opt_real(PetscOptionItems *PetscOptionsObject, const char *name, const char *help,
-                        double *value, PetscBool *set) {
-  PetscFunctionBeginUser;
-  register_option(name);
-  PetscReal v = *value;
-  PetscCall(bad_value(PetscOptionsReal(name, help, "", v, &v, set), name, "a real number"));
-  *value = v;
-  PetscFunctionReturn(0);
-}
-
-PetscErrorCode opt_int(PetscOptionItems *PetscOptionsObject, const char *name, const char *help,
-                       long long *value, PetscBool *set) {
-  PetscFunctionBeginUser;
-  register_option(name);
-  // Read as a real so that "2e6" works; whole numbers up to 2^53 in size (a double holds every
-  // one of them exactly) are accepted. Anything else (a fraction, NaN, inf, beyond 2^53) is an
-  // error and never converted to an integer (out of range, that is undefined behaviour).
-  PetscReal v = static_cast<PetscReal>(*value);
-  PetscBool s = PETSC_FALSE;
-  PetscCall(bad_value(PetscOptionsReal(name, help, "", v, &v, &s), name, "a whole number"));
-  const bool whole = std::fabs(v) <= 0x1p53 && v == std::floor(v);  // false for NaN and inf
-  if (s && !whole) {
-    if (pending_error().empty()) {
-      char got[32];
-      std::snprintf(got, sizeof got, "%.17g", v);
-      pending_error() =
-          std::string("option ") + name + " needs a whole number (at most 2^53 in size), got " + got;
-    }
-  } else {
-    *value = static_cast<long long>(v);
-  }
-  if (set) *set = s;
-  PetscFunctionReturn(0);
-}
-
-PetscErrorCode opt_bool(PetscOptionItems *PetscOptionsObject, const char *name, const char *help, bool *value,
-                        PetscBool *set) {
-  PetscFunctionBeginUser;
-  register_option(name);
-  PetscBool v = *value ? PETSC_TRUE : PETSC_FALSE;
-  PetscCall(bad_value(PetscOptionsBool(name, help, "", v, &v, set), name, "true/false (or 1/0)"));
-  *value = v == PETSC_TRUE;
-  PetscFunctionReturn(0);
-}
-
-PetscErrorCode opt_string(PetscOptionItems *PetscOptionsObject, const char *name, const char *help,
-                          std::string *value, PetscBool *set) {
-  PetscFunctionBeginUser;
-  register_option(name);
-  char buf[PETSC_MAX_PATH_LEN];
-  PetscCall(PetscStrncpy(buf, value->c_str(), sizeof buf));
-  PetscCall(PetscOptionsString(name, help, "", buf, buf, sizeof buf, set));
-  *value = buf;
-  PetscFunctionReturn(0);
-}
-
-PetscErrorCode opt_reals(PetscOptionItems *PetscOptionsObject, const char *name, const char *help,
-                         std::vector<double> *value, PetscBool *set) {
-  PetscFunctionBeginUser;
-  register_option(name);
-  PetscReal buf[64] = {};  // -help prints buf[0] of an empty list
-  PetscInt n = 64;
-  PetscBool s = PETSC_FALSE;
-  for (std::size_t k = 0; k < value->size() && k < 64; ++k) buf[k] = (*value)[k];
-  PetscCall(
-      bad_value(PetscOptionsRealArray(name, help, "", buf, &n, &s), name, "a comma-separated list of reals"));
-  if (s) value->assign(buf, buf + n);
-  if (set) *set = s;
-  PetscFunctionReturn(0);
-}
-
-PetscErrorCode opt_strings(PetscOptionItems *PetscOptionsObject, const char *name, const char *help,
-                           std::vector<std::string> *value, PetscBool *set) {
-  PetscFunctionBeginUser;
-  register_option(name);
-  char *buf[64];
-  PetscInt n = 64;
-  PetscBool s = PETSC_FALSE;
-  PetscCall(PetscOptionsStringArray(name, help, "", buf, &n, &s));
-  if (s) {
-    value->clear();
-    for (PetscInt k = 0; k < n; ++k) {
-      value->push_back(buf[k]);
-      PetscCall(PetscFree(buf[k]));
-    }
-  }
-  if (set) *set = s;
-  PetscFunctionReturn(0);
-}
-
-PetscErrorCode opt_choice(PetscOptionItems *PetscOptionsObject, const char *name, const char *help,
-                          const std::vector<std::string> &choices, std::string *value, PetscBool *set) {
-  PetscFunctionBeginUser;
-  register_option(name);
-  std::vector<const char *> list;
-  PetscInt current = 0;
-  for (std::size_t k = 0; k < choices.size(); ++k) {
-    list.push_back(choices[k].c_str());
-    if (choices[k] == *value) current = static_cast<PetscInt>(k);
-  }
-  PetscInt pick = current;
-  std::string allowed;
-  for (const auto &c : choices) allowed += (allowed.empty() ? "" : ", ") + c;
-  const std::string what = "one of " + allowed;
-  PetscCall(bad_value(PetscOptionsEList(name, help, "", list.data(), static_cast<PetscInt>(list.size()),
-                                        list[current], &pick, set),
-                      name, what.c_str()));
-  *value = choices[pick];
-  PetscFunctionReturn(0);
 }
 
 void reject_option(const char *name, const std::string &why) {

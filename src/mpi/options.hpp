@@ -1,6 +1,6 @@
-// Thin helpers over PETSc's options database (PetscOptionsBegin/End blocks, one per module, as in
-// PETSc's snes ex12 ProcessOptions). They record every name read, so that a misspelled option can
-// be answered with the closest known one, and collect range errors to throw once the block ends.
+// The options database around the modules' tables (mpi/option_table.hpp reads them): the names
+// read, so that a misspelled option can be answered with the closest known one; the renamed
+// ones; the checks between options (OptionErrors); options given but not read, refused.
 // Every rank reads the same database, so these errors are collective.
 #pragma once
 #include <petscsys.h>
@@ -27,25 +27,6 @@ class OptionErrors {
  private:
   std::string first_;
 };
-
-// Within a PetscOptionsBegin/End block (the parameter must be called PetscOptionsObject).
-PetscErrorCode opt_real(PetscOptionItems *PetscOptionsObject, const char *name, const char *help,
-                        double *value, PetscBool *set = nullptr);
-PetscErrorCode opt_int(PetscOptionItems *PetscOptionsObject, const char *name, const char *help,
-                       long long *value, PetscBool *set = nullptr);
-PetscErrorCode opt_bool(PetscOptionItems *PetscOptionsObject, const char *name, const char *help, bool *value,
-                        PetscBool *set = nullptr);
-PetscErrorCode opt_string(PetscOptionItems *PetscOptionsObject, const char *name, const char *help,
-                          std::string *value, PetscBool *set = nullptr);
-// A comma-separated list of reals; `count` entries expected (0: any number up to 64).
-PetscErrorCode opt_reals(PetscOptionItems *PetscOptionsObject, const char *name, const char *help,
-                         std::vector<double> *value, PetscBool *set = nullptr);
-PetscErrorCode opt_strings(PetscOptionItems *PetscOptionsObject, const char *name, const char *help,
-                           std::vector<std::string> *value, PetscBool *set = nullptr);
-// One of `choices` (PetscOptionsEList).
-PetscErrorCode opt_choice(PetscOptionItems *PetscOptionsObject, const char *name, const char *help,
-                          const std::vector<std::string> &choices, std::string *value,
-                          PetscBool *set = nullptr);
 
 // An option that a module reads but the running study does not use (-dem_steps in a study whose
 // stages decide its length): given, it is a collective error "option NAME WHY".

@@ -17,7 +17,7 @@
 #include "dem/dem_options.hpp"
 #include "dem/particle_io.hpp"
 #include "mpi/error.hpp"
-#include "mpi/options.hpp"
+#include "mpi/option_table.hpp"
 #include "studies/common/pack_file.hpp"
 #include "studies/common/packing.hpp"
 #include "studies/common/sheet_count.hpp"
@@ -25,17 +25,6 @@
 namespace fedem {
 
 namespace {
-
-// The one packing option the plain DEM study reads: the others make a packing, which it does not.
-PetscErrorCode read_pack_file_option(MPI_Comm comm, std::string &file) {
-  PetscFunctionBeginUser;
-  PetscOptionsBegin(comm, "", "The plain DEM study (-study dem)", "");
-  PetscCall(opt_string(PetscOptionsObject, "-pack_file",
-                       "A saved packing (HDF5, -study pack) to start from instead of -dem_particles_file",
-                       &file));
-  PetscOptionsEnd();
-  PetscFunctionReturn(0);
-}
 
 class DemStudy : public Study {
  public:
@@ -71,7 +60,11 @@ std::unique_ptr<Stage> DemStudy::stage(int index) {
 void run_dem_study(const StudyContext &ctx) {
   const DemOptions o = read_dem_options(ctx.comm);
   std::string pack_file;
-  FEDEM_PETSC_ALL(read_pack_file_option(ctx.comm, pack_file));
+  // The one packing option the plain DEM study reads: the others make a packing, which it does not.
+  read_options(
+      ctx.comm, "The plain DEM study (-study dem)",
+      {{"-pack_file", "A saved packing (HDF5, -study pack) to start from instead of -dem_particles_file",
+        &pack_file}});
   const FrameOptions fo = read_frame_options(ctx.comm, o, nullptr);
   if (ctx.help) return;
   reject_unread_options("-pack_",

@@ -11,7 +11,7 @@
 #include <filesystem>
 
 #include "mpi/error.hpp"
-#include "mpi/options.hpp"
+#include "mpi/option_table.hpp"
 #include "studies/registry.hpp"
 
 namespace fedem {
@@ -47,21 +47,21 @@ void resolve_deck_paths(const std::string &base, const std::vector<std::string> 
   for (const auto &[name, path] : set) FEDEM_PETSC(PetscOptionsSetValue(nullptr, name.c_str(), path.c_str()));
 }
 
-PetscErrorCode read_app_options(MPI_Comm comm, AppOptions &o) {
-  PetscFunctionBeginUser;
-  std::vector<std::string> names;
+AppOptions read_app_options(MPI_Comm comm) {
+  AppOptions o;
+  Choices names;
   for (const StudyEntry &s : study_registry()) names.push_back(s.name);
-  PetscOptionsBegin(comm, "", "fedem program options", "");
-  PetscCall(opt_string(PetscOptionsObject, "-out_dir",
-                       "Output directory (created if missing); {N} stands for -fe_grid_layers", &o.out_dir));
-  PetscCall(opt_choice(PetscOptionsObject, "-study", "What to run (the studies are listed above)", names,
-                       &o.study));
-  PetscCall(opt_string(PetscOptionsObject, "-data_dir",
-                       "Folder the options file's input paths (-dem_particles_file, -pack_file) are relative "
-                       "to; default: the options file's own folder",
-                       &o.data_dir));
-  PetscOptionsEnd();
-  PetscFunctionReturn(0);
+  read_options(
+      comm, "fedem program options",
+      {
+          {"-out_dir", "Output directory (created if missing); {N} stands for -fe_grid_layers", &o.out_dir},
+          {"-study", "What to run (the studies are listed above)", &o.study, names},
+          {"-data_dir",
+           "Folder the options file's input paths (-dem_particles_file, -pack_file) are relative to "
+           "(default: the options file's own folder)",
+           &o.data_dir},
+      });
+  return o;
 }
 
 }  // namespace
@@ -70,9 +70,7 @@ int run_fedem(MPI_Comm comm, const std::string &deck, const std::vector<std::str
   PetscBool help = PETSC_FALSE;
   FEDEM_PETSC(PetscOptionsHasHelp(nullptr, &help));  // -help or -h, as PETSc itself reads them
   if (help == PETSC_TRUE) FEDEM_PETSC(PetscPrintf(comm, "Studies (-study NAME):\n%s", study_list().c_str()));
-  AppOptions app;
-  FEDEM_PETSC_ALL(read_app_options(comm, app));
-  OptionErrors().throw_if_any();
+  const AppOptions app = read_app_options(comm);
   if (!deck.empty() || !app.data_dir.empty()) {
     const std::string base =
         !app.data_dir.empty() ? app.data_dir : std::filesystem::path(deck).parent_path().string();
@@ -86,7 +84,7 @@ int run_fedem(MPI_Comm comm, const std::string &deck, const std::vector<std::str
   }
   const auto it =
       std::find_if(studies.begin(), studies.end(), [&](const StudyEntry &s) { return app.study == s.name; });
-  it->run(ctx);  // opt_choice accepts only the names of the table
+  it->run(ctx);  // the -study row accepts only the names of the table
   return 0;
 }
 

@@ -26,7 +26,7 @@
 #include "dem/particle_io.hpp"
 #include "fem/fe_options.hpp"
 #include "mpi/error.hpp"
-#include "mpi/options.hpp"
+#include "mpi/option_table.hpp"
 #include "studies/common/sheet_count.hpp"
 
 namespace fedem {
@@ -39,20 +39,20 @@ struct HeapOptions {
   long long history_every = 0;
 };
 
-PetscErrorCode read_heap_options(MPI_Comm comm, HeapOptions &o) {
-  PetscFunctionBeginUser;
-  PetscOptionsBegin(comm, "", "The heap-on-geogrid study (-heap_)", "");
-  PetscCall(opt_real(PetscOptionsObject, "-heap_clamp_length",
-                     "Length of grid clamped (all components fixed) at each x end (m); 0: the end faces",
-                     &o.clamp_length));
-  PetscCall(opt_bool(PetscOptionsObject, "-heap_grid_gravity", "Load the grid with its own weight",
-                     &o.grid_gravity));
-  PetscCall(opt_int(PetscOptionsObject, "-heap_history_every",
+HeapOptions read_heap_options(MPI_Comm comm) {
+  HeapOptions o;
+  read_options(comm, "The heap-on-geogrid study (-heap_)",
+               {
+                   {"-heap_clamp_length",
+                    "Length of grid clamped (all components fixed) at each x end, 0 for the end faces", "m",
+                    &o.clamp_length, Range::at_least(0)},
+                   {"-heap_grid_gravity", "Load the grid with its own weight", &o.grid_gravity},
+                   {"-heap_history_every",
                     "DE steps between rows of heap_history.csv (step, time, max grid sag, clamp reaction, "
                     "unbalanced force ratio, kinetic energy, FE residual ratio); 0: none",
-                    &o.history_every));
-  PetscOptionsEnd();
-  PetscFunctionReturn(0);
+                    "", &o.history_every, Range::at_least(0)},
+               });
+  return o;
 }
 
 // The approach to rest, heap_history.csv (collective measurements; rank 0 writes). A resumed run
@@ -137,14 +137,11 @@ void run_heap_study(const StudyContext &ctx) {
   const DemOptions o = read_dem_options(ctx.comm);
   const FeOptions fe = read_fe_options(ctx.comm);
   const CouplingOptions cpl = read_coupling_options(ctx.comm);
-  HeapOptions h;
-  FEDEM_PETSC_ALL(read_heap_options(ctx.comm, h));
+  const HeapOptions h = read_heap_options(ctx.comm);
   const FrameOptions fo = read_frame_options(ctx.comm, o, &fe);
   if (ctx.help) return;
   check_leftover_options(ctx.comm);
   OptionErrors e;
-  e.require(h.clamp_length >= 0, "-heap_clamp_length must be >= 0");
-  e.require(h.history_every >= 0, "-heap_history_every must be >= 0");
   e.require(fe.grid_layers >= 1 || fe.formation, "the heap needs an FE body: -fe_grid_layers >= 1");
   e.throw_if_any();
   const Box &box = o.params.domain;

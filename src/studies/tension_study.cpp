@@ -15,28 +15,35 @@
 #include "fem/geogrid_tension.hpp"
 #include "fem/static_solve.hpp"
 #include "mpi/error.hpp"
-#include "mpi/options.hpp"
+#include "mpi/option_table.hpp"
 #include "studies/common/sheet_count.hpp"
 
 namespace fedem {
 
 namespace {
 
-PetscErrorCode read_tension_options(MPI_Comm comm, double &strain, bool &allow_unconverged,
-                                    std::string &solver) {
-  PetscFunctionBeginUser;
-  PetscOptionsBegin(comm, "", "fedem geogrid tension study", "");
-  PetscCall(opt_real(PetscOptionsObject, "-tension_strain", "Imposed grip-to-grip strain of the sheet (-)",
-                     &strain));
-  PetscCall(opt_bool(PetscOptionsObject, "-tension_allow_unconverged",
-                     "Report instead of failing when -fe_max_steps is reached (for timing runs)",
-                     &allow_unconverged));
-  PetscCall(opt_choice(PetscOptionsObject, "-tension_solver",
-                       "Equilibrium by explicit dynamic relaxation (the FE solver of the coupled studies) or "
-                       "by a direct sparse solve (MUMPS; the same linear problem, for refinement studies)",
-                       {"relaxation", "direct"}, &solver));
-  PetscOptionsEnd();
-  PetscFunctionReturn(0);
+struct TensionOptions {
+  double strain = 0.02;  // grip to grip (-)
+  bool allow_unconverged = false;
+  std::string solver = "relaxation";
+};
+
+TensionOptions read_tension_options(MPI_Comm comm) {
+  TensionOptions o;
+  read_options(
+      comm, "fedem geogrid tension study",
+      {
+          {"-tension_strain", "Imposed grip-to-grip strain of the sheet", "-", &o.strain,
+           Range::open(0, 0.5)},
+          {"-tension_allow_unconverged",
+           "Report instead of failing when -fe_max_steps is reached (for timing runs)", &o.allow_unconverged},
+          {"-tension_solver",
+           "Equilibrium by explicit dynamic relaxation (the FE solver of the coupled studies) or by a "
+           "direct sparse solve (MUMPS; the same linear problem, for refinement studies)",
+           &o.solver,
+           {"relaxation", "direct"}},
+      });
+  return o;
 }
 
 }  // namespace
@@ -44,15 +51,12 @@ PetscErrorCode read_tension_options(MPI_Comm comm, double &strain, bool &allow_u
 void run_geogrid_tension_study(const StudyContext &ctx) {
   // 1. Options.
   const FeOptions fe = read_fe_options(ctx.comm);
-  double strain = 0.02;
-  bool allow_unconverged = false;
-  std::string solver = "relaxation";
-  FEDEM_PETSC_ALL(read_tension_options(ctx.comm, strain, allow_unconverged, solver));
+  const TensionOptions t = read_tension_options(ctx.comm);
+  const double strain = t.strain;
+  const bool allow_unconverged = t.allow_unconverged;
+  const std::string &solver = t.solver;
   if (ctx.help) return;
   check_leftover_options(ctx.comm);
-  OptionErrors e;
-  e.require(strain > 0 && strain < 0.5, "-tension_strain must be in (0, 0.5)");
-  e.throw_if_any();
   const std::string out_dir = with_sheet_count(ctx.out_dir, fe.grid_layers);
   make_out_dir(ctx.comm, out_dir);
 

@@ -1,6 +1,6 @@
-// mpi/options.hpp: opt_int takes whole numbers only, and never converts a value it cannot hold
-// (a fraction, NaN, inf, a number beyond 2^53) to an integer; the error names the option and
-// the value, on every rank.
+// mpi/option_table.hpp: an integer option takes whole numbers only, and never converts a value it
+// cannot hold (a fraction, NaN, inf, a number beyond 2^53) to an integer; the error names the
+// option and the value, on every rank.
 #include <gtest/gtest.h>
 #include <petscsys.h>
 
@@ -16,22 +16,13 @@ using namespace fedem;
 
 namespace {
 
-PetscErrorCode read_count(long long *v) {
-  PetscFunctionBeginUser;
-  PetscOptionsBegin(PETSC_COMM_WORLD, "", "test options", "");
-  PetscCall(opt_int(PetscOptionsObject, "-test_count", "A count (-)", v));
-  PetscOptionsEnd();
-  PetscFunctionReturn(0);
-}
-
 // The collective error reading -test_count VALUE gives ("" if none); `out` gets the value read.
 std::string error_reading(const char *value, long long *out) {
   PetscOptionsSetValue(nullptr, "-test_count", value);
   *out = 7;
   std::string msg;
   try {
-    FEDEM_PETSC_ALL(read_count(out));
-    OptionErrors().throw_if_any();
+    read_options(PETSC_COMM_WORLD, "test options", {{"-test_count", "A count", "", out}});
   } catch (const Error &e) {
     EXPECT_TRUE(e.collective());
     msg = e.what();
@@ -142,7 +133,7 @@ TEST(OptionTable, ABadValueIsOneLineNamingTheRangeAndTheValue) {
   EXPECT_EQ(table_error("-test_count", "1e10", s), "-test_count must be at most 2147483647; it is 1e10");
   EXPECT_EQ(s.count, 3) << "a refused value is not stored";
   EXPECT_EQ(table_error("-test_mode", "medium", s), "option -test_mode: 'medium' is not one of fast, slow");
-  EXPECT_EQ(table_error("-test_box", "1", s), "-test_box needs 2 comma-separated values; it is 1");
+  EXPECT_EQ(table_error("-test_box", "1", s), "-test_box needs 2 values; it is 1");
   EXPECT_EQ(table_error("-test_box", "1,-2", s), "-test_box: each value must be >= 0 (m); it is 1,-2");
 }
 
