@@ -109,19 +109,16 @@ MeasureOptions Measurements::read(MPI_Comm comm) {
       {
           {"-measure_fabric_at",
            "Stages at whose end the fabric tensor (Eq. 13) and contact-orientation roses are written" + at,
-           &o.fabric_at,
-           {}},
+           &o.fabric_at},
           {"-measure_fabric_region",
-           "Fabric region xlo,xhi,ylo,yhi,zlo,zhi: contacts whose contact point lies inside (default: the "
-           "DEM "
-           "box)",
+           "Fabric region xlo,xhi,ylo,yhi,zlo,zhi: contacts whose contact point lies inside (default: "
+           "the DEM box)",
            "m", &o.fabric_region, 6},
           {"-measure_rose_bins", "Bins of each contact-orientation histogram over 0-180 deg", "",
            &o.rose_bins, Range::closed(1, 3600)},
           {"-measure_stress_at",
            "Stages at whose end the Love-Weber stress (Eq. 14) of the box grid is written" + at,
-           &o.stress_at,
-           {}},
+           &o.stress_at},
           {"-measure_stress_region",
            "Region xlo,xhi,ylo,yhi,zlo,zhi tiled by the stress boxes (default: the DEM box)", "m",
            &o.stress_region, 6},
@@ -130,27 +127,21 @@ MeasureOptions Measurements::read(MPI_Comm comm) {
            "Vertical line x,y: also write the stress of the column of stress boxes centred on it, over the "
            "stress region's height",
            "m", &o.stress_profile, 2},
-          {"-measure_porosity_at",
-           "Stages at whose end the exact porosity of the box grid is written" + at,
-           &o.porosity_at,
-           {}},
+          {"-measure_porosity_at", "Stages at whose end the exact porosity of the box grid is written" + at,
+           &o.porosity_at},
           {"-measure_porosity_region",
            "Region xlo,xhi,ylo,yhi,zlo,zhi tiled by the porosity boxes (default: the DEM box)", "m",
            &o.porosity_region, 6},
           {"-measure_porosity_box", "Porosity box edges bx,by,bz", "m", &o.porosity_box, 3},
           {"-measure_porosity_change",
            "Stages A,B: the porosity change of every box from the end of A to the end of B",
-           &o.porosity_change,
-           {}},
+           &o.porosity_change},
           {"-measure_displacement",
            "Stages A,B[,C...]: the displacement of every particle from the end of A (its reference positions "
            "are reset there) to the end of B, C, ...",
-           &o.displacement,
-           {}},
+           &o.displacement},
           {"-measure_network_at",
-           "Stages at whose end the contact force network (XDMF lines, N) is written" + at,
-           &o.network_at,
-           {}},
+           "Stages at whose end the contact force network (XDMF lines, N) is written" + at, &o.network_at},
       });
   OptionErrors e;
   for (const auto &[name, v] :

@@ -95,17 +95,17 @@ class OptionRow {
         member_(member),
         range_(each),
         count_(count) {}
-  // A comma-separated list of words, each one of `each`.
-  OptionRow(std::string name, std::string help, std::vector<std::string> *member, Choices each)
+  // A comma-separated list of words, each one of `each` (if given).
+  OptionRow(std::string name, std::string help, std::vector<std::string> *member, Choices each = {})
       : name_(std::move(name)), help_(std::move(help)), member_(member), choices_(std::move(each)) {}
+
   // Reads this row inside a PetscOptionsBegin/End block (see read_options). A bad value is
   // kept in `error` (the first only) rather than returned, so that the block ends normally.
   PetscErrorCode read(PetscOptionItems *PetscOptionsObject, std::string &error) const;
 
  private:
-  using Member = std::variant<std::monostate, double *, int *, long *, long long *, bool *, std::string *,
+  using Member = std::variant<double *, int *, long *, long long *, bool *, std::string *,
                               std::vector<double> *, std::vector<std::string> *>;
-  OptionRow() = default;
   std::string help_text() const;
   std::string default_text() const;
 
