@@ -247,7 +247,7 @@ set(demo_s1 1.038716)
 foreach(n 0 1)
   set(demo_out ${CMAKE_CURRENT_BINARY_DIR}/work/demo_deck_N${n})
   fedem_add_cli_test(NAME footing_demo_deck_N${n} NP 2 TIMEOUT 300
-                     ARGS inputs/footing-demo.opts -fe_grid_layers ${n} -out_dir ${demo_out} -footing_max_pressure 10e3
+                     ARGS inputs/footing-demo.opts -fe_grid_layers ${n} -out_dir ${demo_out} -footing_max_pressure 10e3 -footing_tail_settlement 0
                      SUMMARY ${demo_out}/summary.json
                      "bearing_capacity_kPa == 10 and geogrid_sheets == ${n} and abs(final_settlement_mm - ${demo_s${n}}) < 1e-6 and 0 < neighbor_rebuilds < 1000")
 endforeach()
@@ -256,7 +256,7 @@ endforeach()
 set(demo_out ${CMAKE_CURRENT_BINARY_DIR}/work/demo_deck_elsewhere)
 fedem_add_cli_test(NAME footing_demo_deck_from_elsewhere NP 2 TIMEOUT 300 WORKDIR ${CMAKE_CURRENT_BINARY_DIR}
                    ARGS ${CMAKE_SOURCE_DIR}/inputs/footing-demo.opts -fe_grid_layers 0 -out_dir ${demo_out}
-                        -footing_max_pressure 10e3
+                        -footing_max_pressure 10e3 -footing_tail_settlement 0
                    REGEX "^\\[footing\\] packing .*/inputs/data/footing-demo-N0.h5: "
                    SUMMARY ${demo_out}/summary.json "bearing_capacity_kPa == 10 and abs(final_settlement_mm - ${demo_s0}) < 1e-6")
 # A shipped input that is not there is an error, never a packing made on the quiet (-data_dir
