@@ -13,9 +13,10 @@ if(NOT FEDEM_H5PY_PYTHON)
   set(FEDEM_H5PY_PYTHON python3)
 endif()
 #   PARALLEL_FILTER: a gtest filter for the runs at np > 1 (tests that check a rank-invariant
-#   result need run once; the rank-invariance tests at every np).
+#   result need run once; the rank-invariance tests at every np). SERIAL_FILTER: one for the run
+#   at np = 1 (a test comparing np ranks against one rank compares nothing there).
 function(fedem_add_mpi_test)
-  cmake_parse_arguments(T "" "NAME;TIMEOUT;PARALLEL_FILTER" "SOURCES;NP" ${ARGN})
+  cmake_parse_arguments(T "" "NAME;TIMEOUT;PARALLEL_FILTER;SERIAL_FILTER" "SOURCES;NP" ${ARGN})
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 60)
   endif()
@@ -25,6 +26,8 @@ function(fedem_add_mpi_test)
     set(filter)
     if(T_PARALLEL_FILTER AND np GREATER 1)
       set(filter --gtest_filter=${T_PARALLEL_FILTER})
+    elseif(T_SERIAL_FILTER AND np EQUAL 1)
+      set(filter --gtest_filter=${T_SERIAL_FILTER})
     endif()
     add_test(NAME ${T_NAME}_np${np}
              COMMAND ${FEDEM_MPIEXEC} --oversubscribe -np ${np} $<TARGET_FILE:${T_NAME}> ${filter})

@@ -3,9 +3,11 @@ fedem_add_mpi_test(NAME fe_element SOURCES test_hex8.cpp NP 1 TIMEOUT 60)
 fedem_add_mpi_test(NAME fe_mesh SOURCES test_fe_mesh.cpp NP 1 2 3 TIMEOUT 60)
 fedem_add_mpi_test(NAME fe_verification SOURCES test_verification.cpp NP 1 2 TIMEOUT 120)
 fedem_add_mpi_test(NAME fe_solver SOURCES test_solver.cpp NP 1 2 3 TIMEOUT 120)
-# The sheet's stiffness and bending are checked once (np 1); their rank invariance at np 2 and 3.
+# The sheet's stiffness and bending are checked once (np 1); their rank invariance at np 2 and 3
+# (at np 1 it would compare one rank with one rank).
 fedem_add_mpi_test(NAME fe_geogrid SOURCES test_geogrid.cpp NP 1 2 3 TIMEOUT 300
-                   PARALLEL_FILTER Geogrid.SameDisplacementsAtAnyRankCount)
+                   PARALLEL_FILTER Geogrid.SameDisplacementsAtAnyRankCount
+                   SERIAL_FILTER -Geogrid.SameDisplacementsAtAnyRankCount)
 # Bitwise rank-count and cell-order independence of every assembly, global sum and a relaxation run.
 fedem_add_mpi_test(NAME fe_rank_invariance SOURCES test_rank_invariance.cpp NP 1 2 3 TIMEOUT 120)
 

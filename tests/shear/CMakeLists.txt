@@ -23,8 +23,11 @@ fedem_add_cli_test(NAME shear_small_068 NP 2 TIMEOUT 300
 # interlocking of its grains' shapes). Consolidated to an unbalanced-force ratio of 0.1 instead of
 # the deck's 1e-2: frictionless grains creep on near 5e-2 (90,000 steps to reach it, two thirds of
 # the run); at 0.1 the consolidation takes 32,500 steps and the peak is 10.45 deg (10.7 at 5e-2).
+# Sheared 1.5 mm, not 3 (the 0.68 run's travel): past 0.5 mm the curve is nearly flat, its largest
+# ratio to 1.5 mm 8.8 deg against 10.7 deg to 3 mm, still some 30 deg below the 0.68 sample's.
 fedem_add_cli_test(NAME shear_small_frictionless NP 2 TIMEOUT 300
                    ARGS ${deck} -out_dir ${work}/f0 ${small} -dem_friction 0 -dem_rolling_beta 0 -shear_tolerance 0.1
+                        -shear_max_displacement 1.5e-3
                    REGEX "^\\[shear\\] done: peak friction angle")
 add_test(NAME shear_frictionless_weaker
          COMMAND ${FEDEM_H5PY_PYTHON} -c "import json,sys
