@@ -59,11 +59,15 @@ void FootingStudy::hold_state() {
     held_.capture(dem_, nullptr, nullptr, nullptr);
 }
 
-void FootingStudy::go_back(StudyRun &run) {
+void FootingStudy::restore_held() {
   if (fe_bodies_)
     held_.restore(dem_, &fe_bodies_->model(), &fe_bodies_->relaxation(), &fe_bodies_->coupling());
   else
     held_.restore(dem_, nullptr, nullptr, nullptr);
+}
+
+void FootingStudy::go_back(StudyRun &run) {
+  restore_held();
   ++go_backs_;
 }
 

@@ -174,6 +174,7 @@ class FootingStudy : public Study {
   // Collective: the run's state becomes the one to go back to (after the release and each
   // increment held), or the run goes back to it.
   void hold_state();
+  void restore_held();  // the held state back, not counted (the tail's start)
   void go_back(StudyRun &run);
   void report_bracket();
   void write_curves(StudyRun &run);

@@ -30,12 +30,7 @@ bool FootingStudy::tail_wanted() const {
 void FootingStudy::start_tail(StudyRun &run) {
   // The last increment failed (the footing settling on): back to the state held before it.
   const bool failed_last = curve_.size() >= kCurveWidth && curve_[curve_.size() - kCurveWidth + 3] != 1.0;
-  if (failed_last && !held_.empty()) {
-    if (fe_bodies_)
-      held_.restore(dem_, &fe_bodies_->model(), &fe_bodies_->relaxation(), &fe_bodies_->coupling());
-    else
-      held_.restore(dem_, nullptr, nullptr, nullptr);
-  }
+  if (failed_last && !held_.empty()) restore_held();
   BodyMotion m;
   m.kind = MotionKind::prescribed;
   m.velocity = {0, 0, -f_.tail_speed};
